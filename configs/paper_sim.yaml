@@ -1,0 +1,35 @@
+# yaml-language-server: $schema=../docs/experiment.schema.json
+# The paper's simulation study: vision finds the book cover, RRT* plans the grasp, and during
+# the approach a person pushes the tool with 12 N along -y for 2 s (M=5, B=50, K=100).
+name: paper_sim
+seed: 1
+task: grasp
+trials:
+  count: 5
+  object_position_range_m: [0.03, 0.05, 0.0]   # +- uniform around object.position_m
+  object_yaw_range_deg: 10.0
+object:
+  size_m: [0.03, 0.15, 0.21]                   # thickness, width, height (upright book)
+  texture: astronaut                            # scikit-image photograph (or an image path)
+  position_m: [0.65, 0.0, 0.0]
+  mass_kg: 0.45
+camera:
+  mount: eye_in_hand
+  width: 640
+  height: 480
+  fov_v_deg: 42.0
+vision:
+  detector: sift
+  matcher: flann
+  pose_method: plane_fit
+planner:
+  algorithm: rrt_star
+  time_limit_s: 2.0
+controller:
+  admittance: {M_d: 5.0, B_d: 50.0, K_d: 100.0}
+  on_release: resume
+forces:
+  - {direction: -y, magnitude_N: 12.0, start_s: 1.0, duration_s: 2.0, shape: ramp, ramp_s: 0.05}
+sim:
+  dt_s: 0.002
+  max_duration_s: 20.0

@@ -1,0 +1,141 @@
+"""sdlrun command line (Typer). Parsing and exit codes only: 0 ok, 1 a run failed, 2 bad usage/config."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from sdlrun import __version__
+from sdlrun.loader import ConfigError, load_experiment
+
+app = typer.Typer(
+    name="sdlrun",
+    help="Experiment runner for compliant, vision-guided manipulation (UR5e, admittance control, RRT*).",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+EXIT_OK, EXIT_RUN_FAILED, EXIT_BAD_CONFIG = 0, 1, 2
+
+SetOpt = Annotated[
+    Optional[list[str]],
+    typer.Option("--set", help="Override a config value, e.g. --set controller.admittance.B_d=40 (repeatable)."),
+]
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"sdlrun {__version__}")
+        raise typer.Exit(EXIT_OK)
+
+
+@app.callback()
+def main(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit.")
+    ] = False,
+) -> None:
+    """sdlrun: simulate, evaluate-vision, report, validate, schema."""
+
+
+def _fail_config(err: ConfigError) -> None:
+    for line in err.problems:
+        typer.echo(line, err=True)
+    raise typer.Exit(EXIT_BAD_CONFIG)
+
+
+def _config_files(paths: list[Path]) -> list[Path]:
+    files: list[Path] = []
+    for p in paths:
+        if p.is_dir():
+            found = sorted(q for q in p.rglob("*") if q.suffix in (".yaml", ".yml") and q.is_file())
+            files.extend(found)
+        else:
+            files.append(p)
+    return files
+
+
+@app.command()
+def validate(
+    configs: Annotated[list[Path], typer.Argument(help="YAML files or directories (searched recursively).")],
+    overrides: SetOpt = None,
+) -> None:
+    """Validate experiment files; print one line per problem.
+
+    Example: sdlrun validate configs/
+    """
+    files = _config_files(configs)
+    if not files:
+        typer.echo(f"{', '.join(map(str, configs))}: no YAML files found", err=True)
+        raise typer.Exit(EXIT_BAD_CONFIG)
+    bad = 0
+    for f in files:
+        try:
+            load_experiment(f, overrides or [])
+        except ConfigError as e:
+            bad += 1
+            for line in e.problems:
+                typer.echo(line, err=True)
+        else:
+            typer.echo(f"ok {f}")
+    if bad:
+        typer.echo(f"{bad} of {len(files)} file(s) invalid", err=True)
+        raise typer.Exit(EXIT_BAD_CONFIG)
+
+
+@app.command()
+def schema(
+    out: Annotated[Optional[Path], typer.Option("-o", "--out", help="Write the JSON Schema to this file.")] = None,
+) -> None:
+    """Print (or write) the JSON Schema of an experiment, for editor completion.
+
+    Example: sdlrun schema -o experiment.schema.json, then put
+    "# yaml-language-server: $schema=experiment.schema.json" at the top of a config.
+    """
+    from sdlrun.config import Experiment
+    from sdlrun.results import write_atomic
+
+    text = json.dumps(Experiment.model_json_schema(), indent=2) + "\n"
+    if out is None:
+        typer.echo(text, nl=False)
+    else:
+        write_atomic(out, text)
+        typer.echo(f"wrote {out}")
+
+
+@app.command()
+def simulate(
+    config: Annotated[Path, typer.Argument(help="Experiment YAML file.")],
+    out: Annotated[Optional[Path], typer.Option("--out", help="Run directory (default results/<name>/<time>).")] = None,
+    overrides: SetOpt = None,
+    trials: Annotated[Optional[int], typer.Option("--trials", min=1, help="Override trials.count.")] = None,
+    seed: Annotated[Optional[int], typer.Option("--seed", min=0, help="Override the run seed.")] = None,
+    gui: Annotated[bool, typer.Option("--gui", help="Open the PyBullet GUI.")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", help="Print only the run directory and summary.")] = False,
+) -> None:
+    """Run an experiment's trials in simulation and write a run directory.
+
+    Example: sdlrun simulate configs/hold_step.yaml --trials 1 --set forces.0.magnitude_N=6
+    """
+    extra = list(overrides or [])
+    if trials is not None:
+        extra.append(f"trials.count={trials}")
+    if seed is not None:
+        extra.append(f"seed={seed}")
+    if gui:
+        extra.append("sim.gui=true")
+    try:
+        exp = load_experiment(config, extra)
+    except ConfigError as e:
+        _fail_config(e)
+    from sdlrun.runner import run_experiment
+
+    summary = run_experiment(exp, out_dir=out, echo=None if quiet else typer.echo)
+    typer.echo(summary.table())
+    typer.echo(f"results: {summary.run_dir}")
+    if summary.failed_runs:
+        raise typer.Exit(EXIT_RUN_FAILED)

@@ -1,0 +1,280 @@
+"""Experiment schema: every pydantic model of an sdlrun experiment.
+
+Units are in the field names (``_m``, ``_s``, ``_N``, ``_deg``, ``_rad``, ``_hz``).
+All models are frozen and forbid unknown keys. Loading YAML (with line numbers in
+errors and ``--set`` overrides) lives in :mod:`sdlrun.loader`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from sdlrun.core.admittance import AdmittanceGains, check_discrete_stability
+
+Vec3 = tuple[float, float, float]
+PosFloat = Annotated[float, Field(gt=0)]
+NonNegFloat = Annotated[float, Field(ge=0)]
+#: A diagonal gain: one scalar for every axis, or one value per axis (x, y, z).
+Gain = float | tuple[float, float, float]
+
+_AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
+UR5E_VELOCITY_LIMITS_RAD_S = (math.pi,) * 6
+UR5E_TORQUE_LIMITS_NM = (150.0, 150.0, 150.0, 28.0, 28.0, 28.0)
+
+
+class LocatedError(ValueError):
+    """A cross-field problem that belongs to a specific field ``path`` (relative to the model)."""
+
+    def __init__(self, path: tuple[str | int, ...], message: str):
+        self.path = tuple(path)
+        super().__init__(message)
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class TrialsConfig(_Model):
+    """How many trials, and how each one randomises the scene (uniform, seeded)."""
+
+    count: int = Field(1, ge=1, le=100_000)
+    object_position_range_m: Vec3 = Field((0.0, 0.0, 0.0), description="± range per base axis")
+    object_yaw_range_deg: NonNegFloat = 0.0
+    camera_noise_scale: NonNegFloat = Field(1.0, description="multiplies camera noise std devs")
+
+
+class RobotConfig(_Model):
+    model: Literal["ur5e"] = "ur5e"
+    base_position_m: Vec3 = (0.0, 0.0, 0.0)
+    base_yaw_deg: float = 0.0
+    mount_height_m: NonNegFloat = Field(0.45, description="height of the mobile-base box (Ridgeback stand-in)")
+    start_joints_rad: tuple[float, float, float, float, float, float] = (0.0, -1.9, 1.9, -1.571, -1.571, 0.0)
+    joint_velocity_limits_rad_s: tuple[PosFloat, PosFloat, PosFloat, PosFloat, PosFloat, PosFloat] = (
+        UR5E_VELOCITY_LIMITS_RAD_S
+    )
+    joint_torque_limits_Nm: tuple[PosFloat, PosFloat, PosFloat, PosFloat, PosFloat, PosFloat] = (
+        UR5E_TORQUE_LIMITS_NM
+    )
+
+
+class GripperConfig(_Model):
+    model: Literal["hand_e"] = Field("hand_e", description="parallel jaw, Robotiq Hand-E dimensions")
+    stroke_m: PosFloat = 0.05
+    force_N: PosFloat = 100.0
+    mass_kg: PosFloat = 1.0
+
+
+class ObjectConfig(_Model):
+    size_m: tuple[PosFloat, PosFloat, PosFloat] = Field((0.03, 0.15, 0.21), description="thickness, width, height")
+    texture: str = Field("astronaut", description="scikit-image photo name or an image path")
+    position_m: Vec3 = (0.65, 0.0, 0.0)
+    yaw_deg: float = 0.0
+    mass_kg: PosFloat = 0.45
+
+
+class CameraConfig(_Model):
+    mount: Literal["eye_in_hand", "fixed"] = "eye_in_hand"
+    offset_xyz_m: Vec3 = Field((0.0, -0.07, 0.03), description="eye_in_hand: T_tool0_cam translation")
+    offset_rpy_deg: Vec3 = (0.0, 0.0, 0.0)
+    world_xyz_m: Vec3 = Field((0.0, 0.0, 1.0), description="fixed: T_world_cam translation")
+    world_rpy_deg: Vec3 = (0.0, 0.0, 0.0)
+    width: int = Field(640, ge=16, le=4096)
+    height: int = Field(480, ge=16, le=4096)
+    fov_v_deg: float = Field(42.0, gt=1.0, lt=170.0)
+    near_m: PosFloat = 0.05
+    far_m: PosFloat = 3.0
+    depth_noise_std_m: NonNegFloat = 0.0
+    pixel_noise_std: NonNegFloat = 0.0
+    renderer: Literal["auto", "egl", "tiny"] = "auto"
+
+    @model_validator(mode="after")
+    def _near_far(self) -> CameraConfig:
+        if self.far_m <= self.near_m:
+            raise ValueError(f"far_m ({self.far_m}) must exceed near_m ({self.near_m})")
+        return self
+
+
+class VisionConfig(_Model):
+    detector: Literal["sift", "orb", "asift"] = "sift"
+    matcher: Literal["flann", "bf"] = Field("flann", description="Hamming distance is used for binary descriptors")
+    ratio: float = Field(0.75, gt=0.0, lt=1.0, description="Lowe ratio test")
+    ransac_reproj_px: PosFloat = 4.0
+    min_inliers: int = Field(15, ge=4)
+    max_features: int = Field(2000, ge=50)
+    pose_method: Literal["three_point", "plane_fit"] = "plane_fit"
+    correct_position_cm: PosFloat = 2.0
+    correct_rotation_deg: PosFloat = 10.0
+
+
+class PlannerConfig(_Model):
+    algorithm: Literal["rrt_star", "rrt_connect"] = "rrt_star"
+    time_limit_s: PosFloat = 2.0
+    range_rad: PosFloat = 1.0
+    goal_bias: float = Field(0.05, ge=0.0, le=1.0)
+    check_resolution_rad: PosFloat = 0.02
+    simplify: bool = True
+
+
+class IKConfig(_Model):
+    damping: PosFloat = Field(0.05, description="DLS damping lambda")
+    tolerance_m: PosFloat = 1e-4
+    tolerance_rad: PosFloat = 1e-3
+    max_iterations: int = Field(200, ge=1)
+    restarts: int = Field(8, ge=0)
+
+
+class AdmittanceConfig(_Model):
+    """Diagonal target dynamics of eq10: M_d Δẍ + B_d Δẋ + K_d Δx = F_ext (per translational axis)."""
+
+    M_d: Gain = Field(5.0, description="kg (eq14: > 0)")
+    B_d: Gain = Field(50.0, description="N s/m (eq14: > 0)")
+    K_d: Gain = Field(100.0, description="N/m (eq14: >= 0)")
+    discretisation: Literal["zoh", "semi_implicit"] = "zoh"
+
+    @field_validator("M_d", "B_d", "K_d")
+    @classmethod
+    def _eq14(cls, v: Gain, info) -> Gain:
+        values = v if isinstance(v, tuple) else (v,)
+        strict = info.field_name != "K_d"
+        if any((c <= 0) if strict else (c < 0) for c in values) or not all(math.isfinite(c) for c in values):
+            rel = "> 0" if strict else ">= 0"
+            raise ValueError(f"eq14 requires {info.field_name} {rel} (finite) on every axis, got {v}")
+        return v
+
+    def gains(self) -> AdmittanceGains:
+        return AdmittanceGains.from_diagonal(self.M_d, self.B_d, self.K_d)
+
+
+class PIDConfig(_Model):
+    """Joint-velocity PID of eq_1/eq_2, scaled by the joint-space inertia M(q) (units 1/s, 1/s^2, 1)."""
+
+    kp: NonNegFloat = 300.0
+    ki: NonNegFloat = 22500.0
+    kd: NonNegFloat = 0.0
+
+
+class ControllerConfig(_Model):
+    rate_hz: PosFloat = 500.0
+    mode: Literal["pid", "ideal"] = Field("pid", description="ideal: velocity reference sent to VELOCITY_CONTROL")
+    admittance: AdmittanceConfig = AdmittanceConfig()
+    enabled: bool = Field(True, description="false: stiff baseline, the joint loop holds the plan")
+    task_gain_1_s: PosFloat = Field(30.0, description="K_task of the Cartesian feedback term")
+    dls_damping: PosFloat = 0.01
+    manipulability_threshold: NonNegFloat = 0.01
+    pid: PIDConfig = PIDConfig()
+    on_release: Literal["resume", "replan"] = "resume"
+    force_filter_hz: PosFloat = 40.0
+    force_deadband_N: NonNegFloat = 0.0
+    force_noise_std_N: NonNegFloat = 0.0
+    protective_stop_N: PosFloat = 60.0
+    limit_violation_s: PosFloat = Field(0.1, description="a joint limit held this long stops the arm")
+
+
+class ForcePulse(_Model):
+    """A force applied to the tool: direction (unit vector or axis string such as '-y')."""
+
+    direction: str | Vec3
+    magnitude_N: PosFloat
+    start_s: NonNegFloat
+    duration_s: PosFloat
+    shape: Literal["step", "ramp", "half_sine"] = "ramp"
+    ramp_s: NonNegFloat = Field(0.05, description="rise and fall time of a ramp pulse")
+
+    @field_validator("direction")
+    @classmethod
+    def _unit(cls, v: str | Vec3) -> Vec3:
+        if isinstance(v, str):
+            s = v.strip().lower()
+            sign = -1.0 if s.startswith("-") else 1.0
+            axis = s.lstrip("+-")
+            if axis not in _AXES:
+                raise ValueError(f"axis string must be one of x, y, z with an optional sign, got {v!r}")
+            return tuple(sign * c for c in _AXES[axis])
+        n = math.sqrt(sum(c * c for c in v))
+        if not n > 1e-12:
+            raise ValueError("direction must be non-zero")
+        return tuple(c / n for c in v)
+
+    @model_validator(mode="after")
+    def _ramp_fits(self) -> ForcePulse:
+        if self.shape == "ramp" and 2 * self.ramp_s > self.duration_s:
+            raise ValueError(f"ramp_s ({self.ramp_s}) twice must fit in duration_s ({self.duration_s})")
+        return self
+
+    @property
+    def end_s(self) -> float:
+        return self.start_s + self.duration_s
+
+
+class SimConfig(_Model):
+    dt_s: PosFloat = 0.002
+    max_duration_s: PosFloat = 10.0
+    gui: bool = False
+    solver_iterations: int = Field(50, ge=1)
+
+
+class OutputConfig(_Model):
+    dir: str | None = Field(None, description="default results/<name>/<timestamp>")
+    plots: bool = True
+
+
+class Experiment(_Model):
+    """One sdlrun experiment. ``task: hold`` holds the start pose (admittance check against theory);
+    ``task: grasp`` runs vision, IK, RRT*, admittance execution and the grasp."""
+
+    name: str = Field(..., min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")
+    seed: int = Field(0, ge=0, le=2**32 - 1)
+    task: Literal["grasp", "hold"] = "grasp"
+    trials: TrialsConfig = TrialsConfig()
+    robot: RobotConfig = RobotConfig()
+    gripper: GripperConfig = GripperConfig()
+    object: ObjectConfig = ObjectConfig()
+    camera: CameraConfig = CameraConfig()
+    vision: VisionConfig = VisionConfig()
+    planner: PlannerConfig = PlannerConfig()
+    ik: IKConfig = IKConfig()
+    controller: ControllerConfig = ControllerConfig()
+    forces: list[ForcePulse] = []
+    sim: SimConfig = SimConfig()
+    output: OutputConfig = OutputConfig()
+
+    @field_validator("forces")
+    @classmethod
+    def _pulses_sorted(cls, v: list[ForcePulse]) -> list[ForcePulse]:
+        return sorted(v, key=lambda p: p.start_s)
+
+    @model_validator(mode="after")
+    def _cross_checks(self) -> Experiment:
+        for i, p in enumerate(self.forces):
+            if p.end_s > self.sim.max_duration_s + 1e-9:
+                raise LocatedError(
+                    ("forces", i, "duration_s"),
+                    f"pulse ends at {p.end_s:g} s, after sim.max_duration_s = {self.sim.max_duration_s:g} s",
+                )
+        steps = 1.0 / (self.sim.dt_s * self.controller.rate_hz)
+        if steps < 1.0 - 1e-9 or abs(steps - round(steps)) > 1e-6:
+            raise LocatedError(
+                ("sim", "dt_s"),
+                f"physics rate 1/sim.dt_s = {1 / self.sim.dt_s:g} Hz must be an integer multiple of "
+                f"controller.rate_hz = {self.controller.rate_hz:g} Hz"
+            )
+        ok, why = check_discrete_stability(
+            self.controller.admittance.gains(),
+            1.0 / self.controller.rate_hz,
+            self.controller.admittance.discretisation,
+            self.controller.task_gain_1_s,
+        )
+        if not ok:
+            raise LocatedError(("controller", "rate_hz"), why)
+        return self
+
+    @property
+    def physics_substeps(self) -> int:
+        return int(round(1.0 / (self.sim.dt_s * self.controller.rate_hz)))
+
+    def force_directions(self) -> np.ndarray:
+        return np.array([p.direction for p in self.forces], dtype=float).reshape(-1, 3)

@@ -1,0 +1,253 @@
+"""Load an experiment YAML file with ``--set`` overrides into a validated :class:`Experiment`.
+
+Every problem is reported as one line ``FILE:LINE:COL: a.b.c: message`` (overridden values name
+``--set a.b.c`` instead of a line), all problems at once, in a single :class:`ConfigError`.
+"""
+
+from __future__ import annotations
+
+import difflib
+import types
+import typing
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from sdlrun.config import Experiment, LocatedError
+
+__all__ = ["ConfigError", "load_experiment", "parse_overrides", "validate_data"]
+
+Path_t = tuple[str | int, ...]
+
+
+class ConfigError(Exception):
+    """Bad configuration. ``problems`` holds one formatted line per problem."""
+
+    def __init__(self, problems: list[str]):
+        self.problems = list(problems)
+        super().__init__("\n".join(self.problems))
+
+
+def _marks(node: yaml.Node, path: Path_t, out: dict[Path_t, tuple[int, int]], dups: list[tuple[Path_t, yaml.Mark]]):
+    """Record the (line, col) of every key (mappings) and item (sequences) under ``node``."""
+    if isinstance(node, yaml.MappingNode):
+        seen: set[str] = set()
+        for knode, vnode in node.value:
+            key = knode.value
+            sub = path + (key,)
+            if key in seen:
+                dups.append((sub, knode.start_mark))
+            seen.add(key)
+            out[sub] = (knode.start_mark.line + 1, knode.start_mark.column + 1)
+            _marks(vnode, sub, out, dups)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            sub = path + (i,)
+            out[sub] = (item.start_mark.line + 1, item.start_mark.column + 1)
+            _marks(item, sub, out, dups)
+
+
+def _read_yaml(path: Path) -> tuple[Any, dict[Path_t, tuple[int, int]]]:
+    name = str(path)
+    if not path.exists():
+        raise ConfigError([f"{name}: no such file"])
+    if path.is_dir():
+        raise ConfigError([f"{name}: is a directory, expected a YAML file"])
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ConfigError([f"{name}: not UTF-8 text (byte {e.start})"]) from None
+    except OSError as e:
+        raise ConfigError([f"{name}: cannot read: {e.strerror}"]) from None
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        data = yaml.safe_load(text)
+    except yaml.MarkedYAMLError as e:
+        m = e.problem_mark or e.context_mark
+        where = f"{name}:{m.line + 1}:{m.column + 1}" if m else name
+        raise ConfigError([f"{where}: not valid YAML: {e.problem or e.context}"]) from None
+    except yaml.YAMLError as e:
+        raise ConfigError([f"{name}: not valid YAML: {e}"]) from None
+    if node is None or data is None:
+        raise ConfigError([f"{name}: empty file, expected a mapping of experiment sections (name, seed, ...)"])
+    if not isinstance(data, dict):
+        kind = "a list" if isinstance(data, list) else f"a {type(data).__name__}"
+        raise ConfigError([f"{name}:1:1: top level must be a mapping of experiment sections, got {kind}"])
+    marks: dict[Path_t, tuple[int, int]] = {(): (1, 1)}
+    dups: list[tuple[Path_t, yaml.Mark]] = []
+    _marks(node, (), marks, dups)
+    if dups:
+        raise ConfigError(
+            [f"{name}:{m.line + 1}:{m.column + 1}: {_dotted(p)}: duplicate key" for p, m in dups]
+        )
+    return data, marks
+
+
+def _dotted(path: Path_t) -> str:
+    return ".".join(str(p) for p in path) or "<top>"
+
+
+def parse_overrides(overrides: list[str]) -> list[tuple[Path_t, Any, str]]:
+    """Parse ``a.b.c=value`` strings; values are YAML scalars/flow values. Returns (path, value, raw)."""
+    parsed, problems = [], []
+    for raw in overrides:
+        key, sep, value = raw.partition("=")
+        key = key.strip()
+        if not sep or not key or any(not part for part in key.split(".")):
+            problems.append(f"--set {raw}: expected KEY.PATH=VALUE, e.g. controller.admittance.B_d=40")
+            continue
+        try:
+            val = yaml.safe_load(value) if value.strip() else None
+        except yaml.YAMLError:
+            problems.append(f"--set {raw}: value is not a valid YAML scalar")
+            continue
+        path = tuple(int(p) if p.isdigit() else p for p in key.split("."))
+        parsed.append((path, val, key))
+    if problems:
+        raise ConfigError(problems)
+    return parsed
+
+
+def _apply_override(data: dict, path: Path_t, value: Any, raw: str) -> None:
+    cur: Any = data
+    for i, part in enumerate(path[:-1]):
+        nxt_key = path[i + 1]
+        if isinstance(cur, dict):
+            if isinstance(part, int):
+                part = str(part)
+            if part not in cur or cur[part] is None:
+                cur[part] = [] if isinstance(nxt_key, int) else {}
+            cur = cur[part]
+        elif isinstance(cur, list) and isinstance(part, int):
+            if part >= len(cur):
+                raise ConfigError([f"--set {raw}: index {part} out of range ({_dotted(path[:i])} has {len(cur)} items)"])
+            cur = cur[part]
+        else:
+            raise ConfigError([f"--set {raw}: {_dotted(path[:i]) or 'top level'} is not a mapping"])
+    last = path[-1]
+    if isinstance(cur, dict):
+        cur[str(last)] = value
+    elif isinstance(cur, list) and isinstance(last, int) and last < len(cur):
+        cur[last] = value
+    else:
+        what = "a list index out of range" if isinstance(cur, list) else "not a mapping"
+        raise ConfigError([f"--set {raw}: {_dotted(path[:-1]) or 'top level'} is {what}"])
+
+
+def _unwrap(tp: Any) -> Any:
+    """The BaseModel (or None) inside Optional[...] / list[...] / Annotated[...]."""
+    origin = typing.get_origin(tp)
+    if origin is typing.Annotated:
+        return _unwrap(typing.get_args(tp)[0])
+    if origin in (list, tuple, typing.Union, types.UnionType):
+        for arg in typing.get_args(tp):
+            m = _unwrap(arg)
+            if m is not None:
+                return m
+        return None
+    return tp if isinstance(tp, type) and issubclass(tp, BaseModel) else None
+
+
+def _model_at(path: Path_t) -> type[BaseModel] | None:
+    model: type[BaseModel] | None = Experiment
+    for part in path:
+        if model is None:
+            return None
+        if isinstance(part, int):
+            continue
+        field = model.model_fields.get(part)
+        if field is None:
+            return None
+        model = _unwrap(field.annotation)
+    return model
+
+
+def _data_path(loc: tuple, data: Any) -> Path_t:
+    """Trim pydantic's loc to the part that names real keys (drops union tags like 'float')."""
+    out: list[str | int] = []
+    cur = data
+    for part in loc:
+        if isinstance(cur, dict) and part in cur:
+            out.append(part)
+            cur = cur[part]
+        elif isinstance(cur, (list, tuple)) and isinstance(part, int) and part < len(cur):
+            out.append(part)
+            cur = cur[part]
+        else:
+            break
+    return tuple(out)
+
+
+def _get(data: Any, path: Path_t) -> Any:
+    for part in path:
+        data = data[part]
+    return data
+
+
+def _message(err: dict, path: Path_t) -> str:
+    if err["type"] == "extra_forbidden":
+        model = _model_at(path[:-1])
+        allowed = sorted(model.model_fields) if model else []
+        bad = str(path[-1])
+        near = difflib.get_close_matches(bad, allowed, n=1, cutoff=0.6)
+        hint = f"; did you mean '{near[0]}'?" if near else ""
+        return f"unknown key '{bad}'{hint} (allowed: {', '.join(allowed)})"
+    msg = err["msg"]
+    for prefix in ("Value error, ", "Assertion failed, "):
+        if msg.startswith(prefix):
+            msg = msg[len(prefix):]
+    return msg
+
+
+def validate_data(data: dict, source: str, marks: dict[Path_t, tuple[int, int]] | None = None,
+                  overridden: set[Path_t] | None = None) -> Experiment:
+    """Validate a mapping; raise ConfigError with one located line per problem."""
+    marks = marks or {}
+    overridden = overridden or set()
+    try:
+        return Experiment.model_validate(data)
+    except ValidationError as e:
+        lines: list[str] = []
+        seen: dict[Path_t, list[str]] = {}
+        for err in e.errors():
+            path = _data_path(err["loc"], data)
+            cause = (err.get("ctx") or {}).get("error")
+            if isinstance(cause, LocatedError):
+                path = tuple(err["loc"]) + cause.path
+            target = _get(data, path)
+            if err["type"] == "missing" and isinstance(target, dict):
+                path = path + tuple(err["loc"][len(path):len(path) + 1])
+            msg = _message(err, path)
+            if err["type"] == "missing" and isinstance(target, list):
+                msg = f"too few items (got {len(target)})"
+            seen.setdefault(path, [])
+            if isinstance(target, (list, dict)) and msg.startswith("Input should be a valid number"):
+                continue
+            if msg not in seen[path]:
+                seen[path].append(msg)
+        for path, msgs in seen.items():
+            over = next((p for p in overridden if path[: len(p)] == p or p[: len(path)] == path and path), None)
+            if over is not None:
+                where = f"--set {_dotted(over)}"
+            else:
+                probe = path
+                while probe and probe not in marks:
+                    probe = probe[:-1]
+                line, col = marks.get(probe, (1, 1))
+                where = f"{source}:{line}:{col}"
+            lines.append(f"{where}: {_dotted(path)}: {' or '.join(msgs) or 'Input should be a valid number'}")
+        raise ConfigError(lines) from None
+
+
+def load_experiment(path: str | Path, overrides: list[str] | None = None) -> Experiment:
+    """Read YAML (safe loader), apply ``--set`` overrides, validate. Raises ConfigError."""
+    p = Path(path)
+    data, marks = _read_yaml(p)
+    parsed = parse_overrides(list(overrides or []))
+    overridden: set[Path_t] = set()
+    for opath, value, raw in parsed:
+        _apply_override(data, opath, value, raw)
+        overridden.add(tuple(str(x) if not isinstance(x, int) else x for x in opath))
+    return validate_data(data, str(p), marks, overridden)
