@@ -2,7 +2,7 @@
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-CONFIG ?= configs/paper_sim.yaml
+CONFIG ?= configs/hold_step.yaml
 
 .PHONY: demo test install install-dev lint bench clean
 

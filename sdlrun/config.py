@@ -217,6 +217,14 @@ class SimConfig(_Model):
     solver_iterations: int = Field(50, ge=1)
 
 
+class HoldConfig(_Model):
+    """``task: hold``: the nominal pose is the start pose, optionally moved along a straight line."""
+
+    move_m: Vec3 = Field((0.0, 0.0, 0.0), description="nominal displacement, base frame (min-jerk)")
+    move_start_s: NonNegFloat = 0.0
+    move_duration_s: PosFloat = 1.0
+
+
 class OutputConfig(_Model):
     dir: str | None = Field(None, description="default results/<name>/<timestamp>")
     plots: bool = True
@@ -240,6 +248,7 @@ class Experiment(_Model):
     controller: ControllerConfig = ControllerConfig()
     forces: list[ForcePulse] = []
     sim: SimConfig = SimConfig()
+    hold: HoldConfig = HoldConfig()
     output: OutputConfig = OutputConfig()
 
     @field_validator("forces")
@@ -255,6 +264,8 @@ class Experiment(_Model):
                     ("forces", i, "duration_s"),
                     f"pulse ends at {p.end_s:g} s, after sim.max_duration_s = {self.sim.max_duration_s:g} s",
                 )
+        if self.hold.move_start_s + self.hold.move_duration_s > self.sim.max_duration_s + 1e-9:
+            raise LocatedError(("hold", "move_duration_s"), "the nominal move ends after sim.max_duration_s")
         steps = 1.0 / (self.sim.dt_s * self.controller.rate_hz)
         if steps < 1.0 - 1e-9 or abs(steps - round(steps)) > 1e-6:
             raise LocatedError(

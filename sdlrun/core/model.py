@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
-__all__ = ["step_response", "response_to_force", "settling_time_after", "static_deflection_m"]
+__all__ = ["step_response", "response_to_force", "settling_time_after", "static_deflection_m", "predict_deviation"]
 
 
 def static_deflection_m(F_N: float, K_N_m: float) -> float:
@@ -67,6 +67,14 @@ def response_to_force(M: float, B: float, K: float, t_s: np.ndarray, F_N: np.nda
         s = E[:2, :2] @ s + E[:2, 2] * F[k]
         x[k + 1], v[k + 1] = s
     return x, v
+
+
+def predict_deviation(M, B, K, t_s: np.ndarray, F_N: np.ndarray) -> np.ndarray:
+    """Closed-form deviation (m, shape (n, 3)) of the diagonal target model driven by a logged force
+    (shape (n, 3)), axis by axis with :func:`response_to_force`."""
+    M3, B3, K3 = (np.broadcast_to(np.asarray(v, float), (3,)) for v in (M, B, K))
+    F = np.asarray(F_N, float).reshape(-1, 3)
+    return np.stack([response_to_force(M3[i], B3[i], K3[i], t_s, F[:, i])[0] for i in range(3)], axis=1)
 
 
 def settling_time_after(t_s: np.ndarray, x: np.ndarray, t_release_s: float, band_fraction: float,

@@ -1,0 +1,1 @@
+"""The control loop tying the admittance law to the simulated arm."""

@@ -1,0 +1,60 @@
+"""Figures like the paper's Fig. "Simulation results": (a) force, (b) displacement. matplotlib (Agg)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from sdlrun.results import write_atomic  # noqa: E402
+
+_AX = "xyz"
+
+
+def _save(fig, path: Path) -> Path:
+    import io
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
+    plt.close(fig)
+    return write_atomic(path, buf.getvalue())
+
+
+def _active_axes(*arrays: np.ndarray, tol: float = 0.05) -> list[int]:
+    peak = np.max(np.stack([np.abs(a).max(axis=0) for a in arrays]), axis=0)
+    axes = [i for i in range(3) if peak[i] > tol * max(peak.max(), 1e-12)]
+    return axes or [0, 1, 2]
+
+
+def force_plot(t_s: np.ndarray, f_applied_N: np.ndarray, f_measured_N: np.ndarray, path: Path) -> Path:
+    """(a) applied (ground truth) and measured (sensor, as the controller saw it) force vs time."""
+    fig, ax = plt.subplots(figsize=(6.4, 3.4))
+    for i in _active_axes(f_applied_N, f_measured_N):
+        ax.plot(t_s, f_applied_N[:, i], lw=2.0, alpha=0.5, label=f"applied $F_{_AX[i]}$")
+        ax.plot(t_s, f_measured_N[:, i], lw=1.0, ls="--", label=f"measured $F_{_AX[i]}$")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("force (N)")
+    ax.set_title("(a) Force")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def displacement_plot(t_s: np.ndarray, dev_m: np.ndarray, model_m: np.ndarray, path: Path) -> Path:
+    """(b) deviation x − x_d of the real tool vs time, closed-form model overlaid (cm)."""
+    fig, ax = plt.subplots(figsize=(6.4, 3.4))
+    for i in _active_axes(dev_m, model_m):
+        ax.plot(t_s, 100 * dev_m[:, i], lw=2.0, alpha=0.6, label=f"simulated $\\Delta {_AX[i]}$")
+        ax.plot(t_s, 100 * model_m[:, i], lw=1.0, ls="--", color="k", label=f"closed-form $\\Delta {_AX[i]}$")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("deviation from nominal (cm)")
+    ax.set_title("(b) Displacement")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)

@@ -1,0 +1,102 @@
+"""Pinocchio kinematics and dynamics of the UR5e arm (fingers locked), base frame = ``base_link``.
+
+Model vs data as in pinocchio: :class:`ArmModel` owns both; every query passes q (rad, shape (6,))
+explicitly. Jacobians are ``LOCAL_WORLD_ALIGNED``: the twist [v; ω] of the frame origin expressed in
+base-frame axes, so v = J[:3] q̇ is the velocity of the TCP point in the base frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from sdlrun.sim.assets import ARM_JOINTS, DISTAL_LINKS, FINGER_JOINTS, TCP_LINK, TOOL0_LINK
+
+
+@dataclass
+class KinState:
+    """Everything the control loop needs at one configuration (base frame)."""
+
+    p_base_tcp: np.ndarray  # (3,) m
+    R_base_tcp: np.ndarray  # (3, 3)
+    J_tcp: np.ndarray  # (6, 6) LOCAL_WORLD_ALIGNED, rows [v; ω]
+    M: np.ndarray  # (6, 6) joint-space inertia, kg m^2
+    nle: np.ndarray  # (6,) Coriolis + centrifugal + gravity torque, N m
+
+
+class ArmModel:
+    """Reduced pinocchio model of the six arm joints from the sdlrun robot URDF."""
+
+    def __init__(self, urdf: Path, gravity_m_s2: tuple[float, float, float] = (0.0, 0.0, -9.81)):
+        full = pin.buildModelFromUrdf(str(urdf))
+        lock = [full.getJointId(n) for n in FINGER_JOINTS if full.existJointName(n)]
+        self.model = pin.buildReducedModel(full, lock, pin.neutral(full))
+        self.model.gravity.linear = np.asarray(gravity_m_s2, dtype=float)
+        self.data = self.model.createData()
+        names = [self.model.names[i] for i in range(1, self.model.njoints)]
+        if tuple(names) != ARM_JOINTS:
+            raise ValueError(f"unexpected joint order {names}")
+        self.tcp_id = self.model.getFrameId(TCP_LINK)
+        self.tool0_id = self.model.getFrameId(TOOL0_LINK)
+        self.sensor_id = self.model.getFrameId("flange")
+        self.lower = self.model.lowerPositionLimit.copy()
+        self.upper = self.model.upperPositionLimit.copy()
+        self._world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        self._il = np.tril_indices(6, -1)
+        self.distal_mass_kg, self.p_flange_com = self._distal_inertia(full, urdf)
+
+    def _distal_inertia(self, full, urdf: Path) -> tuple[float, np.ndarray]:
+        """Mass (kg) and COM (flange frame, m) of the links beyond the wrist F/T sensor.
+
+        Read from the URDF's ``<inertial>`` elements and placed with the full model's link
+        frames (fingers at their neutral, closed position).
+        """
+        fdata = full.createData()
+        pin.framesForwardKinematics(full, fdata, pin.neutral(full))
+        oMs = fdata.oMf[full.getFrameId("flange")]
+        root = ET.parse(urdf).getroot()
+        mass, moment = 0.0, np.zeros(3)
+        for link in root.iter("link"):
+            name = link.get("name")
+            inertial = link.find("inertial")
+            if name not in DISTAL_LINKS or inertial is None:
+                continue
+            m = float(inertial.find("mass").get("value"))
+            origin = inertial.find("origin")
+            xyz = np.array([float(v) for v in origin.get("xyz").split()]) if origin is not None else np.zeros(3)
+            oMl = fdata.oMf[full.getFrameId(name)]
+            mass += m
+            moment += m * oMs.actInv(oMl.act(xyz))
+        return mass, moment / mass
+
+    def state(self, q: np.ndarray, qd: np.ndarray) -> KinState:
+        """FK, TCP Jacobian, M(q) and nle(q, q̇) in one pass (one computeJointJacobians call)."""
+        m, d = self.model, self.data
+        pin.computeJointJacobians(m, d, q)
+        pin.updateFramePlacement(m, d, self.tcp_id)
+        J = pin.getFrameJacobian(m, d, self.tcp_id, self._world)
+        M = pin.crba(m, d, q).copy()  # upper triangle filled
+        M[self._il] = M.T[self._il]
+        nle = pin.nonLinearEffects(m, d, q, qd)
+        oMf = d.oMf[self.tcp_id]
+        return KinState(oMf.translation.copy(), oMf.rotation.copy(), J.copy(), M, nle.copy())
+
+    def fk(self, q: np.ndarray, frame: str = TCP_LINK) -> tuple[np.ndarray, np.ndarray]:
+        """(p_base_frame (3,), R_base_frame (3, 3)) of a named frame."""
+        fid = self.model.getFrameId(frame)
+        pin.framesForwardKinematics(self.model, self.data, q)
+        T = self.data.oMf[fid]
+        return T.translation.copy(), T.rotation.copy()
+
+    def jacobian(self, q: np.ndarray, frame: str = TCP_LINK) -> np.ndarray:
+        fid = self.model.getFrameId(frame)
+        return pin.computeFrameJacobian(self.model, self.data, q, fid, self._world).copy()
+
+    def distal_com(self, q: np.ndarray) -> np.ndarray:
+        """Base-frame position (m) of the distal mass's COM."""
+        pin.framesForwardKinematics(self.model, self.data, q)
+        return self.data.oMf[self.sensor_id].act(self.p_flange_com)

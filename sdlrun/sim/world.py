@@ -1,0 +1,171 @@
+"""PyBullet world: the UR5e with its gripper on a mobile-base box, a table, stepping, forces, F/T sensor.
+
+A thin physics wrapper (task logic lives elsewhere). Frames: PyBullet's world frame W; the robot
+base frame B is ``base_link``, placed at ``T_W_B`` (base position + mount height, base yaw). Every
+public method speaks the base frame B unless its name says ``world``; PyBullet quaternions (xyzw)
+never leave this module.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pybullet as pb
+
+from sdlrun.core.frames import rot_z, transform
+from sdlrun.sim.assets import ARM_JOINTS, FINGER_JOINTS, SENSOR_JOINT, TCP_LINK, GripperSpec, build_robot_urdf
+
+GRAVITY_M_S2 = (0.0, 0.0, -9.81)
+
+
+@dataclass(frozen=True)
+class WorldSpec:
+    """What to build. Distances in m, angles in rad."""
+
+    dt_s: float = 0.002
+    base_position_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    base_yaw_rad: float = 0.0
+    mount_height_m: float = 0.45
+    start_joints_rad: tuple[float, ...] = (0.0, -1.9, 1.9, -1.571, -1.571, 0.0)
+    gripper: GripperSpec = GripperSpec()
+    solver_iterations: int = 50
+    table: bool = True
+    gui: bool = False
+
+
+@dataclass
+class ArmReading:
+    """One batched read of the arm: q (rad), q̇ (rad/s), raw flange reaction [F; τ] in the joint frame."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    ft_raw: np.ndarray
+
+
+class World:
+    """Owns one PyBullet client (DIRECT unless ``gui``)."""
+
+    def __init__(self, spec: WorldSpec, urdf: Path | None = None):
+        self.spec = spec
+        self.cid = pb.connect(pb.GUI if spec.gui else pb.DIRECT)
+        self.urdf = urdf or build_robot_urdf(spec.gripper)
+        c = self.cid
+        pb.resetSimulation(physicsClientId=c)
+        pb.setGravity(*GRAVITY_M_S2, physicsClientId=c)
+        pb.setPhysicsEngineParameter(fixedTimeStep=spec.dt_s, numSolverIterations=spec.solver_iterations,
+                                     deterministicOverlappingPairs=1, physicsClientId=c)
+        bx, by, bz = spec.base_position_m
+        self.T_W_B = transform(rot_z(spec.base_yaw_rad), np.array([bx, by, bz + spec.mount_height_m]))
+        self.R_W_B = self.T_W_B[:3, :3]
+        self._build_static(bx, by, bz)
+        q_base = pb.getQuaternionFromEuler((0.0, 0.0, spec.base_yaw_rad))
+        self.robot = pb.loadURDF(str(self.urdf), self.T_W_B[:3, 3].tolist(), q_base, useFixedBase=True,
+                                 flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
+        names = {pb.getJointInfo(self.robot, j, physicsClientId=c)[1].decode(): j
+                 for j in range(pb.getNumJoints(self.robot, physicsClientId=c))}
+        self.arm_idx = [names[n] for n in ARM_JOINTS]
+        self.finger_idx = [names[n] for n in FINGER_JOINTS]
+        self.sensor_idx = names[SENSOR_JOINT]
+        self.tcp_idx = names["gripper-tcp"]
+        self._read_idx = self.arm_idx + [self.sensor_idx]
+        for j in range(-1, pb.getNumJoints(self.robot, physicsClientId=c)):
+            pb.changeDynamics(self.robot, j, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
+                              physicsClientId=c)
+        if self.spec.mount_height_m > 0:  # the fixed robot base sits in the mount box: skip those contacts
+            for link in (-1, 0, 1):
+                pb.setCollisionFilterPair(self.robot, self.base_box, link, -1, 0, physicsClientId=c)
+        pb.enableJointForceTorqueSensor(self.robot, self.sensor_idx, True, physicsClientId=c)
+        self.reset_arm(np.asarray(spec.start_joints_rad, dtype=float))
+        self.set_torque_mode()
+        self.hold_fingers(opening_m=spec.gripper.stroke_m)
+        self._zero6 = [0.0] * 6
+
+    def _build_static(self, bx: float, by: float, bz: float) -> None:
+        c = self.cid
+        h = self.spec.mount_height_m
+        if h > 0:
+            half = [0.35, 0.3, h / 2]
+            col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
+            vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=[0.25, 0.25, 0.28, 1],
+                                       physicsClientId=c)
+            self.base_box = pb.createMultiBody(0, col, vis, [bx, by, bz + h / 2], physicsClientId=c)
+        # A thin floor box, not GEOM_PLANE: an infinite plane's AABB overlaps every link and costs a
+        # narrow-phase test per link per step (~8 us of a ~40 us step, measured).
+        half = [3.0, 3.0, 0.02]
+        col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
+        self.floor = pb.createMultiBody(0, col, -1, [0, 0, -half[2]], physicsClientId=c)
+        self.table = None
+        if self.spec.table:
+            half = [0.3, 0.5, 0.35]
+            centre = self.T_W_B[:3, :3] @ np.array([0.75, 0.0, 0.0]) + np.array([bx, by, half[2]])
+            col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
+            vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=[0.6, 0.5, 0.4, 1],
+                                       physicsClientId=c)
+            q = pb.getQuaternionFromEuler((0, 0, self.spec.base_yaw_rad))
+            self.table = pb.createMultiBody(0, col, vis, centre.tolist(), q, physicsClientId=c)
+
+    # --- arm state -------------------------------------------------------------------------
+    def reset_arm(self, q: np.ndarray) -> None:
+        for j, v in zip(self.arm_idx, q):
+            pb.resetJointState(self.robot, j, float(v), 0.0, physicsClientId=self.cid)
+
+    def set_torque_mode(self) -> None:
+        """Disable the default velocity motors so TORQUE_CONTROL commands act alone."""
+        pb.setJointMotorControlArray(self.robot, self.arm_idx, pb.VELOCITY_CONTROL, forces=[0.0] * 6,
+                                     physicsClientId=self.cid)
+
+    def hold_fingers(self, opening_m: float, force_N: float = 100.0) -> None:
+        """Position-control both fingers to a total opening (m); motor targets persist across steps."""
+        half = max(0.0, min(opening_m, self.spec.gripper.stroke_m)) / 2
+        pb.setJointMotorControlArray(self.robot, self.finger_idx, pb.POSITION_CONTROL, targetPositions=[half, half],
+                                     forces=[force_N, force_N], physicsClientId=self.cid)
+
+    def read_arm(self) -> ArmReading:
+        states = pb.getJointStates(self.robot, self._read_idx, physicsClientId=self.cid)
+        q = np.fromiter((s[0] for s in states[:6]), float, 6)
+        qd = np.fromiter((s[1] for s in states[:6]), float, 6)
+        return ArmReading(q, qd, np.asarray(states[6][2], dtype=float))
+
+    def sensor_rotation_world(self) -> np.ndarray:
+        """R_W_S of the flange (sensor) link frame."""
+        ls = pb.getLinkState(self.robot, self.sensor_idx, computeForwardKinematics=True, physicsClientId=self.cid)
+        return np.asarray(pb.getMatrixFromQuaternion(ls[5]), float).reshape(3, 3)
+
+    def tcp_pose_base(self) -> tuple[np.ndarray, np.ndarray]:
+        """(p_B_tcp, R_B_tcp) from PyBullet's own forward kinematics."""
+        ls = pb.getLinkState(self.robot, self.tcp_idx, computeForwardKinematics=True, physicsClientId=self.cid)
+        p_w = np.asarray(ls[4])
+        R_w = np.asarray(pb.getMatrixFromQuaternion(ls[5]), float).reshape(3, 3)
+        return self.R_W_B.T @ (p_w - self.T_W_B[:3, 3]), self.R_W_B.T @ R_w
+
+    # --- actuation -------------------------------------------------------------------------
+    def command_torques(self, tau_Nm: np.ndarray) -> None:
+        """TORQUE_CONTROL for one physics step (PyBullet clears it after every step: re-send per step)."""
+        pb.setJointMotorControlArray(self.robot, self.arm_idx, pb.TORQUE_CONTROL, forces=tau_Nm.tolist(),
+                                     physicsClientId=self.cid)
+
+    def command_velocities(self, qd_rad_s: np.ndarray, max_torque_Nm: np.ndarray) -> None:
+        """VELOCITY_CONTROL (the ``ideal`` mode); persists until changed."""
+        pb.setJointMotorControlArray(self.robot, self.arm_idx, pb.VELOCITY_CONTROL, targetVelocities=qd_rad_s.tolist(),
+                                     forces=max_torque_Nm.tolist(), physicsClientId=self.cid)
+
+    def apply_tcp_force_base(self, f_B_N: np.ndarray) -> None:
+        """Apply a force (N, base axes) at the TCP link origin for the next physics step."""
+        ls = pb.getLinkState(self.robot, self.tcp_idx, computeForwardKinematics=True, physicsClientId=self.cid)
+        f_w = self.R_W_B @ f_B_N
+        pb.applyExternalForce(self.robot, self.tcp_idx, f_w.tolist(), ls[4], pb.WORLD_FRAME, physicsClientId=self.cid)
+
+    def step(self) -> None:
+        pb.stepSimulation(physicsClientId=self.cid)
+
+    def close(self) -> None:
+        if pb.isConnected(self.cid):
+            pb.disconnect(self.cid)
+
+    def __enter__(self) -> World:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

@@ -1,0 +1,66 @@
+"""``task: hold``: the arm holds its start pose (or a straight min-jerk move) under the force pulses.
+
+No vision and no planning: this checks the admittance dynamics against the closed-form model.
+Per trial it writes ``timeseries.csv`` and the two plots; its metrics row compares the real tool
+deviation x − x_d with the configured mass-spring-damper driven by the *logged applied* force.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from sdlrun.config import Experiment
+from sdlrun.control.loop import AdmittanceExecutor
+from sdlrun.core.forces import ForceProfile
+from sdlrun.core.model import predict_deviation
+from sdlrun.core.trajectory import MinJerkLine
+from sdlrun.results import write_csv_atomic
+from sdlrun.sim.kinematics import ArmModel
+from sdlrun.sim.world import World
+from sdlrun.tasks.common import TrialResult, control_settings, log_frame, world_spec
+
+
+def deviation_metrics(log: np.ndarray, gains) -> tuple[dict, np.ndarray, np.ndarray]:
+    """(metrics, deviation (n, 3) m, closed-form model deviation (n, 3) m) of a logged run."""
+    t = log[:, 0]
+    dev = log[:, 1:4] - log[:, 4:7]
+    model = predict_deviation(gains.M, gains.B, gains.K, t, log[:, 10:13])
+    norm = np.linalg.norm(dev, axis=1)
+    peak_model = float(np.linalg.norm(model, axis=1).max()) if len(t) else 0.0
+    rmse = float(np.sqrt(np.mean(np.sum((dev - model) ** 2, axis=1)))) if len(t) else float("nan")
+    m = {
+        "max_deviation_cm": 100 * float(norm.max()) if len(t) else float("nan"),
+        "final_deviation_cm": 100 * float(norm[-1]) if len(t) else float("nan"),
+        "model_peak_deviation_cm": 100 * peak_model,
+        "model_rmse_cm": 100 * rmse,
+        "model_rmse_pct_of_peak": 100 * rmse / peak_model if peak_model > 0 else float("nan"),
+    }
+    return m, dev, model
+
+
+def run_hold_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plots: bool = True) -> TrialResult:
+    t0 = time.perf_counter()
+    with World(world_spec(exp)) as world:
+        arm = ArmModel(world.urdf)
+        settings = control_settings(exp)
+        p0, R0 = arm.fk(np.asarray(exp.robot.start_joints_rad, float))
+        h = exp.hold
+        reference = MinJerkLine(p0, R0, np.asarray(h.move_m), h.move_start_s, h.move_duration_s)
+        executor = AdmittanceExecutor(world, arm, settings, seed=seed)
+        t_build = time.perf_counter() - t0
+        res = executor.run(reference, ForceProfile.from_config(exp.forces), exp.sim.max_duration_s)
+    t_exec = time.perf_counter() - t0 - t_build
+    write_csv_atomic(trial_dir / "timeseries.csv", log_frame(res.log))
+    metrics, dev, model = deviation_metrics(res.log, settings.gains)
+    metrics["steps"] = res.steps
+    if plots and res.steps > 1:
+        from sdlrun.plots import displacement_plot, force_plot
+
+        force_plot(res.log[:, 0], res.log[:, 10:13], res.log[:, 13:16], trial_dir / "force.png")
+        displacement_plot(res.log[:, 0], dev, model, trial_dir / "displacement.png")
+    sim_s = res.steps / settings.rate_hz
+    timing = {"build_s": t_build, "execute_s": t_exec, "real_time_factor": sim_s / t_exec if t_exec > 0 else None}
+    return TrialResult(trial, seed, res.outcome, res.reason, metrics, timing)
