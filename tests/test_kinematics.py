@@ -1,0 +1,62 @@
+"""pinocchio and PyBullet agree on the same URDF; the Jacobian matches finite differences."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sdlrun.sim.kinematics import ArmModel
+from sdlrun.sim.world import World, WorldSpec
+
+
+@pytest.fixture(scope="module")
+def world_arm():
+    w = World(WorldSpec(base_yaw_rad=0.4, base_position_m=(0.2, -0.1, 0.0)))
+    yield w, ArmModel(w.urdf)
+    w.close()
+
+
+def test_tcp_pose_agrees_with_pybullet(world_arm):
+    world, arm = world_arm
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        world.reset_arm(q)
+        p_pb, R_pb = world.tcp_pose_base()
+        p, R = arm.fk(q)
+        assert np.linalg.norm(p - p_pb) < 1e-6
+        assert np.max(np.abs(R - R_pb)) < 1e-6
+
+
+def test_jacobian_matches_finite_differences(world_arm):
+    _, arm = world_arm
+    rng = np.random.default_rng(2)
+    q = rng.uniform(-2, 2, 6)
+    J = arm.jacobian(q)
+    h = 1e-6
+    for i in range(6):
+        dq = np.zeros(6)
+        dq[i] = h
+        p1, R1 = arm.fk(q + dq)
+        p0, R0 = arm.fk(q - dq)
+        assert np.allclose((p1 - p0) / (2 * h), J[:3, i], atol=1e-6)
+        W = (R1 @ R0.T - R0 @ R1.T) / (4 * h)  # skew of ω for a small rotation
+        assert np.allclose([W[2, 1], W[0, 2], W[1, 0]], J[3:, i], atol=1e-5)
+
+
+def test_mass_matrix_symmetric_positive_and_gravity_matches_pybullet(world_arm):
+    import pybullet as pb
+
+    world, arm = world_arm
+    q = np.array([0.3, -1.2, 1.4, -1.0, -1.5, 0.2])
+    s = arm.state(q, np.zeros(6))
+    assert np.allclose(s.M, s.M.T) and np.all(np.linalg.eigvalsh(s.M) > 0)
+    world.reset_arm(q)
+    qf = [0.0, 0.0]
+    tau_pb = pb.calculateInverseDynamics(world.robot, list(q) + qf, [0.0] * 8, [0.0] * 8, physicsClientId=world.cid)
+    assert np.allclose(s.nle, tau_pb[:6], atol=1e-3)
+
+
+def test_distal_mass_is_the_gripper(world_arm):
+    _, arm = world_arm
+    assert arm.distal_mass_kg == pytest.approx(1.0 + 2 * 0.05 + 3e-5, abs=1e-6)
