@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 
@@ -22,7 +22,7 @@ app = typer.Typer(
 EXIT_OK, EXIT_RUN_FAILED, EXIT_BAD_CONFIG = 0, 1, 2
 
 SetOpt = Annotated[
-    Optional[list[str]],
+    list[str] | None,
     typer.Option("--set", help="Override a config value, e.g. --set controller.admittance.B_d=40 (repeatable)."),
 ]
 
@@ -71,7 +71,7 @@ def validate(
     files = _config_files(configs)
     if not files:
         typer.echo(f"{', '.join(map(str, configs))}: no YAML files found", err=True)
-        raise typer.Exit(EXIT_BAD_CONFIG)
+        raise typer.Exit(EXIT_BAD_CONFIG) from None
     bad = 0
     for f in files:
         try:
@@ -84,12 +84,12 @@ def validate(
             typer.echo(f"ok {f}")
     if bad:
         typer.echo(f"{bad} of {len(files)} file(s) invalid", err=True)
-        raise typer.Exit(EXIT_BAD_CONFIG)
+        raise typer.Exit(EXIT_BAD_CONFIG) from None
 
 
 @app.command()
 def schema(
-    out: Annotated[Optional[Path], typer.Option("-o", "--out", help="Write the JSON Schema to this file.")] = None,
+    out: Annotated[Path | None, typer.Option("-o", "--out", help="Write the JSON Schema to this file.")] = None,
 ) -> None:
     """Print (or write) the JSON Schema of an experiment, for editor completion.
 
@@ -110,10 +110,10 @@ def schema(
 @app.command()
 def simulate(
     config: Annotated[Path, typer.Argument(help="Experiment YAML file.")],
-    out: Annotated[Optional[Path], typer.Option("--out", help="Run directory (default results/<name>/<time>).")] = None,
+    out: Annotated[Path | None, typer.Option("--out", help="Run directory (default results/<name>/<time>).")] = None,
     overrides: SetOpt = None,
-    trials: Annotated[Optional[int], typer.Option("--trials", min=1, help="Override trials.count.")] = None,
-    seed: Annotated[Optional[int], typer.Option("--seed", min=0, help="Override the run seed.")] = None,
+    trials: Annotated[int | None, typer.Option("--trials", min=1, help="Override trials.count.")] = None,
+    seed: Annotated[int | None, typer.Option("--seed", min=0, help="Override the run seed.")] = None,
     gui: Annotated[bool, typer.Option("--gui", help="Open the PyBullet GUI.")] = False,
     quiet: Annotated[bool, typer.Option("--quiet", help="Print only the run directory and summary.")] = False,
 ) -> None:
@@ -138,7 +138,7 @@ def simulate(
         check_task_available(exp)
     except TaskUnavailable as e:
         typer.echo(f"{config}: task: {e}", err=True)
-        raise typer.Exit(EXIT_BAD_CONFIG)
+        raise typer.Exit(EXIT_BAD_CONFIG) from None
     summary = run_experiment(exp, out_dir=out, echo=None if quiet else typer.echo)
     typer.echo(summary.table())
     typer.echo(f"results: {summary.run_dir}")

@@ -169,10 +169,7 @@ def _data_path(loc: tuple, data: Any) -> Path_t:
     out: list[str | int] = []
     cur = data
     for part in loc:
-        if isinstance(cur, dict) and part in cur:
-            out.append(part)
-            cur = cur[part]
-        elif isinstance(cur, (list, tuple)) and isinstance(part, int) and part < len(cur):
+        if isinstance(cur, dict) and part in cur or isinstance(cur, (list, tuple)) and isinstance(part, int) and part < len(cur):
             out.append(part)
             cur = cur[part]
         else:
@@ -196,8 +193,7 @@ def _message(err: dict, path: Path_t) -> str:
         return f"unknown key '{bad}'{hint} (allowed: {', '.join(allowed)})"
     msg = err["msg"]
     for prefix in ("Value error, ", "Assertion failed, "):
-        if msg.startswith(prefix):
-            msg = msg[len(prefix):]
+        msg = msg.removeprefix(prefix)
     return msg
 
 

@@ -7,10 +7,10 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from sdlrun.results import write_atomic  # noqa: E402
+from sdlrun.results import write_atomic
 
 _AX = "xyz"
 

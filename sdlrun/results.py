@@ -67,7 +67,7 @@ def default_run_dir(exp: Experiment, root: Path = Path("results")) -> Path:
     """``results/<name>/<UTC timestamp>`` (suffix -2, -3 ... if taken)."""
     if exp.output.dir:
         return Path(exp.output.dir)
-    stamp = _dt.datetime.now(_dt.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+    stamp = _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
     base = root / exp.name / stamp
     out, n = base, 1
     while out.exists():
@@ -101,7 +101,7 @@ class RunDir:
     def __init__(self, path: Path, exp: Experiment, command: list[str] | None = None):
         self.path = Path(path)
         self.exp = exp
-        self.started = _dt.datetime.now(_dt.timezone.utc)
+        self.started = _dt.datetime.now(_dt.UTC)
         self.command = list(command if command is not None else sys.argv)
         self.path.mkdir(parents=True, exist_ok=True)
         write_atomic(self.path / "config.resolved.yaml", experiment_yaml(exp))
@@ -119,7 +119,7 @@ class RunDir:
             "task": self.exp.task,
             "seed": self.exp.seed,
             "started_utc": self.started.isoformat(),
-            "finished_utc": _dt.datetime.now(_dt.timezone.utc).isoformat() if complete else None,
+            "finished_utc": _dt.datetime.now(_dt.UTC).isoformat() if complete else None,
             "complete": complete,
             "git_commit": _git_commit(),
             "versions": _versions(),

@@ -5,9 +5,20 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sdlrun.core.admittance import AdmittanceFilter, AdmittanceGains, check_discrete_stability, discrete_matrices
+from sdlrun.core.admittance import (
+    AdmittanceFilter,
+    AdmittanceGains,
+    check_discrete_stability,
+    discrete_matrices,
+)
 from sdlrun.core.forces import ForceProfile, Pulse
-from sdlrun.core.frames import geodesic_angle_rad, matrix_to_rpy, orientation_error, rotation_log, rpy_to_matrix
+from sdlrun.core.frames import (
+    geodesic_angle_rad,
+    matrix_to_rpy,
+    orientation_error,
+    rotation_log,
+    rpy_to_matrix,
+)
 from sdlrun.core.model import response_to_force, settling_time_after, static_deflection_m, step_response
 from sdlrun.core.wrench import WristForceEstimator, lowpass_alpha
 

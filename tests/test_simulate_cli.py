@@ -59,7 +59,7 @@ def test_same_config_and_seed_give_identical_bytes(two_runs):
 
 
 def test_bad_gains_never_reach_simulator(tmp_path, runner, monkeypatch):
-    import sdlrun.sim.world as world
+    from sdlrun.sim import world
 
     def boom(*_a, **_k):
         raise AssertionError("World built for a refused config")
@@ -78,7 +78,7 @@ def test_grasp_task_refused_cleanly(tmp_path, runner):
 
 
 def test_trial_exception_is_recorded_and_run_goes_on(tmp_path, runner, monkeypatch):
-    import sdlrun.tasks.hold as hold
+    from sdlrun.tasks import hold
 
     calls = []
 

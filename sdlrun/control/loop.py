@@ -24,14 +24,16 @@ saturated longer than ``limit_violation_s``; ``error`` on a non-finite value.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg.lapack import dgetrf, dposv
 
 from sdlrun.control.log import COLUMNS, N_COLUMNS
 from sdlrun.core.admittance import AdmittanceFilter, AdmittanceGains
 from sdlrun.core.forces import ForceProfile
-from sdlrun.core.frames import orientation_error
+from sdlrun.core.frames import orientation_error_fast
 from sdlrun.core.wrench import WristForceEstimator
 from sdlrun.sim.kinematics import ArmModel
 from sdlrun.sim.world import World
@@ -88,100 +90,100 @@ class AdmittanceExecutor:
                                           settings.force_deadband_N, settings.force_noise_std_N, self.rng)
         self.adm = AdmittanceFilter(settings.gains, self.T, settings.discretisation)
         self._eye6 = np.eye(6)
-        self._integral = np.zeros(6)
-        self._e_prev = np.zeros(6)
-        self._vc_prev: np.ndarray | None = None
+        self._lam2 = settings.dls_damping**2
+        self._inv_vlim = 1.0 / settings.velocity_limits_rad_s
 
     # ------------------------------------------------------------------------------------------
     def _dls(self, J: np.ndarray, twist: np.ndarray) -> np.ndarray:
-        JJt = J @ J.T
-        lam2 = self.s.dls_damping**2
+        """θ̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ ξ; for the square 6×6 J, √det(J Jᵀ) = |det J| (from an LU of J).
+
+        LAPACK is called directly (dgetrf, dposv): numpy.linalg's wrappers cost ~2× as much here.
+        """
+        lam2 = self._lam2
         w0 = self.s.manipulability_threshold
         if w0 > 0.0:
-            w = float(np.sqrt(max(np.linalg.det(JJt), 0.0)))
+            d = dgetrf(J)[0].diagonal()
+            w = abs(d[0] * d[1] * d[2] * d[3] * d[4] * d[5])
             if w < w0:
-                lam2 += LAMBDA_MAX**2 * (1.0 - w / w0) ** 2
-        qd = J.T @ np.linalg.solve(JJt + lam2 * self._eye6, twist)
-        scale = float(np.max(np.abs(qd) / self.s.velocity_limits_rad_s))
+                lam2 = lam2 + LAMBDA_MAX**2 * (1.0 - w / w0) ** 2
+        _, x, info = dposv(J @ J.T + lam2 * self._eye6, twist)
+        if info != 0:
+            return np.full(6, np.nan)
+        qd = J.T @ x
+        scale = (np.abs(qd) * self._inv_vlim).max()
         return qd / scale if scale > 1.0 else qd
-
-    def _distal_acc(self, kin, qd: np.ndarray, R_B_S: np.ndarray) -> np.ndarray:
-        """a_c ≈ Δv_c / T of the distal COM, v_c = v_tcp + ω × (c − p_tcp)."""
-        tw = kin.J_tcp @ qd
-        r = R_B_S @ self.arm.p_flange_com + self._p_sensor - kin.p_base_tcp
-        w = tw[3:]
-        vc = tw[:3] + (w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2], w[0] * r[1] - w[1] * r[0])
-        prev = self._vc_prev if self._vc_prev is not None else vc
-        self._vc_prev = vc
-        return (vc - prev) / self.T
-
-    def _torques(self, kin, qd: np.ndarray, qd_ref: np.ndarray) -> np.ndarray:
-        e = qd_ref - qd
-        self._integral += e * self.T
-        de = (e - self._e_prev) / self.T
-        self._e_prev = e
-        return kin.M @ (self.s.kp * e + self.s.ki * self._integral + self.s.kd * de) + kin.nle
-
-    def _sensor_frame(self, q: np.ndarray) -> np.ndarray:
-        import pinocchio as pin
-
-        pin.updateFramePlacement(self.arm.model, self.arm.data, self.arm.sensor_id)
-        oMs = self.arm.data.oMf[self.arm.sensor_id]
-        self._p_sensor = oMs.translation
-        return oMs.rotation
 
     # ------------------------------------------------------------------------------------------
     def run(self, reference, forces: ForceProfile, duration_s: float) -> ExecutionResult:
-        s, w = self.s, self.world
+        s, w, T = self.s, self.world, self.T
         n_settle = int(round(s.settle_s * s.rate_hz))
         n_tare = max(1, int(round(s.tare_s * s.rate_hz)))
         n = int(round(duration_s * s.rate_hz)) + 1
         log = np.zeros((n, N_COLUMNS))
         tare_buf = np.zeros((n_tare, 3))
         tau_lim = s.torque_limits_Nm
+        self._lam2 = s.dls_damping**2
+        self._inv_vlim = 1.0 / s.velocity_limits_rad_s
+        kp, ki, kd, K = s.kp, s.ki, s.kd, s.task_gain_1_s
         zero3 = np.zeros(3)
-        over_limit = 0
-        max_over = int(round(s.limit_violation_s * s.rate_hz))
+        integral = np.zeros(6)
+        e_prev = np.zeros(6)
+        vc_prev = None
+        over_limit, max_over = 0, int(round(s.limit_violation_s * s.rate_hz))
+        stop2 = s.protective_stop_N**2
+        pid = s.mode == "pid"
         outcome, reason, k_done = "ok", "completed", n
         for k in range(-n_settle, n):
-            t = k * self.T
+            t = k * T
             r = w.read_arm()
-            kin = self.arm.state(r.q, r.qd)
-            R_B_S = self._sensor_frame(r.q)
-            a_c = self._distal_acc(kin, r.qd, R_B_S)
+            q, qd = r.q, r.qd
+            kin = self.arm.state(q, qd)
+            vc = kin.Jv_com @ qd  # distal COM velocity; a_c by backward difference (reading lags a step)
+            a_c = (vc - vc_prev) / T if vc_prev is not None else zero3
+            vc_prev = vc
             if k < 0:  # settle with the admittance off, then tare at rest
                 f_meas = zero3
                 if k >= -n_tare:
-                    tare_buf[k + n_tare] = self.sensor.compensated(r.ft_raw[:3], R_B_S, a_c)
+                    tare_buf[k + n_tare] = self.sensor.compensated(r.ft_raw[:3], kin.R_base_sensor, a_c)
                 if k == -1:
                     self.sensor.tare(tare_buf)
+                f_ext = zero3
             else:
-                f_meas = self.sensor.update(r.ft_raw[:3], R_B_S, a_c)
+                f_meas = self.sensor.update(r.ft_raw[:3], kin.R_base_sensor, a_c)
+                f_ext = forces.at(t)
             if s.admittance_enabled and k >= 0:
                 st = self.adm.step(f_meas)
                 dx, dxd = st[:3], st[3:]
             else:
                 dx = dxd = zero3
-            p_d, v_d, R_d, w_d = reference.sample(max(t, 0.0))
+            p_d, v_d, R_d, w_d = reference.sample(max(0.0, t))
             x_cmd = p_d + dx
-            twist = np.concatenate((v_d + dxd + s.task_gain_1_s * (x_cmd - kin.p_base_tcp),
-                                    w_d + s.task_gain_1_s * orientation_error(R_d, kin.R_base_tcp)))
+            p = kin.p_base_tcp
+            twist = np.concatenate((v_d + dxd + K * (x_cmd - p), w_d + K * orientation_error_fast(R_d, kin.R_base_tcp)))
             qd_ref = self._dls(kin.J_tcp, twist)
-            f_ext = forces.at(t) if k >= 0 else zero3
-            if s.mode == "pid":
-                tau = self._torques(kin, r.qd, qd_ref)
-                sat = bool(np.any(np.abs(tau) > tau_lim))
-                tau = np.clip(tau, -tau_lim, tau_lim)
+            if pid:  # eq_1, eq_2 scaled by M(q), plus h(q, q̇)
+                e = qd_ref - qd
+                integral += e * T
+                u = kp * e + ki * integral
+                if kd:
+                    u = u + kd * (e - e_prev) / T
+                    e_prev = e
+                tau_raw = kin.M @ u + kin.nle
+                tau = np.minimum(np.maximum(tau_raw, -tau_lim), tau_lim)
+                sat = (tau != tau_raw).any()
             else:
-                tau = kin.nle
-                sat = False
+                tau, sat = kin.nle.copy(), False
                 w.command_velocities(qd_ref, tau_lim)
             if k >= 0:
-                log[k, :] = (t, *kin.p_base_tcp, *p_d, *x_cmd, *f_ext, *f_meas, *r.q, *r.qd, *tau, *dx)
-            if not (np.all(np.isfinite(tau)) and np.all(np.isfinite(r.q))):
+                row = log[k]
+                row[0] = t
+                row[1:4], row[4:7], row[7:10] = p, p_d, x_cmd
+                row[10:13], row[13:16] = f_ext, f_meas
+                row[16:22], row[22:28], row[28:34], row[34:37] = q, qd, tau, dx
+            if not math.isfinite(tau.sum()):  # NaN in q or q̇ reaches τ through M(q) and h
                 outcome, reason, k_done = "error", f"non-finite state or torque at t = {t:.3f} s", max(k, 0)
                 break
-            if k >= 0 and float(np.sqrt(f_meas @ f_meas)) > s.protective_stop_N:
+            if k >= 0 and f_meas @ f_meas > stop2:
                 outcome = "protective_stop"
                 reason = f"measured force {np.linalg.norm(f_meas):.1f} N > {s.protective_stop_N:g} N at t = {t:.3f} s"
                 k_done = k + 1
@@ -192,10 +194,13 @@ class AdmittanceExecutor:
                 reason = f"torque limit saturated for more than {s.limit_violation_s:g} s at t = {t:.3f} s"
                 k_done = max(k + 1, 0)
                 break
+            push = f_ext is not zero3 and f_ext.any()
+            if push:
+                f_tcp = kin.R_base_tcp.T @ f_ext  # applied in the TCP link frame at its origin
             for _ in range(s.substeps):
-                if s.mode == "pid":
+                if pid:
                     w.command_torques(tau)
-                if k >= 0 and f_ext is not zero3:
-                    w.apply_tcp_force_base(f_ext)
+                if push:
+                    w.apply_tcp_force_local(f_tcp)
                 w.step()
         return ExecutionResult(outcome, reason, log[:k_done], k_done)

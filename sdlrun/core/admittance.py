@@ -26,10 +26,10 @@ import numpy as np
 from scipy.linalg import expm
 
 __all__ = [
-    "AdmittanceGains",
     "AdmittanceFilter",
-    "discrete_matrices",
+    "AdmittanceGains",
     "check_discrete_stability",
+    "discrete_matrices",
 ]
 
 

@@ -90,6 +90,14 @@ def orientation_error(R_des: np.ndarray, R_act: np.ndarray) -> np.ndarray:
     return rotation_log(R_des @ R_act.T)
 
 
+def orientation_error_fast(R_des: np.ndarray, R_act: np.ndarray) -> np.ndarray:
+    """Control-grade orientation error sin(θ)·axis = vee(E − Eᵀ)/2, E = R_des R_actᵀ (Siciliano's
+    e_O = ½ Σ n × n_d). Equal to :func:`orientation_error` to first order, monotonic for θ < 90°,
+    and ~6× cheaper (no arccos)."""
+    E = R_des @ R_act.T
+    return 0.5 * np.array((E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]))
+
+
 def geodesic_angle_rad(R_a: np.ndarray, R_b: np.ndarray) -> float:
     """Geodesic distance θ = arccos((tr(R_aᵀ R_b) − 1)/2) (rad)."""
     return float(np.arccos(np.clip((np.trace(R_a.T @ R_b) - 1.0) / 2.0, -1.0, 1.0)))

@@ -7,8 +7,8 @@ base-frame axes, so v = J[:3] q̇ is the velocity of the TCP point in the base f
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +26,8 @@ class KinState:
     J_tcp: np.ndarray  # (6, 6) LOCAL_WORLD_ALIGNED, rows [v; ω]
     M: np.ndarray  # (6, 6) joint-space inertia, kg m^2
     nle: np.ndarray  # (6,) Coriolis + centrifugal + gravity torque, N m
+    R_base_sensor: np.ndarray  # (3, 3) flange (F/T sensor) orientation
+    Jv_com: np.ndarray  # (3, 6) linear Jacobian of the distal COM (mass beyond the sensor)
 
 
 class ArmModel:
@@ -48,6 +50,11 @@ class ArmModel:
         self._world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         self._il = np.tril_indices(6, -1)
         self.distal_mass_kg, self.p_flange_com = self._distal_inertia(full, urdf)
+        flange = self.model.frames[self.sensor_id]
+        self.com_id = self.model.addFrame(
+            pin.Frame("distal_com", flange.parentJoint, self.sensor_id,
+                      flange.placement * pin.SE3(np.eye(3), self.p_flange_com), pin.FrameType.OP_FRAME))
+        self.data = self.model.createData()
 
     def _distal_inertia(self, full, urdf: Path) -> tuple[float, np.ndarray]:
         """Mass (kg) and COM (flange frame, m) of the links beyond the wrist F/T sensor.
@@ -74,16 +81,21 @@ class ArmModel:
         return mass, moment / mass
 
     def state(self, q: np.ndarray, qd: np.ndarray) -> KinState:
-        """FK, TCP Jacobian, M(q) and nle(q, q̇) in one pass (one computeJointJacobians call)."""
+        """FK, Jacobians, M(q) and nle(q, q̇) in one pass (one computeJointJacobians call).
+
+        The arrays are views into pinocchio's data: valid until the next call.
+        """
         m, d = self.model, self.data
         pin.computeJointJacobians(m, d, q)
         pin.updateFramePlacement(m, d, self.tcp_id)
+        pin.updateFramePlacement(m, d, self.sensor_id)
         J = pin.getFrameJacobian(m, d, self.tcp_id, self._world)
-        M = pin.crba(m, d, q).copy()  # upper triangle filled
+        Jc = pin.getFrameJacobian(m, d, self.com_id, self._world)[:3]
+        M = pin.crba(m, d, q)  # upper triangle filled
         M[self._il] = M.T[self._il]
         nle = pin.nonLinearEffects(m, d, q, qd)
         oMf = d.oMf[self.tcp_id]
-        return KinState(oMf.translation.copy(), oMf.rotation.copy(), J.copy(), M, nle.copy())
+        return KinState(oMf.translation, oMf.rotation, J, M, nle, d.oMf[self.sensor_id].rotation, Jc)
 
     def fk(self, q: np.ndarray, frame: str = TCP_LINK) -> tuple[np.ndarray, np.ndarray]:
         """(p_base_frame (3,), R_base_frame (3, 3)) of a named frame."""

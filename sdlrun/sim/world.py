@@ -15,7 +15,7 @@ import numpy as np
 import pybullet as pb
 
 from sdlrun.core.frames import rot_z, transform
-from sdlrun.sim.assets import ARM_JOINTS, FINGER_JOINTS, SENSOR_JOINT, TCP_LINK, GripperSpec, build_robot_urdf
+from sdlrun.sim.assets import ARM_JOINTS, FINGER_JOINTS, SENSOR_JOINT, GripperSpec, build_robot_urdf
 
 GRAVITY_M_S2 = (0.0, 0.0, -9.81)
 
@@ -156,6 +156,12 @@ class World:
         ls = pb.getLinkState(self.robot, self.tcp_idx, computeForwardKinematics=True, physicsClientId=self.cid)
         f_w = self.R_W_B @ f_B_N
         pb.applyExternalForce(self.robot, self.tcp_idx, f_w.tolist(), ls[4], pb.WORLD_FRAME, physicsClientId=self.cid)
+
+    def apply_tcp_force_local(self, f_tcp_N: np.ndarray) -> None:
+        """Apply a force (N, TCP link axes) at the TCP link origin for the next physics step (the
+        TCP link has no inertial offset, so its COM frame is its link frame)."""
+        pb.applyExternalForce(self.robot, self.tcp_idx, f_tcp_N.tolist(), (0.0, 0.0, 0.0), pb.LINK_FRAME,
+                              physicsClientId=self.cid)
 
     def step(self) -> None:
         pb.stepSimulation(physicsClientId=self.cid)
