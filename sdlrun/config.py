@@ -48,6 +48,8 @@ class TrialsConfig(_Model):
 
 
 class RobotConfig(_Model):
+    """The UR5e (airo-models URDF) on a box standing in for the Ridgeback base."""
+
     model: Literal["ur5e"] = "ur5e"
     base_position_m: Vec3 = (0.0, 0.0, 0.0)
     base_yaw_deg: float = 0.0
@@ -62,6 +64,8 @@ class RobotConfig(_Model):
 
 
 class GripperConfig(_Model):
+    """Parallel-jaw gripper on tool0 (Hand-E-like: two prismatic fingers)."""
+
     model: Literal["hand_e"] = Field("hand_e", description="parallel jaw, Robotiq Hand-E dimensions")
     stroke_m: PosFloat = 0.05
     force_N: PosFloat = 100.0
@@ -69,6 +73,8 @@ class GripperConfig(_Model):
 
 
 class ObjectConfig(_Model):
+    """The textured book (used by task: grasp and evaluate-vision, not yet available)."""
+
     size_m: tuple[PosFloat, PosFloat, PosFloat] = Field((0.03, 0.15, 0.21), description="thickness, width, height")
     texture: str = Field("astronaut", description="scikit-image photo name or an image path")
     position_m: Vec3 = (0.65, 0.0, 0.0)
@@ -77,6 +83,8 @@ class ObjectConfig(_Model):
 
 
 class CameraConfig(_Model):
+    """RGB-D camera, eye-in-hand or fixed (used by task: grasp and evaluate-vision, not yet available)."""
+
     mount: Literal["eye_in_hand", "fixed"] = "eye_in_hand"
     offset_xyz_m: Vec3 = Field((0.0, -0.07, 0.03), description="eye_in_hand: T_tool0_cam translation")
     offset_rpy_deg: Vec3 = (0.0, 0.0, 0.0)
@@ -99,6 +107,8 @@ class CameraConfig(_Model):
 
 
 class VisionConfig(_Model):
+    """Feature detection, matching, homography, pose (used by task: grasp, not yet available)."""
+
     detector: Literal["sift", "orb", "asift"] = "sift"
     matcher: Literal["flann", "bf"] = Field("flann", description="Hamming distance is used for binary descriptors")
     ratio: float = Field(0.75, gt=0.0, lt=1.0, description="Lowe ratio test")
@@ -111,6 +121,8 @@ class VisionConfig(_Model):
 
 
 class PlannerConfig(_Model):
+    """OMPL planner in joint space (used by task: grasp, not yet available)."""
+
     algorithm: Literal["rrt_star", "rrt_connect"] = "rrt_star"
     time_limit_s: PosFloat = 2.0
     range_rad: PosFloat = 1.0
@@ -120,6 +132,8 @@ class PlannerConfig(_Model):
 
 
 class IKConfig(_Model):
+    """Damped-least-squares IK (used by task: grasp, not yet available)."""
+
     damping: PosFloat = Field(0.05, description="DLS damping lambda")
     tolerance_m: PosFloat = 1e-4
     tolerance_rad: PosFloat = 1e-3
@@ -158,7 +172,9 @@ class PIDConfig(_Model):
 
 
 class ControllerConfig(_Model):
-    rate_hz: PosFloat = 500.0
+    """Admittance + DLS + joint PID loop (see docs/admittance.md)."""
+
+    rate_hz: PosFloat = Field(500.0, description="control rate (UR5e: 500 Hz)")
     mode: Literal["pid", "ideal"] = Field("pid", description="ideal: velocity reference sent to VELOCITY_CONTROL")
     admittance: AdmittanceConfig = AdmittanceConfig()
     enabled: bool = Field(True, description="false: stiff baseline, the joint loop holds the plan")
@@ -166,7 +182,7 @@ class ControllerConfig(_Model):
     dls_damping: PosFloat = 0.01
     manipulability_threshold: NonNegFloat = 0.01
     pid: PIDConfig = PIDConfig()
-    on_release: Literal["resume", "replan"] = "resume"
+    on_release: Literal["resume", "replan"] = Field("resume", description="task: grasp, after a push")
     force_filter_hz: PosFloat = 40.0
     force_deadband_N: NonNegFloat = 0.0
     force_noise_std_N: NonNegFloat = 0.0
@@ -211,8 +227,10 @@ class ForcePulse(_Model):
 
 
 class SimConfig(_Model):
-    dt_s: PosFloat = 0.002
-    max_duration_s: PosFloat = 10.0
+    """PyBullet stepping."""
+
+    dt_s: PosFloat = Field(0.002, description="physics step; 1/dt_s must be a multiple of rate_hz")
+    max_duration_s: PosFloat = Field(10.0, description="simulated time of a trial after the settle phase")
     gui: bool = False
     solver_iterations: int = Field(50, ge=1)
 
@@ -226,6 +244,8 @@ class HoldConfig(_Model):
 
 
 class OutputConfig(_Model):
+    """Where results go."""
+
     dir: str | None = Field(None, description="default results/<name>/<timestamp>")
     plots: bool = True
 
@@ -234,9 +254,9 @@ class Experiment(_Model):
     """One sdlrun experiment. ``task: hold`` holds the start pose (admittance check against theory);
     ``task: grasp`` runs vision, IK, RRT*, admittance execution and the grasp."""
 
-    name: str = Field(..., min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")
-    seed: int = Field(0, ge=0, le=2**32 - 1)
-    task: Literal["grasp", "hold"] = "grasp"
+    name: str = Field(..., min_length=1, pattern=r"^[A-Za-z0-9_.-]+$", description="run name (results/<name>/...)")
+    seed: int = Field(0, ge=0, le=2**32 - 1, description="run seed; trial seeds derive from (seed, trial id)")
+    task: Literal["grasp", "hold"] = Field("grasp", description="hold: admittance check; grasp: full pipeline")
     trials: TrialsConfig = TrialsConfig()
     robot: RobotConfig = RobotConfig()
     gripper: GripperConfig = GripperConfig()

@@ -1,0 +1,30 @@
+"""Docs generated from the schema stay in step with it; README names what it must."""
+
+from pathlib import Path
+
+from sdlrun.control.log import COLUMNS
+from sdlrun.docgen import config_reference, schema_json
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_config_reference_up_to_date():
+    assert (ROOT / "docs" / "config.md").read_text() == config_reference(), "run: python -m sdlrun.docgen"
+
+
+def test_schema_file_up_to_date():
+    assert (ROOT / "docs" / "experiment.schema.json").read_text() == schema_json(), "run: python -m sdlrun.docgen"
+
+
+def test_readme_has_the_two_commands_and_each_cli_command():
+    text = (ROOT / "README.md").read_text()
+    first_screen = "\n".join(text.splitlines()[:40])
+    assert "make demo" in first_screen and "make test" in first_screen
+    for cmd in ("sdlrun simulate", "sdlrun validate", "sdlrun schema"):
+        assert cmd in text
+
+
+def test_timeseries_columns_documented():
+    text = (ROOT / "docs" / "outputs.md").read_text()
+    for col in COLUMNS:
+        assert f"`{col}`" in text or col.rstrip("0123456789_radsNm") in text
