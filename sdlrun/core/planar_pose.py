@@ -1,0 +1,154 @@
+"""Stage 4–5: planar object pose from a homography and a depth image. numpy only.
+
+Camera frame C in the OpenCV convention (x right, y down, z forward); pinhole intrinsics
+K = [[f_x, 0, c_x], [0, f_y, c_y], [0, 0, 1]] with f_y = (H/2)/tan(fov_v/2), f_x = f_y, c = (W/2, H/2).
+A pixel (u, v) with z-depth z lifts to p_C = z K⁻¹ [u, v, 1]ᵀ.
+
+Template frame (the cover image, w × h px, y down). Reference points (eq3):
+P_c = (w/2, h/2), P_x = (w, h/2), P_y = (w/2, 0), mapped to the scene by H (eq1, eq2) and lifted.
+
+* ``three_point`` (the paper's): x⃗ = P_x − P_c, y⃗ = P_y − P_c, i = x⃗/‖x⃗‖, k = x⃗ × y⃗ /‖x⃗ × y⃗‖ (eq4);
+  the paper's j = y⃗/‖y⃗‖ is not orthogonal to i in general, so j = k × i (re-orthogonalised),
+  R = [i j k] (eq5), det R = +1.
+* ``plane_fit``: a plane fitted (SVD) to a grid of depth-lifted points inside the quad; origin where
+  the ray through H(P_c) meets the plane; i from the ray-plane points of H(P_c) → H(P_x), projected
+  into the plane; k the plane normal (same side as x⃗ × y⃗); j = k × i. Far less sensitive to depth
+  noise, because it averages many points.
+
+Euler angles: standard ZYX (roll = atan2(R₂₁, R₂₂), pitch = asin(−R₂₀), yaw = atan2(R₁₀, R₀₀)), and the
+paper's eq6 exactly as printed: θ = atan(j_z), φ = asin(−i_z), ψ = atan(i_y / i_x) (see docs/vision.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def intrinsics(width: int, height: int, fov_v_deg: float) -> np.ndarray:
+    fy = (height / 2.0) / np.tan(np.radians(fov_v_deg) / 2.0)
+    return np.array([[fy, 0.0, width / 2.0], [0.0, fy, height / 2.0], [0.0, 0.0, 1.0]])
+
+
+def reference_points(w: float, h: float) -> np.ndarray:
+    """eq3: P_c, P_x, P_y in template pixels, shape (3, 2)."""
+    return np.array([[w / 2, h / 2], [w, h / 2], [w / 2, 0.0]])
+
+
+def apply_h(H: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """eq1, eq2: template pixels (n, 2) → scene pixels (n, 2)."""
+    p = np.hstack([np.asarray(pts, float), np.ones((len(pts), 1))]) @ np.asarray(H, float).T
+    return p[:, :2] / p[:, 2:3]
+
+
+def sample_depth(depth_m: np.ndarray, uv: np.ndarray, half_window: int = 2) -> np.ndarray:
+    """Median of valid (finite, > 0) depths in a (2r+1)² window around each pixel; nan if none."""
+    h, w = depth_m.shape
+    out = np.full(len(uv), np.nan)
+    for n, (u, v) in enumerate(np.asarray(uv)):
+        iu, iv = int(round(u)), int(round(v))
+        if not (0 <= iu < w and 0 <= iv < h):
+            continue
+        patch = depth_m[max(0, iv - half_window): iv + half_window + 1, max(0, iu - half_window): iu + half_window + 1]
+        good = patch[np.isfinite(patch) & (patch > 0)]
+        if good.size:
+            out[n] = float(np.median(good))
+    return out
+
+
+def lift(K: np.ndarray, uv: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """p_C = z K⁻¹ [u, v, 1]ᵀ for each row, shape (n, 3)."""
+    uv1 = np.hstack([np.asarray(uv, float), np.ones((len(uv), 1))])
+    return (uv1 @ np.linalg.inv(K).T) * np.asarray(z, float)[:, None]
+
+
+@dataclass
+class PlanarPose:
+    ok: bool
+    reason: str
+    R_cam_obj: np.ndarray | None = None  # (3, 3), columns i, j, k
+    p_cam_obj: np.ndarray | None = None  # (3,) m, the cover centre
+
+
+def frame_three_point(Pc: np.ndarray, Px: np.ndarray, Py: np.ndarray) -> np.ndarray:
+    """eq4–eq5 with j re-orthogonalised: R = [i, k × i, k]."""
+    x, y = Px - Pc, Py - Pc
+    i = x / np.linalg.norm(x)
+    k = np.cross(x, y)
+    k /= np.linalg.norm(k)
+    return np.column_stack([i, np.cross(k, i), k])
+
+
+def pose_three_point(H: np.ndarray, depth_m: np.ndarray, K: np.ndarray, tw: float, th: float) -> PlanarPose:
+    uv = apply_h(H, reference_points(tw, th))
+    z = sample_depth(depth_m, uv)
+    if not np.all(np.isfinite(z)):
+        return PlanarPose(False, "no valid depth at a reference point")
+    P = lift(K, uv, z)
+    if np.linalg.norm(np.cross(P[1] - P[0], P[2] - P[0])) < 1e-9:
+        return PlanarPose(False, "reference points are collinear")
+    return PlanarPose(True, "ok", frame_three_point(P[0], P[1], P[2]), P[0])
+
+
+def _ray_plane(K: np.ndarray, uv: np.ndarray, n: np.ndarray, c: np.ndarray) -> np.ndarray:
+    rays = np.hstack([np.asarray(uv, float), np.ones((len(uv), 1))]) @ np.linalg.inv(K).T
+    t = (n @ c) / (rays @ n)
+    return rays * t[:, None]
+
+
+def pose_plane_fit(H: np.ndarray, depth_m: np.ndarray, K: np.ndarray, tw: float, th: float,
+                   grid: int = 9, margin: float = 0.1) -> PlanarPose:
+    g = np.linspace(margin, 1.0 - margin, grid)
+    tpl = np.array([[a * tw, b * th] for a in g for b in g])
+    uv = apply_h(H, tpl)
+    z = sample_depth(depth_m, uv, half_window=1)
+    good = np.isfinite(z)
+    if good.sum() < 6:
+        return PlanarPose(False, f"only {int(good.sum())} valid depth samples inside the quad")
+    P = lift(K, uv[good], z[good])
+    c = P.mean(axis=0)
+    _, sv, Vt = np.linalg.svd(P - c)
+    if sv[1] < 1e-6:
+        return PlanarPose(False, "depth samples are degenerate")
+    n = Vt[2]
+    ref = apply_h(H, reference_points(tw, th))
+    Q = _ray_plane(K, ref, n, c)
+    x, y = Q[1] - Q[0], Q[2] - Q[0]
+    if n @ np.cross(x, y) < 0:
+        n = -n
+    i = x - (x @ n) * n
+    i /= np.linalg.norm(i)
+    return PlanarPose(True, "ok", np.column_stack([i, np.cross(n, i), n]), Q[0])
+
+
+def euler_zyx(R: np.ndarray) -> np.ndarray:
+    """Standard roll, pitch, yaw (rad) with atan2: R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    return np.array([np.arctan2(R[2, 1], R[2, 2]), np.arcsin(np.clip(-R[2, 0], -1, 1)), np.arctan2(R[1, 0], R[0, 0])])
+
+
+def euler_paper_eq6(R: np.ndarray) -> np.ndarray:
+    """eq6 exactly as printed: (θ, φ, ψ) = (atan(j_z), asin(−i_z), atan(i_y / i_x)) (rad)."""
+    i, j = R[:, 0], R[:, 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        psi = np.arctan(i[1] / i[0])
+    return np.array([np.arctan(j[2]), np.arcsin(np.clip(-i[2], -1, 1)), psi])
+
+
+def quaternion_wxyz(R: np.ndarray) -> np.ndarray:
+    """Unit quaternion (w, x, y, z), w ≥ 0, from a rotation matrix (Shepperd's method)."""
+    tr = np.trace(R)
+    if tr > 0:
+        s = 2.0 * np.sqrt(tr + 1.0)
+        q = np.array([0.25 * s, (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s])
+    else:
+        i = int(np.argmax(np.diag(R)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * np.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
+        q = np.empty(4)
+        q[0] = (R[k, j] - R[j, k]) / s
+        q[1 + i] = 0.25 * s
+        q[1 + j] = (R[j, i] + R[i, j]) / s
+        q[1 + k] = (R[k, i] + R[i, k]) / s
+    q /= np.linalg.norm(q)
+    return q if q[0] >= 0 else -q

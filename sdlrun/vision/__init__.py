@@ -1,0 +1,1 @@
+"""OpenCV vision: features, matching, homography with gates, planar pose from RGB-D."""

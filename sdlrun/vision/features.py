@@ -1,0 +1,98 @@
+"""Stage 1–2 of the paper's "Object Detection and Pose Estimation": features and matching.
+
+* ``sift``  — SIFT keypoints/descriptors (float, 128-D), matched with a FLANN kd-tree.
+* ``orb``   — ORB (binary, 256 bit), matched by brute-force Hamming distance.
+* ``asift`` — OpenCV's ``AffineFeature`` around SIFT: simulates affine views of the image
+  (tilts and rotations), so it still matches at steep viewing angles; slower.
+Lowe's ratio test keeps a match when d₁ < ratio · d₂ (nearest vs second-nearest descriptor).
+Template features are computed once per (template, detector) and cached by :class:`Template`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+FLANN_KDTREE = 1
+
+
+def make_detector(name: str, max_features: int = 2000):
+    if name == "sift":
+        return cv2.SIFT_create(nfeatures=max_features)
+    if name == "orb":
+        return cv2.ORB_create(nfeatures=max_features, scaleFactor=1.2, nlevels=8, fastThreshold=10)
+    if name == "asift":
+        return cv2.AffineFeature_create(cv2.SIFT_create(nfeatures=max(200, max_features // 8)))
+    raise ValueError(f"unknown detector {name!r} (sift, orb, asift)")
+
+
+def is_binary(detector_name: str) -> bool:
+    return detector_name == "orb"
+
+
+def to_gray(image: np.ndarray) -> np.ndarray:
+    """uint8 grey image from a grey, RGB or RGBA uint8 array."""
+    if image.ndim == 2:
+        return image
+    if image.shape[2] == 4:
+        return cv2.cvtColor(image, cv2.COLOR_RGBA2GRAY)
+    return cv2.cvtColor(image, cv2.COLOR_RGB2GRAY)
+
+
+@dataclass
+class Features:
+    points_px: np.ndarray  # (n, 2) float32, (x right, y down)
+    descriptors: np.ndarray | None  # (n, d) float32 or uint8
+
+
+def detect(detector, gray: np.ndarray, mask: np.ndarray | None = None) -> Features:
+    kps, desc = detector.detectAndCompute(gray, mask)
+    pts = np.array([k.pt for k in kps], dtype=np.float32).reshape(-1, 2)
+    return Features(pts, desc)
+
+
+class Matcher:
+    """FLANN kd-tree (float descriptors) or brute-force Hamming (binary), then the ratio test."""
+
+    def __init__(self, binary: bool, kind: str = "flann", ratio: float = 0.75):
+        self.ratio = ratio
+        if binary or kind == "bf":
+            self._m = cv2.BFMatcher(cv2.NORM_HAMMING if binary else cv2.NORM_L2)
+        else:
+            self._m = cv2.FlannBasedMatcher({"algorithm": FLANN_KDTREE, "trees": 4}, {"checks": 48})
+
+    def match(self, template: Features, scene: Features) -> tuple[np.ndarray, np.ndarray]:
+        """Matched point pairs (template (k, 2), scene (k, 2))."""
+        empty = np.zeros((0, 2), np.float32)
+        if template.descriptors is None or scene.descriptors is None or len(scene.points_px) < 2:
+            return empty, empty
+        pairs = self._m.knnMatch(template.descriptors, scene.descriptors, k=2)
+        good = [p[0] for p in pairs if len(p) == 2 and p[0].distance < self.ratio * p[1].distance]
+        if not good:
+            return empty, empty
+        ti = np.fromiter((g.queryIdx for g in good), int)
+        si = np.fromiter((g.trainIdx for g in good), int)
+        return template.points_px[ti], scene.points_px[si]
+
+
+class Template:
+    """A planar object's reference image (the book cover) with features cached per detector."""
+
+    def __init__(self, image: np.ndarray, size_m: tuple[float, float] | None = None):
+        self.gray = to_gray(image)
+        self.height_px, self.width_px = self.gray.shape
+        self.size_m = size_m  # (width, height) of the physical cover
+        self._cache: dict[tuple[str, int], Features] = {}
+
+    @property
+    def corners_px(self) -> np.ndarray:
+        w, h = self.width_px, self.height_px
+        return np.array([[0, 0], [w, 0], [w, h], [0, h]], dtype=np.float64)
+
+    def features(self, detector_name: str, max_features: int) -> Features:
+        key = (detector_name, max_features)
+        if key not in self._cache:
+            self._cache[key] = detect(make_detector(detector_name, max_features), self.gray)
+        return self._cache[key]

@@ -1,0 +1,80 @@
+"""Stage 3: RANSAC homography (eq1, eq2) and the gates that make a detection trustworthy.
+
+eq1: [a, b, c]ᵀ = H [x, y, 1]ᵀ;  eq2: x' = a/c, y' = b/c  (template pixel → scene pixel).
+RANSAC returns an H even from a handful of chance inliers, so a result is accepted only when:
+inliers ≥ min_inliers; the projected template quad is convex and keeps its orientation
+(det of H's upper-left 2×2 > 0); its area is plausible (≥ min_area_frac of the image, ≤ 4× it);
+every corner angle lies in [20°, 160°]; corners lie near the image (within half a frame outside).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from sdlrun.core.planar_pose import apply_h
+
+
+@dataclass
+class HomographyResult:
+    ok: bool
+    reason: str
+    H: np.ndarray | None = None
+    quad_px: np.ndarray | None = None  # (4, 2) projected template corners
+    inliers: int = 0
+    matches: int = 0
+
+
+def _corner_angles_deg(quad: np.ndarray) -> np.ndarray:
+    out = []
+    for i in range(4):
+        a, b, c = quad[i - 1], quad[i], quad[(i + 1) % 4]
+        u, v = a - b, c - b
+        cosang = np.dot(u, v) / (np.linalg.norm(u) * np.linalg.norm(v) + 1e-12)
+        out.append(np.degrees(np.arccos(np.clip(cosang, -1, 1))))
+    return np.array(out)
+
+
+def gate(H: np.ndarray, corners_px: np.ndarray, image_wh: tuple[int, int], min_area_frac: float = 0.002) -> str | None:
+    """None when H passes every gate, else the reason."""
+    if not np.all(np.isfinite(H)) or abs(H[2, 2]) < 1e-12:
+        return "degenerate homography"
+    if np.linalg.det(H[:2, :2]) <= 0:
+        return "homography flips the template (det of upper 2x2 <= 0)"
+    denom = np.hstack([corners_px, np.ones((4, 1))]) @ H[2]
+    if np.any(denom <= 0):
+        return "template corners project behind the camera"
+    quad = apply_h(H, corners_px)
+    if not cv2.isContourConvex(quad.astype(np.float32).reshape(-1, 1, 2)):
+        return "projected quad is not convex"
+    w, h = image_wh
+    area = abs(cv2.contourArea(quad.astype(np.float32)))
+    if area < min_area_frac * w * h or area > 4.0 * w * h:
+        return f"implausible projected area {area:.0f} px^2"
+    ang = _corner_angles_deg(quad)
+    if ang.min() < 20 or ang.max() > 160:
+        return f"implausible corner angles ({ang.min():.0f}..{ang.max():.0f} deg)"
+    if np.any(quad[:, 0] < -w / 2) or np.any(quad[:, 0] > 1.5 * w) or np.any(quad[:, 1] < -h / 2) or np.any(
+            quad[:, 1] > 1.5 * h):
+        return "projected corners far outside the image"
+    return None
+
+
+def estimate(src_px: np.ndarray, dst_px: np.ndarray, corners_px: np.ndarray, image_wh: tuple[int, int],
+             reproj_px: float = 4.0, min_inliers: int = 15) -> HomographyResult:
+    n = len(src_px)
+    if n < max(4, min_inliers):
+        return HomographyResult(False, f"too few matches ({n} < {max(4, min_inliers)})", matches=n)
+    H, mask = cv2.findHomography(src_px.astype(np.float32), dst_px.astype(np.float32), cv2.RANSAC, reproj_px,
+                                 maxIters=2000, confidence=0.995)
+    if H is None:
+        return HomographyResult(False, "RANSAC found no homography", matches=n)
+    inl = int(mask.sum())
+    if inl < min_inliers:
+        return HomographyResult(False, f"too few inliers ({inl} < {min_inliers})", H, inliers=inl, matches=n)
+    why = gate(H, corners_px, image_wh)
+    if why:
+        return HomographyResult(False, why, H, inliers=inl, matches=n)
+    return HomographyResult(True, "ok", H, apply_h(H, corners_px), inl, n)
