@@ -80,8 +80,14 @@ def frame_three_point(Pc: np.ndarray, Px: np.ndarray, Py: np.ndarray) -> np.ndar
     return np.column_stack([i, np.cross(k, i), k])
 
 
-def pose_three_point(H: np.ndarray, depth_m: np.ndarray, K: np.ndarray, tw: float, th: float) -> PlanarPose:
-    uv = apply_h(H, reference_points(tw, th))
+def pose_three_point(H: np.ndarray, depth_m: np.ndarray, K: np.ndarray, tw: float, th: float,
+                     inset: float = 0.9) -> PlanarPose:
+    """The paper's three-point frame. P_x and P_y lie on the cover's edge, where a depth window
+    straddles the background; they are sampled at ``inset`` of the way from P_c (same directions
+    x⃗, y⃗ on the plane, so the frame is unchanged in the noise-free case)."""
+    ref = reference_points(tw, th)
+    ref[1:] = ref[0] + inset * (ref[1:] - ref[0])
+    uv = apply_h(H, ref)
     z = sample_depth(depth_m, uv)
     if not np.all(np.isfinite(z)):
         return PlanarPose(False, "no valid depth at a reference point")
