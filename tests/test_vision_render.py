@@ -83,3 +83,34 @@ def test_negative_frames(scene):
     other = Template(cover_template("coffee", SIZE[1], SIZE[2]))
     fr = render(cid, CameraSpec(), _view(T_cov, 0.5, 10))
     assert not _detect(fr, other).ok
+
+
+def test_detector_end_to_end_and_base_frame(scene):
+    from sdlrun.vision.pipeline import Detector
+
+    cid, tpl, T_cov, _ = scene
+    T_cam = _view(T_cov, 0.5, 25)
+    fr = render(cid, CameraSpec(), T_cam)
+    det = Detector(tpl)(fr.rgb, fr.depth_m, fr.K, T_base_cam=T_cam)  # world as the base frame here
+    assert det.found, det.reason
+    assert np.linalg.norm(det.T_base_obj[:3, 3] - T_cov[:3, 3]) < 0.003
+    assert np.degrees(geodesic_angle_rad(det.T_base_obj[:3, :3], T_cov[:3, :3])) < 1.0
+    assert set(det.timings_ms) >= {"features", "matching", "homography", "pose", "total"}
+
+
+@pytest.mark.parametrize("rgb,depth,reason", [
+    (np.zeros((0, 0, 3), np.uint8), np.zeros((0, 0)), "empty frame"),
+    (np.zeros((480, 640, 3), np.uint8), np.ones((480, 640)), "no contrast"),
+    (np.full((480, 640, 3), 255, np.uint8), np.ones((480, 640)), "no contrast"),
+    (np.random.default_rng(0).integers(0, 255, (480, 640, 3)).astype(np.uint8), np.full((480, 640), np.nan),
+     "no valid depth"),
+    (np.random.default_rng(0).integers(0, 255, (480, 640, 3)).astype(np.uint8), np.ones((240, 320)),
+     "does not match"),
+    (np.random.default_rng(0).random((480, 640, 3)), np.ones((480, 640)), "not uint8"),
+    (None, None, "missing image"),
+])
+def test_malformed_frames_give_no_detection(scene, rgb, depth, reason):
+    from sdlrun.vision.pipeline import Detector
+
+    det = Detector(scene[1])(rgb, depth, CameraSpec().K)
+    assert not det.found and reason in det.reason

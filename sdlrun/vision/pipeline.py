@@ -1,0 +1,100 @@
+"""One call from an RGB-D frame to a :class:`Detection` (never an exception on a bad frame).
+
+Stages (timed): features → matching → RANSAC homography + gates → pose (``three_point`` or
+``plane_fit``) → Euler angles and quaternion. Pose is in the camera frame C and, when T_B_cam is
+given, in the robot base frame B: T_B_obj = T_B_cam · T_C_obj.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from sdlrun.core.planar_pose import euler_paper_eq6, euler_zyx, pose_plane_fit, pose_three_point, quaternion_wxyz
+from sdlrun.vision.features import Matcher, Template, detect, is_binary, make_detector, to_gray
+from sdlrun.vision.homography import estimate
+
+
+@dataclass
+class Detection:
+    found: bool
+    reason: str
+    T_cam_obj: np.ndarray | None = None  # (4, 4)
+    T_base_obj: np.ndarray | None = None  # (4, 4) when T_base_cam was given
+    quad_px: np.ndarray | None = None
+    inliers: int = 0
+    euler_zyx_rad: np.ndarray | None = None
+    euler_eq6_rad: np.ndarray | None = None
+    quaternion_wxyz: np.ndarray | None = None
+    timings_ms: dict[str, float] = field(default_factory=dict)
+
+
+class Detector:
+    """Holds the detector, matcher and the template's cached features (one per process)."""
+
+    def __init__(self, template: Template, detector: str = "sift", matcher: str = "flann", ratio: float = 0.75,
+                 ransac_reproj_px: float = 4.0, min_inliers: int = 15, max_features: int = 2000,
+                 pose_method: str = "plane_fit"):
+        self.template = template
+        self.name, self.max_features = detector, max_features
+        self.detector = make_detector(detector, max_features)
+        self.matcher = Matcher(is_binary(detector), matcher, ratio)
+        self.reproj, self.min_inliers, self.pose_method = ransac_reproj_px, min_inliers, pose_method
+        self.template_features = template.features(detector, max_features)
+
+    @classmethod
+    def from_config(cls, template: Template, v) -> Detector:
+        return cls(template, v.detector, v.matcher, v.ratio, v.ransac_reproj_px, v.min_inliers, v.max_features,
+                   v.pose_method)
+
+    def __call__(self, rgb, depth_m, K: np.ndarray, T_base_cam: np.ndarray | None = None) -> Detection:
+        t: dict[str, float] = {}
+        bad = _check_frame(rgb, depth_m)
+        if bad:
+            return Detection(False, bad)
+        t0 = time.perf_counter()
+        gray = to_gray(np.asarray(rgb))
+        feats = detect(self.detector, gray)
+        t1 = time.perf_counter()
+        src, dst = self.matcher.match(self.template_features, feats)
+        t2 = time.perf_counter()
+        hres = estimate(src, dst, self.template.corners_px, (gray.shape[1], gray.shape[0]), self.reproj,
+                        self.min_inliers)
+        t3 = time.perf_counter()
+        t.update(features=1e3 * (t1 - t0), matching=1e3 * (t2 - t1), homography=1e3 * (t3 - t2))
+        if not hres.ok:
+            return Detection(False, hres.reason, inliers=hres.inliers, timings_ms=t)
+        fn = pose_plane_fit if self.pose_method == "plane_fit" else pose_three_point
+        pose = fn(hres.H, np.asarray(depth_m, float), K, self.template.width_px, self.template.height_px)
+        t["pose"] = 1e3 * (time.perf_counter() - t3)
+        t["total"] = 1e3 * (time.perf_counter() - t0)
+        if not pose.ok:
+            return Detection(False, pose.reason, quad_px=hres.quad_px, inliers=hres.inliers, timings_ms=t)
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = pose.R_cam_obj, pose.p_cam_obj
+        R = T[:3, :3]
+        return Detection(True, "ok", T, None if T_base_cam is None else T_base_cam @ T, hres.quad_px, hres.inliers,
+                         euler_zyx(R), euler_paper_eq6(R), quaternion_wxyz(R), t)
+
+
+def _check_frame(rgb, depth) -> str | None:
+    if rgb is None or depth is None:
+        return "missing image or depth"
+    rgb, depth = np.asarray(rgb), np.asarray(depth)
+    if rgb.size == 0 or depth.size == 0:
+        return "empty frame"
+    if rgb.ndim not in (2, 3) or (rgb.ndim == 3 and rgb.shape[2] not in (3, 4)):
+        return f"image has unsupported shape {rgb.shape}"
+    if rgb.dtype != np.uint8:
+        return f"image dtype {rgb.dtype} is not uint8"
+    if depth.shape != rgb.shape[:2]:
+        return f"depth shape {depth.shape} does not match image {rgb.shape[:2]}"
+    if min(rgb.shape[:2]) < 16:
+        return f"image too small {rgb.shape[:2]}"
+    if int(rgb.max()) - int(rgb.min()) < 8:
+        return "image has no contrast (black, saturated or uniform)"
+    if not np.any(np.isfinite(depth) & (depth > 0)):
+        return "no valid depth in the frame"
+    return None
