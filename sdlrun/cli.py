@@ -144,3 +144,29 @@ def simulate(
     typer.echo(f"results: {summary.run_dir}")
     if summary.failed_runs:
         raise typer.Exit(EXIT_RUN_FAILED)
+
+
+@app.command("evaluate-vision")
+def evaluate_vision(
+    config: Annotated[Path, typer.Argument(help="Experiment YAML file (its vision, camera, object sections).")],
+    frames: Annotated[int | None, typer.Option("--frames", min=1, help="Override vision.frames.")] = None,
+    out: Annotated[Path | None, typer.Option("--out", help="Run directory (default results/<name>/<time>).")] = None,
+    overrides: SetOpt = None,
+) -> None:
+    """Render seeded RGB-D frames (positives and negatives), run detection and pose, score against truth.
+
+    Example: sdlrun evaluate-vision configs/smoke/vision.yaml --frames 12
+    """
+    extra = list(overrides or [])
+    if frames is not None:
+        extra.append(f"vision.frames={frames}")
+    try:
+        exp = load_experiment(config, extra)
+    except ConfigError as e:
+        _fail_config(e)
+    from sdlrun.results import default_run_dir
+    from sdlrun.tasks.vision_eval import run_vision_eval
+
+    path, summary = run_vision_eval(exp, out or default_run_dir(exp), exp.vision.frames)
+    typer.echo(summary.T.to_string(header=False, float_format=lambda v: f"{v:.3f}"))
+    typer.echo(f"results: {path}")

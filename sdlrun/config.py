@@ -118,6 +118,11 @@ class VisionConfig(_Model):
     pose_method: Literal["three_point", "plane_fit"] = "plane_fit"
     correct_position_cm: PosFloat = 2.0
     correct_rotation_deg: PosFloat = 10.0
+    frames: int = Field(40, ge=1, description="evaluate-vision: rendered frames")
+    negative_share: float = Field(0.25, ge=0.0, le=1.0, description="evaluate-vision: frames without the book")
+    distance_range_m: tuple[PosFloat, PosFloat] = (0.4, 0.6)
+    off_normal_range_deg: tuple[NonNegFloat, NonNegFloat] = (0.0, 40.0)
+    distractor_texture: str = Field("coffee", description="cover of the distractor book in negative frames")
 
 
 class PlannerConfig(_Model):

@@ -192,7 +192,7 @@ def test_version(runner):
 
 
 def test_help_shows_examples(runner):
-    for cmd in ("validate", "schema", "simulate"):
+    for cmd in ("validate", "schema", "simulate", "evaluate-vision"):
         res = runner.invoke(app, [cmd, "--help"])
         assert res.exit_code == 0 and "Example:" in res.output
 

@@ -1,0 +1,114 @@
+"""``sdlrun evaluate-vision``: seeded rendered frames with simulator ground truth → frames.csv, summary.csv.
+
+Each frame places the camera at a random distance and angle off the cover normal (within the
+config's ranges, seeded by (run seed, frame id)). A share of frames are negatives: the target book
+is replaced by a distractor book with another cover. A detection is *correct* when its position
+error ≤ ``vision.correct_position_cm`` and its geodesic rotation error ≤ ``vision.correct_rotation_deg``.
+precision = correct / detected; recall = correct / frames with the object present.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pybullet as pb
+
+from sdlrun.config import Experiment
+from sdlrun.core.frames import geodesic_angle_rad, inverse, rot_z, transform
+from sdlrun.results import RunDir, write_csv_atomic
+from sdlrun.sim.book import T_W_cover, add_book, cover_template
+from sdlrun.sim.camera import CameraSpec, look_at, render
+from sdlrun.tasks.common import trial_seed
+from sdlrun.vision.features import Template
+from sdlrun.vision.pipeline import Detector
+
+
+def camera_spec(exp: Experiment) -> CameraSpec:
+    c = exp.camera
+    s = exp.trials.camera_noise_scale
+    return CameraSpec(c.width, c.height, c.fov_v_deg, c.near_m, c.far_m, c.depth_noise_std_m * s,
+                      c.pixel_noise_std * s)
+
+
+def evaluate_frames(exp: Experiment, run: RunDir, frames: int) -> pd.DataFrame:
+    v, o = exp.vision, exp.object
+    cid = pb.connect(pb.DIRECT)
+    try:
+        tpl_img = cover_template(o.texture, o.size_m[1], o.size_m[2])
+        T_book = transform(rot_z(math.radians(o.yaw_deg)), np.array([0.8, 0.0, 0.5]))
+        target = add_book(cid, o.size_m, T_book, tpl_img)
+        distractor = add_book(cid, o.size_m, transform(rot_z(0.0), np.array([0.8, 5.0, 0.5])),
+                              cover_template(v.distractor_texture, o.size_m[1], o.size_m[2]))
+        T_cov = T_W_cover(T_book, o.size_m)
+        detector = Detector.from_config(Template(tpl_img), v)
+        spec = camera_spec(exp)
+        rows = []
+        for f in range(frames):
+            rng = np.random.default_rng(trial_seed(exp.seed, f))
+            present = bool(rng.random() >= v.negative_share)
+            # swap the books for a negative frame (same place, same viewpoint distribution)
+            place = T_book[:3, 3].tolist()
+            away = [0.8, 5.0, 0.5]
+            pb.resetBasePositionAndOrientation(target, place if present else away, [0, 0, 0, 1] if o.yaw_deg == 0
+                                               else pb.getQuaternionFromEuler((0, 0, math.radians(o.yaw_deg))),
+                                               physicsClientId=cid)
+            pb.resetBasePositionAndOrientation(distractor, away if present else place,
+                                               pb.getQuaternionFromEuler((0, 0, math.radians(o.yaw_deg))),
+                                               physicsClientId=cid)
+            dist = rng.uniform(*v.distance_range_m)
+            ang = math.radians(rng.uniform(*v.off_normal_range_deg)) * rng.choice([-1.0, 1.0])
+            eye = T_cov[:3, 3] + dist * (math.cos(ang) * T_cov[:3, 2] + math.sin(ang) * T_cov[:3, 0])
+            eye = eye + np.array([0.0, 0.0, rng.uniform(-0.05, 0.1)])
+            T_cam = look_at(eye, T_cov[:3, 3] + rng.uniform(-0.03, 0.03, 3))
+            fr = render(cid, spec, T_cam, rng)
+            det = detector(fr.rgb, fr.depth_m, fr.K)
+            truth = inverse(T_cam) @ T_cov
+            pos_err = rot_err = float("nan")
+            if det.found and present:
+                pos_err = 100 * float(np.linalg.norm(det.T_cam_obj[:3, 3] - truth[:3, 3]))
+                rot_err = math.degrees(geodesic_angle_rad(det.T_cam_obj[:3, :3], truth[:3, :3]))
+            correct = bool(det.found and present and pos_err <= v.correct_position_cm
+                           and rot_err <= v.correct_rotation_deg)
+            t = det.timings_ms
+            rows.append({"frame": f, "object_present": present, "detected": det.found, "correct": correct,
+                         "pos_error_cm": pos_err, "rot_error_deg": rot_err, "latency_ms": t.get("total", float("nan")),
+                         "inliers": det.inliers, "reason": det.reason, "distance_m": dist,
+                         "off_normal_deg": math.degrees(abs(ang)),
+                         **{f"{k}_ms": t.get(k, float("nan")) for k in ("features", "matching", "homography", "pose")}})
+    finally:
+        pb.disconnect(cid)
+    return pd.DataFrame(rows)
+
+
+def summarise(frames: pd.DataFrame) -> pd.DataFrame:
+    det = frames[frames.detected]
+    correct = int(frames.correct.sum())
+    present = int(frames.object_present.sum())
+    good = frames[frames.correct]
+    lat = frames.latency_ms.dropna()
+    row = {
+        "precision": correct / len(det) if len(det) else float("nan"),
+        "recall": correct / present if present else float("nan"),
+        "pos_error_cm_mean": good.pos_error_cm.mean(), "pos_error_cm_std": good.pos_error_cm.std(ddof=0),
+        "pos_error_cm_p95": good.pos_error_cm.quantile(0.95) if len(good) else float("nan"),
+        "rot_error_deg_mean": good.rot_error_deg.mean(),
+        "latency_ms_median": lat.median(), "latency_ms_p95": lat.quantile(0.95) if len(lat) else float("nan"),
+        "fps": 1000.0 / lat.median() if len(lat) else float("nan"),
+        "frames": len(frames), "positives": present, "negatives": len(frames) - present,
+        "detected": len(det), "correct": correct,
+        "false_positives": int((frames.detected & ~frames.object_present).sum()),
+    }
+    return pd.DataFrame([row])
+
+
+def run_vision_eval(exp: Experiment, out: Path, frames: int) -> tuple[Path, pd.DataFrame]:
+    run = RunDir(out, exp)
+    table = evaluate_frames(exp, run, frames)
+    write_csv_atomic(run.path / "frames.csv", table)
+    summary = summarise(table)
+    write_csv_atomic(run.path / "summary.csv", summary)
+    run.write_manifest(complete=True, extra={"frames": frames})
+    return run.path, summary
