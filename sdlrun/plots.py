@@ -24,6 +24,16 @@ def _save(fig, path: Path) -> Path:
     return write_atomic(path, buf.getvalue())
 
 
+def _finish(fig, ax, ylabel: str, title: str, path: Path) -> Path:
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 def _active_axes(*arrays: np.ndarray, tol: float = 0.05) -> list[int]:
     peak = np.max(np.stack([np.abs(a).max(axis=0) for a in arrays]), axis=0)
     axes = [i for i in range(3) if peak[i] > tol * max(peak.max(), 1e-12)]
@@ -36,13 +46,7 @@ def force_plot(t_s: np.ndarray, f_applied_N: np.ndarray, f_measured_N: np.ndarra
     for i in _active_axes(f_applied_N, f_measured_N):
         ax.plot(t_s, f_applied_N[:, i], lw=2.0, alpha=0.5, label=f"applied $F_{_AX[i]}$")
         ax.plot(t_s, f_measured_N[:, i], lw=1.0, ls="--", label=f"measured $F_{_AX[i]}$")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("force (N)")
-    ax.set_title("(a) Force")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    return _save(fig, path)
+    return _finish(fig, ax, "force (N)", "(a) Force", path)
 
 
 def displacement_plot(t_s: np.ndarray, dev_m: np.ndarray, model_m: np.ndarray, path: Path) -> Path:
@@ -51,10 +55,4 @@ def displacement_plot(t_s: np.ndarray, dev_m: np.ndarray, model_m: np.ndarray, p
     for i in _active_axes(dev_m, model_m):
         ax.plot(t_s, 100 * dev_m[:, i], lw=2.0, alpha=0.6, label=f"simulated $\\Delta {_AX[i]}$")
         ax.plot(t_s, 100 * model_m[:, i], lw=1.0, ls="--", color="k", label=f"closed-form $\\Delta {_AX[i]}$")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("deviation from nominal (cm)")
-    ax.set_title("(b) Displacement")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    return _save(fig, path)
+    return _finish(fig, ax, "deviation from nominal (cm)", "(b) Displacement", path)
