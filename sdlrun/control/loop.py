@@ -122,8 +122,6 @@ class AdmittanceExecutor:
         log = np.zeros((n, N_COLUMNS))
         tare_buf = np.zeros((n_tare, 3))
         tau_lim = s.torque_limits_Nm
-        self._lam2 = s.dls_damping**2
-        self._inv_vlim = 1.0 / s.velocity_limits_rad_s
         kp, ki, kd, K = s.kp, s.ki, s.kd, s.task_gain_1_s
         zero3 = np.zeros(3)
         integral = np.zeros(6)

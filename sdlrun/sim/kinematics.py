@@ -107,8 +107,3 @@ class ArmModel:
     def jacobian(self, q: np.ndarray, frame: str = TCP_LINK) -> np.ndarray:
         fid = self.model.getFrameId(frame)
         return pin.computeFrameJacobian(self.model, self.data, q, fid, self._world).copy()
-
-    def distal_com(self, q: np.ndarray) -> np.ndarray:
-        """Base-frame position (m) of the distal mass's COM."""
-        pin.framesForwardKinematics(self.model, self.data, q)
-        return self.data.oMf[self.sensor_id].act(self.p_flange_com)

@@ -128,11 +128,6 @@ class World:
         qd = np.fromiter((s[1] for s in states[:6]), float, 6)
         return ArmReading(q, qd, np.asarray(states[6][2], dtype=float))
 
-    def sensor_rotation_world(self) -> np.ndarray:
-        """R_W_S of the flange (sensor) link frame."""
-        ls = pb.getLinkState(self.robot, self.sensor_idx, computeForwardKinematics=True, physicsClientId=self.cid)
-        return np.asarray(pb.getMatrixFromQuaternion(ls[5]), float).reshape(3, 3)
-
     def tcp_pose_base(self) -> tuple[np.ndarray, np.ndarray]:
         """(p_B_tcp, R_B_tcp) from PyBullet's own forward kinematics."""
         ls = pb.getLinkState(self.robot, self.tcp_idx, computeForwardKinematics=True, physicsClientId=self.cid)
@@ -150,12 +145,6 @@ class World:
         """VELOCITY_CONTROL (the ``ideal`` mode); persists until changed."""
         pb.setJointMotorControlArray(self.robot, self.arm_idx, pb.VELOCITY_CONTROL, targetVelocities=qd_rad_s.tolist(),
                                      forces=max_torque_Nm.tolist(), physicsClientId=self.cid)
-
-    def apply_tcp_force_base(self, f_B_N: np.ndarray) -> None:
-        """Apply a force (N, base axes) at the TCP link origin for the next physics step."""
-        ls = pb.getLinkState(self.robot, self.tcp_idx, computeForwardKinematics=True, physicsClientId=self.cid)
-        f_w = self.R_W_B @ f_B_N
-        pb.applyExternalForce(self.robot, self.tcp_idx, f_w.tolist(), ls[4], pb.WORLD_FRAME, physicsClientId=self.cid)
 
     def apply_tcp_force_local(self, f_tcp_N: np.ndarray) -> None:
         """Apply a force (N, TCP link axes) at the TCP link origin for the next physics step (the
