@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from sdlrun.core.admittance import AdmittanceGains, check_discrete_stability
@@ -311,6 +310,3 @@ class Experiment(_Model):
     @property
     def physics_substeps(self) -> int:
         return int(round(1.0 / (self.sim.dt_s * self.controller.rate_hz)))
-
-    def force_directions(self) -> np.ndarray:
-        return np.array([p.direction for p in self.forces], dtype=float).reshape(-1, 3)

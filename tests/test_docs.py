@@ -1,5 +1,6 @@
 """Docs generated from the schema stay in step with it; README names what it must."""
 
+import re
 from pathlib import Path
 
 from sdlrun.control.log import COLUMNS
@@ -27,4 +28,6 @@ def test_readme_has_the_two_commands_and_each_cli_command():
 def test_timeseries_columns_documented():
     text = (ROOT / "docs" / "outputs.md").read_text()
     for col in COLUMNS:
-        assert f"`{col}`" in text or col.rstrip("0123456789_radsNm") in text
+        m = re.fullmatch(r"([a-z]+)(\d)(_.+)", col)
+        family = m and f"`{m[1]}1{m[3]}` … `{m[1]}6{m[3]}`"
+        assert f"`{col}`" in text or (family and family in text), col

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg.lapack import dgetrf, dposv
 
-from sdlrun.control.log import COLUMNS, N_COLUMNS
+from sdlrun.control.log import N_COLUMNS
 from sdlrun.core.admittance import AdmittanceFilter, AdmittanceGains
 from sdlrun.core.forces import ForceProfile
 from sdlrun.core.frames import orientation_error_fast
@@ -72,10 +72,6 @@ class ExecutionResult:
     reason: str
     log: np.ndarray  # (n, N_COLUMNS) at the control rate, columns COLUMNS
     steps: int
-
-    @property
-    def columns(self) -> tuple[str, ...]:
-        return COLUMNS
 
 
 class AdmittanceExecutor:

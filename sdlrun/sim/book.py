@@ -21,6 +21,9 @@ import numpy as np
 import pybullet as pb
 import pybullet_data
 
+from sdlrun.core.frames import quat_xyzw_from_wxyz
+from sdlrun.core.planar_pose import quaternion_wxyz
+
 TEMPLATE_PX_PER_M = 2000.0
 
 
@@ -66,9 +69,6 @@ def add_book(cid: int, size_m: tuple[float, float, float], T_W_book: np.ndarray,
     mesh = os.path.join(pybullet_data.getDataPath(), "cube.obj")
     col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[s / 2 for s in size_m], physicsClientId=cid)
     vis = pb.createVisualShape(pb.GEOM_MESH, fileName=mesh, meshScale=list(size_m), physicsClientId=cid)
-    from sdlrun.core.frames import quat_xyzw_from_wxyz
-    from sdlrun.core.planar_pose import quaternion_wxyz
-
     q = quat_xyzw_from_wxyz(quaternion_wxyz(T_W_book[:3, :3]))
     body = pb.createMultiBody(mass_kg, col, vis, T_W_book[:3, 3].tolist(), q.tolist(), physicsClientId=cid)
     tex = pb.loadTexture(str(_texture_file(template)), physicsClientId=cid)

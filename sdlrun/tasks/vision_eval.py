@@ -33,16 +33,18 @@ def camera_spec(exp: Experiment) -> CameraSpec:
                       c.pixel_noise_std * s)
 
 
-def evaluate_frames(exp: Experiment, run: RunDir, frames: int) -> pd.DataFrame:
+def evaluate_frames(exp: Experiment, frames: int) -> pd.DataFrame:
     v, o = exp.vision, exp.object
     cid = pb.connect(pb.DIRECT)
     try:
         tpl_img = cover_template(o.texture, o.size_m[1], o.size_m[2])
         T_book = transform(rot_z(math.radians(o.yaw_deg)), np.array([0.8, 0.0, 0.5]))
         target = add_book(cid, o.size_m, T_book, tpl_img)
-        distractor = add_book(cid, o.size_m, transform(rot_z(0.0), np.array([0.8, 5.0, 0.5])),
+        distractor = add_book(cid, o.size_m, transform(np.eye(3), np.array([0.8, 5.0, 0.5])),
                               cover_template(v.distractor_texture, o.size_m[1], o.size_m[2]))
         T_cov = T_W_cover(T_book, o.size_m)
+        q_book = pb.getQuaternionFromEuler((0.0, 0.0, math.radians(o.yaw_deg)))
+        place, away = T_book[:3, 3].tolist(), [0.8, 5.0, 0.5]
         detector = Detector.from_config(Template(tpl_img), v)
         spec = camera_spec(exp)
         rows = []
@@ -50,14 +52,8 @@ def evaluate_frames(exp: Experiment, run: RunDir, frames: int) -> pd.DataFrame:
             rng = np.random.default_rng(trial_seed(exp.seed, f))
             present = bool(rng.random() >= v.negative_share)
             # swap the books for a negative frame (same place, same viewpoint distribution)
-            place = T_book[:3, 3].tolist()
-            away = [0.8, 5.0, 0.5]
-            pb.resetBasePositionAndOrientation(target, place if present else away, [0, 0, 0, 1] if o.yaw_deg == 0
-                                               else pb.getQuaternionFromEuler((0, 0, math.radians(o.yaw_deg))),
-                                               physicsClientId=cid)
-            pb.resetBasePositionAndOrientation(distractor, away if present else place,
-                                               pb.getQuaternionFromEuler((0, 0, math.radians(o.yaw_deg))),
-                                               physicsClientId=cid)
+            pb.resetBasePositionAndOrientation(target, place if present else away, q_book, physicsClientId=cid)
+            pb.resetBasePositionAndOrientation(distractor, away if present else place, q_book, physicsClientId=cid)
             dist = rng.uniform(*v.distance_range_m)
             ang = math.radians(rng.uniform(*v.off_normal_range_deg)) * rng.choice([-1.0, 1.0])
             eye = T_cov[:3, 3] + dist * (math.cos(ang) * T_cov[:3, 2] + math.sin(ang) * T_cov[:3, 0])
@@ -106,7 +102,7 @@ def summarise(frames: pd.DataFrame) -> pd.DataFrame:
 
 def run_vision_eval(exp: Experiment, out: Path, frames: int) -> tuple[Path, pd.DataFrame]:
     run = RunDir(out, exp)
-    table = evaluate_frames(exp, run, frames)
+    table = evaluate_frames(exp, frames)
     write_csv_atomic(run.path / "frames.csv", table)
     summary = summarise(table)
     write_csv_atomic(run.path / "summary.csv", summary)
