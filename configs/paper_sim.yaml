@@ -11,7 +11,7 @@ trials:
 object:
   size_m: [0.03, 0.15, 0.21]                   # thickness, width, height (upright book)
   texture: astronaut                            # scikit-image photograph (or an image path)
-  position_m: [0.65, 0.0, 0.0]
+  position_m: [0.55, 0.0, 0.0]                 # holder centre, base frame (z: above the table top)
   mass_kg: 0.45
 camera:
   mount: eye_in_hand

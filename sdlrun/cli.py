@@ -132,13 +132,8 @@ def simulate(
         exp = load_experiment(config, extra)
     except ConfigError as e:
         _fail_config(e)
-    from sdlrun.runner import TaskUnavailable, check_task_available, run_experiment
+    from sdlrun.runner import run_experiment
 
-    try:
-        check_task_available(exp)
-    except TaskUnavailable as e:
-        typer.echo(f"{config}: task: {e}", err=True)
-        raise typer.Exit(EXIT_BAD_CONFIG) from None
     summary = run_experiment(exp, out_dir=out, echo=None if quiet else typer.echo)
     typer.echo(summary.table())
     typer.echo(f"results: {summary.run_dir}")

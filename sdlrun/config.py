@@ -72,19 +72,23 @@ class GripperConfig(_Model):
 
 
 class ObjectConfig(_Model):
-    """The textured book (used by task: grasp and evaluate-vision, not yet available)."""
+    """The textured book, standing upright in a holder on the table with its cover facing the robot."""
 
     size_m: tuple[PosFloat, PosFloat, PosFloat] = Field((0.03, 0.15, 0.21), description="thickness, width, height")
     texture: str = Field("astronaut", description="scikit-image photo name or an image path")
-    position_m: Vec3 = (0.65, 0.0, 0.0)
-    yaw_deg: float = 0.0
+    position_m: Vec3 = Field((0.55, 0.0, 0.0), description="holder centre: base-frame x, y; z above the table top")
+    yaw_deg: float = Field(0.0, description="about the vertical; 0: cover faces the robot base")
     mass_kg: PosFloat = 0.45
+    friction: PosFloat = Field(1.0, description="lateral friction coefficient of book and finger pads")
 
 
 class CameraConfig(_Model):
-    """RGB-D camera, eye-in-hand or fixed (used by task: grasp and evaluate-vision, not yet available)."""
+    """RGB-D camera, eye-in-hand (on tool0) or fixed in the world. ``task: grasp`` first moves the
+    eye-in-hand camera to the observation pose: at ``observe_eye_m`` looking at ``observe_target_m``."""
 
     mount: Literal["eye_in_hand", "fixed"] = "eye_in_hand"
+    observe_eye_m: Vec3 = Field((0.20, 0.10, 0.55), description="observation pose: camera position, base frame")
+    observe_target_m: Vec3 = Field((0.535, 0.0, 0.36), description="observation pose: point looked at, base frame")
     offset_xyz_m: Vec3 = Field((0.0, -0.07, 0.03), description="eye_in_hand: T_tool0_cam translation")
     offset_rpy_deg: Vec3 = (0.0, 0.0, 0.0)
     world_xyz_m: Vec3 = Field((0.0, 0.0, 1.0), description="fixed: T_world_cam translation")
@@ -106,7 +110,7 @@ class CameraConfig(_Model):
 
 
 class VisionConfig(_Model):
-    """Feature detection, matching, homography, pose (used by task: grasp, not yet available)."""
+    """Feature detection, matching, homography, pose (task: grasp and evaluate-vision)."""
 
     detector: Literal["sift", "orb", "asift"] = "sift"
     matcher: Literal["flann", "bf"] = Field("flann", description="Hamming distance is used for binary descriptors")
@@ -125,18 +129,41 @@ class VisionConfig(_Model):
 
 
 class PlannerConfig(_Model):
-    """OMPL planner in joint space (used by task: grasp, not yet available)."""
+    """OMPL planner in the UR5e joint space (URDF limits), observation pose → pre-grasp."""
 
     algorithm: Literal["rrt_star", "rrt_connect"] = "rrt_star"
-    time_limit_s: PosFloat = 2.0
+    max_iterations: int = Field(500, ge=1, description="planner iterations (deterministic budget; RRT* refines until it)")
+    time_limit_s: PosFloat = Field(5.0, description="wall-clock cap on one plan")
     range_rad: PosFloat = 1.0
     goal_bias: float = Field(0.05, ge=0.0, le=1.0)
-    check_resolution_rad: PosFloat = 0.02
+    check_resolution_rad: PosFloat = Field(0.01, description="motion-check step (L2, rad)")
+    collision_margin_m: NonNegFloat = Field(0.01, description="robot-obstacle clearance required by the planner")
     simplify: bool = True
+    velocity_scale: float = Field(0.25, gt=0.0, le=1.0, description="of robot.joint_velocity_limits_rad_s")
+    acceleration_rad_s2: PosFloat = Field(1.5, description="joint acceleration limit of the time parameterisation")
+    max_replans: int = Field(2, ge=0, description="controller.on_release: replan")
+
+
+class GraspConfig(_Model):
+    """``task: grasp``: vertical top grasp across the book's thickness (see docs/grasp.md)."""
+
+    pregrasp_offset_m: PosFloat = Field(0.08, description="pre-grasp TCP above the grasp, along the cover's up axis")
+    depth_m: PosFloat = Field(0.02, description="grasp TCP below the detected top edge")
+    approach_speed_m_s: PosFloat = 0.05
+    close_s: PosFloat = 0.6
+    lift_m: PosFloat = 0.10
+    lift_s: PosFloat = 1.5
+    hold_s: PosFloat = 1.0
+    success_lift_m: PosFloat = Field(0.05, description="grasp_success: book raised at least this much")
+    recovery_tolerance_m: PosFloat = Field(0.005, description="approach starts when |x - x_d| is below this")
+    recovery_timeout_s: PosFloat = 8.0
+    release_threshold_N: PosFloat = Field(1.0, description="|F_meas| below this for release_hold_s: released")
+    push_threshold_N: PosFloat = Field(3.0, description="|F_meas| above this: a push has started")
+    release_hold_s: PosFloat = 0.2
 
 
 class IKConfig(_Model):
-    """Damped-least-squares IK (used by task: grasp, not yet available)."""
+    """Damped-least-squares IK (several seeds, nearest solution)."""
 
     damping: PosFloat = Field(0.05, description="DLS damping lambda")
     tolerance_m: PosFloat = 1e-4
@@ -269,6 +296,7 @@ class Experiment(_Model):
     vision: VisionConfig = VisionConfig()
     planner: PlannerConfig = PlannerConfig()
     ik: IKConfig = IKConfig()
+    grasp: GraspConfig = GraspConfig()
     controller: ControllerConfig = ControllerConfig()
     forces: list[ForcePulse] = []
     sim: SimConfig = SimConfig()

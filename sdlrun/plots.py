@@ -56,3 +56,21 @@ def displacement_plot(t_s: np.ndarray, dev_m: np.ndarray, model_m: np.ndarray, p
         ax.plot(t_s, 100 * dev_m[:, i], lw=2.0, alpha=0.6, label=f"simulated $\\Delta {_AX[i]}$")
         ax.plot(t_s, 100 * model_m[:, i], lw=1.0, ls="--", color="k", label=f"closed-form $\\Delta {_AX[i]}$")
     return _finish(fig, ax, "deviation from nominal (cm)", "(b) Displacement", path)
+
+
+def path3d_plot(actual_m: np.ndarray, nominal_m: np.ndarray, path: Path, marks: dict[str, np.ndarray] | None = None
+                ) -> Path:
+    """(c) 3-D tool path (base frame, m): the executed TCP path against the planned x_d(t)."""
+    fig = plt.figure(figsize=(5.6, 4.8))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(*nominal_m.T, lw=1.0, ls="--", color="k", label="planned $x_d$")
+    ax.plot(*actual_m.T, lw=2.0, alpha=0.7, label="executed $x$")
+    for name, p in (marks or {}).items():
+        ax.scatter(*p, s=25, label=name)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.set_title("(c) Tool path")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)

@@ -16,10 +16,6 @@ from sdlrun.tasks.common import TrialResult, trial_seed
 SUMMARY_COLUMNS = ("trial", "outcome", "max_deviation_cm", "final_deviation_cm", "model_rmse_pct_of_peak")
 
 
-class TaskUnavailable(Exception):
-    """The experiment's task cannot run in this version (reported as a config problem)."""
-
-
 @dataclass
 class RunSummary:
     run_dir: Path
@@ -44,26 +40,17 @@ def _run_trial(exp: Experiment, trial: int, run: RunDir) -> TrialResult:
 
             result = run_hold_trial(exp, trial, seed, tdir, plots=exp.output.plots)
         else:
-            raise TaskUnavailable(exp.task)
-    except TaskUnavailable:
-        raise
+            from sdlrun.tasks.grasp import run_grasp_trial
+
+            result = run_grasp_trial(exp, trial, seed, tdir, plots=exp.output.plots)
     except Exception as e:  # a trial that raises is a recorded outcome; the run goes on
         result = TrialResult(trial, seed, "error", f"{type(e).__name__}: {e}")
     write_atomic(tdir / "result.json", json.dumps({**result.row(), "timing": result.timing}, indent=2) + "\n")
     return result
 
 
-def check_task_available(exp: Experiment) -> None:
-    if exp.task != "hold":
-        raise TaskUnavailable(
-            f"task '{exp.task}' (vision -> IK -> RRT* -> execution) is not available in this version; "
-            "use task: hold"
-        )
-
-
 def run_experiment(exp: Experiment, out_dir: Path | None = None,
                    echo: Callable[[str], None] | None = None) -> RunSummary:
-    check_task_available(exp)
     run = RunDir(out_dir or default_run_dir(exp), exp)
     results: list[TrialResult] = []
     for trial in range(exp.trials.count):

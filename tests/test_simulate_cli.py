@@ -71,12 +71,6 @@ def test_bad_gains_never_reach_simulator(tmp_path, runner, monkeypatch):
     assert not (tmp_path / "r").exists()
 
 
-def test_grasp_task_refused_cleanly(tmp_path, runner):
-    res = runner.invoke(app, ["simulate", str(ROOT / "configs/paper_sim.yaml"), "--out", str(tmp_path / "r")])
-    assert res.exit_code == 2 and "task 'grasp'" in res.output
-    assert not (tmp_path / "r").exists()
-
-
 def test_trial_exception_is_recorded_and_run_goes_on(tmp_path, runner, monkeypatch):
     from sdlrun.tasks import hold
 

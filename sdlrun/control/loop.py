@@ -18,13 +18,20 @@ Each control period T = 1/rate_hz (base frame B, TCP point x, orientation R):
    h = Coriolis + gravity (pinocchio RNEA); τ clipped to the torque limits. Mode ``ideal`` sends
    θ̇_ref to PyBullet's velocity motors instead (for comparison only).
 
-Outcomes: ``ok``; ``protective_stop`` when ‖F_meas‖ exceeds the limit or a torque/velocity limit is
+Execution is split in *segments* that share the clock, the filter and the PID state: ``settle``
+(admittance off, then the sensor is tared at rest), then one ``run_segment`` per reference
+(planned transit, approach, close, lift, ...), each optionally watched by a ``monitor`` that may end
+it early (e.g. on release of a push, to replan). With ``admittance=False`` the admittance state is
+frozen (Δx held, Δẋ = 0): the arm holds x_d + Δx stiffly.
+
+Outcomes: ``ok``; ``stopped`` (the monitor ended the segment); ``protective_stop`` when ‖F_meas‖ exceeds the limit or a torque/velocity limit is
 saturated longer than ``limit_violation_s``; ``error`` on a non-finite value.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -68,10 +75,15 @@ class ControlSettings:
 
 @dataclass
 class ExecutionResult:
-    outcome: str  # ok | protective_stop | error
+    outcome: str  # ok | stopped | protective_stop | error
     reason: str
     log: np.ndarray  # (n, N_COLUMNS) at the control rate, columns COLUMNS
     steps: int
+    t_end_s: float = 0.0  # clock after the segment (s)
+
+
+#: ``monitor(t_s, p_base_tcp, p_d, f_meas) -> reason or None``; a reason ends the segment
+Monitor = Callable[[float, np.ndarray, np.ndarray, np.ndarray], "str | None"]
 
 
 class AdmittanceExecutor:
@@ -88,6 +100,10 @@ class AdmittanceExecutor:
         self._eye6 = np.eye(6)
         self._lam2 = settings.dls_damping**2
         self._inv_vlim = 1.0 / settings.velocity_limits_rad_s
+        self._integral = np.zeros(6)
+        self._e_prev = np.zeros(6)
+        self._vc_prev: np.ndarray | None = None
+        self._k = 0  # control steps logged so far (the clock is k T)
 
     # ------------------------------------------------------------------------------------------
     def _dls(self, J: np.ndarray, twist: np.ndarray) -> np.ndarray:
@@ -109,48 +125,74 @@ class AdmittanceExecutor:
         scale = (np.abs(qd) * self._inv_vlim).max()
         return qd / scale if scale > 1.0 else qd
 
-    # ------------------------------------------------------------------------------------------
+    @property
+    def t_s(self) -> float:
+        """The execution clock (s): 0 at the end of the settle phase."""
+        return self._k * self.T
+
     def run(self, reference, forces: ForceProfile, duration_s: float) -> ExecutionResult:
-        s, w, T = self.s, self.world, self.T
+        """Settle, tare, then one segment logged at t = 0, T, ..., ``duration_s`` (``task: hold``)."""
+        pre = self.settle(reference)
+        if pre.outcome != "ok":
+            return pre
+        n = int(round(duration_s * self.s.rate_hz)) + 1
+        return self._loop(reference, forces, n, self.s.admittance_enabled, None, 0)
+
+    def settle(self, reference) -> ExecutionResult:
+        """Hold the reference's start with the admittance off for ``settle_s``, tare over the last ``tare_s``."""
+        s = self.s
         n_settle = int(round(s.settle_s * s.rate_hz))
         n_tare = max(1, int(round(s.tare_s * s.rate_hz)))
-        n = int(round(duration_s * s.rate_hz)) + 1
-        log = np.zeros((n, N_COLUMNS))
-        tare_buf = np.zeros((n_tare, 3))
+        return self._loop(reference, None, n_settle, False, None, 0, tare_steps=min(n_tare, n_settle))
+
+    def run_segment(self, reference, forces: ForceProfile | None, duration_s: float, admittance: bool = True,
+                    monitor: Monitor | None = None, phase: int = 0) -> ExecutionResult:
+        """Track ``reference`` (sampled at the clock's *segment-relative* time) for ``duration_s``."""
+        n = int(round(duration_s * self.s.rate_hz))
+        return self._loop(reference, forces, n, admittance and self.s.admittance_enabled, monitor, phase)
+
+    # ------------------------------------------------------------------------------------------
+    def _loop(self, reference, forces, n: int, admittance: bool, monitor, phase: int,
+              tare_steps: int = -1) -> ExecutionResult:
+        s, w, T = self.s, self.world, self.T
+        logging = tare_steps < 0
+        log = np.zeros((n if logging else 0, N_COLUMNS))
+        tare_buf = np.zeros((max(tare_steps, 1), 3))
         tau_lim = s.torque_limits_Nm
         kp, ki, kd, K = s.kp, s.ki, s.kd, s.task_gain_1_s
         zero3 = np.zeros(3)
-        integral = np.zeros(6)
-        e_prev = np.zeros(6)
-        vc_prev = None
+        integral, e_prev, vc_prev = self._integral, self._e_prev, self._vc_prev
         over_limit, max_over = 0, int(round(s.limit_violation_s * s.rate_hz))
         stop2 = s.protective_stop_N**2
         pid = s.mode == "pid"
+        frozen = self.adm.dx_m.copy()
+        k0 = self._k
         outcome, reason, k_done = "ok", "completed", n
-        for k in range(-n_settle, n):
-            t = k * T
+        for k in range(n):
+            t_abs = (k0 + k) * T
             r = w.read_arm()
             q, qd = r.q, r.qd
             kin = self.arm.state(q, qd)
             vc = kin.Jv_com @ qd  # distal COM velocity; a_c by backward difference (reading lags a step)
             a_c = (vc - vc_prev) / T if vc_prev is not None else zero3
             vc_prev = vc
-            if k < 0:  # settle with the admittance off, then tare at rest
+            f_ext = zero3
+            if not logging:  # settle with the admittance off, then tare at rest
                 f_meas = zero3
-                if k >= -n_tare:
-                    tare_buf[k + n_tare] = self.sensor.compensated(r.ft_raw[:3], kin.R_base_sensor, a_c)
-                if k == -1:
+                if k >= n - tare_steps:
+                    tare_buf[k - (n - tare_steps)] = self.sensor.compensated(r.ft_raw[:3], kin.R_base_sensor, a_c)
+                if k == n - 1:
                     self.sensor.tare(tare_buf)
-                f_ext = zero3
             else:
                 f_meas = self.sensor.update(r.ft_raw[:3], kin.R_base_sensor, a_c)
-                f_ext = forces.at(t)
-            if s.admittance_enabled and k >= 0:
+                if forces is not None:
+                    f_ext = forces.at(t_abs)
+            if admittance:
                 st = self.adm.step(f_meas)
                 dx, dxd = st[:3], st[3:]
             else:
-                dx = dxd = zero3
-            p_d, v_d, R_d, w_d = reference.sample(max(0.0, t))
+                dx, dxd = frozen, zero3
+            p_d, v_d, R_d, w_d = reference.sample(k * T)
             x_cmd = p_d + dx
             p = kin.p_base_tcp
             twist = np.concatenate((v_d + dxd + K * (x_cmd - p), w_d + K * orientation_error_fast(R_d, kin.R_base_tcp)))
@@ -168,25 +210,27 @@ class AdmittanceExecutor:
             else:
                 tau, sat = kin.nle.copy(), False
                 w.command_velocities(qd_ref, tau_lim)
-            if k >= 0:
+            if logging:
                 row = log[k]
-                row[0] = t
+                row[0] = t_abs
                 row[1:4], row[4:7], row[7:10] = p, p_d, x_cmd
                 row[10:13], row[13:16] = f_ext, f_meas
                 row[16:22], row[22:28], row[28:34], row[34:37] = q, qd, tau, dx
+                row[37] = phase
             if not math.isfinite(tau.sum()):  # NaN in q or q̇ reaches τ through M(q) and h
-                outcome, reason, k_done = "error", f"non-finite state or torque at t = {t:.3f} s", max(k, 0)
+                outcome, reason, k_done = "error", f"non-finite state or torque at t = {t_abs:.3f} s", k
                 break
-            if k >= 0 and f_meas @ f_meas > stop2:
+            if logging and f_meas @ f_meas > stop2:
                 outcome = "protective_stop"
-                reason = f"measured force {np.linalg.norm(f_meas):.1f} N > {s.protective_stop_N:g} N at t = {t:.3f} s"
+                reason = (f"measured force {np.linalg.norm(f_meas):.1f} N > {s.protective_stop_N:g} N "
+                          f"at t = {t_abs:.3f} s")
                 k_done = k + 1
                 break
             over_limit = over_limit + 1 if sat else 0
             if over_limit > max_over:
                 outcome = "protective_stop"
-                reason = f"torque limit saturated for more than {s.limit_violation_s:g} s at t = {t:.3f} s"
-                k_done = max(k + 1, 0)
+                reason = f"torque limit saturated for more than {s.limit_violation_s:g} s at t = {t_abs:.3f} s"
+                k_done = k + 1
                 break
             push = f_ext is not zero3 and f_ext.any()
             if push:
@@ -197,4 +241,13 @@ class AdmittanceExecutor:
                 if push:
                     w.apply_tcp_force_local(f_tcp)
                 w.step()
-        return ExecutionResult(outcome, reason, log[:k_done], k_done)
+            if monitor is not None:
+                why = monitor(t_abs, p, p_d, f_meas)
+                if why:
+                    outcome, reason, k_done = "stopped", why, k + 1
+                    break
+        self._integral, self._e_prev, self._vc_prev = integral, e_prev, vc_prev
+        if logging:
+            self._k += k_done
+            return ExecutionResult(outcome, reason, log[:k_done], k_done, self.t_s)
+        return ExecutionResult(outcome, reason, log, 0, self.t_s)

@@ -103,8 +103,17 @@ def _ray_plane(K: np.ndarray, uv: np.ndarray, n: np.ndarray, c: np.ndarray) -> n
     return rays * t[:, None]
 
 
+#: residual below which a depth sample is never rejected by the trimmed plane refit (m)
+OUTLIER_FLOOR_M = 0.003
+
+
 def pose_plane_fit(H: np.ndarray, depth_m: np.ndarray, K: np.ndarray, tw: float, th: float,
                    grid: int = 9, margin: float = 0.1) -> PlanarPose:
+    """Plane through a grid×grid lattice of depth-lifted points inside the quad (``margin`` of the
+    cover in from each edge): least squares n = smallest right singular vector of P − mean(P),
+    refit up to three times without samples whose residual exceeds max(3 mm, 3·1.4826·median|r|)
+    (an occluding finger or a depth outlier). Origin: P_c's ray meets the plane; i from P_x − P_c
+    projected into the plane; j = n × i."""
     g = np.linspace(margin, 1.0 - margin, grid)
     tpl = np.array([[a * tw, b * th] for a in g for b in g])
     uv = apply_h(H, tpl)
@@ -113,11 +122,17 @@ def pose_plane_fit(H: np.ndarray, depth_m: np.ndarray, K: np.ndarray, tw: float,
     if good.sum() < 6:
         return PlanarPose(False, f"only {int(good.sum())} valid depth samples inside the quad")
     P = lift(K, uv[good], z[good])
-    c = P.mean(axis=0)
-    _, sv, Vt = np.linalg.svd(P - c)
-    if sv[1] < 1e-6:
-        return PlanarPose(False, "depth samples are degenerate")
-    n = Vt[2]
+    for _ in range(3):  # trimmed refit: drop occluders (a finger in view) and depth outliers
+        c = P.mean(axis=0)
+        _, sv, Vt = np.linalg.svd(P - c, full_matrices=False)
+        if len(P) < 6 or sv[1] < 1e-6:
+            return PlanarPose(False, "depth samples are degenerate")
+        n = Vt[2]
+        r = np.abs((P - c) @ n)
+        keep = r <= max(OUTLIER_FLOOR_M, 3.0 * 1.4826 * float(np.median(r)))
+        if keep.all():
+            break
+        P = P[keep]
     ref = apply_h(H, reference_points(tw, th))
     Q = _ray_plane(K, ref, n, c)
     x, y = Q[1] - Q[0], Q[2] - Q[0]

@@ -44,7 +44,7 @@ def look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray = np.array([0.0,
     """T_W_cam (CV convention) of a camera at ``eye`` looking at ``target`` with ``up`` roughly up."""
     z = np.asarray(target, float) - eye
     z /= np.linalg.norm(z)
-    x = np.cross(z, -np.asarray(up, float))
+    x = np.cross(z, np.asarray(up, float))  # image right; y = z × x points image-down
     x /= np.linalg.norm(x)
     y = np.cross(z, x)
     T = np.eye(4)

@@ -85,18 +85,24 @@ class World:
     def _build_static(self, bx: float, by: float, bz: float) -> None:
         c = self.cid
         h = self.spec.mount_height_m
+        #: static boxes (name, half extents, T_W_box), mirrored by the planning scene
+        self.static_boxes: list[tuple[str, list[float], np.ndarray]] = []
+        yaw = rot_z(self.spec.base_yaw_rad)
         if h > 0:
             half = [0.35, 0.3, h / 2]
             col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
             vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=[0.25, 0.25, 0.28, 1],
                                        physicsClientId=c)
             self.base_box = pb.createMultiBody(0, col, vis, [bx, by, bz + h / 2], physicsClientId=c)
+            self.static_boxes.append(("mount", half, transform(np.eye(3), np.array([bx, by, bz + h / 2]))))
         # A thin floor box, not GEOM_PLANE: an infinite plane's AABB overlaps every link and costs a
         # narrow-phase test per link per step (~8 us of a ~40 us step, measured).
         half = [3.0, 3.0, 0.02]
         col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
         self.floor = pb.createMultiBody(0, col, -1, [0, 0, -half[2]], physicsClientId=c)
+        self.static_boxes.append(("floor", half, transform(np.eye(3), np.array([0.0, 0.0, -half[2]]))))
         self.table = None
+        self.table_top_z_world_m = 0.0
         if self.spec.table:
             half = [0.3, 0.5, 0.35]
             centre = self.T_W_B[:3, :3] @ np.array([0.75, 0.0, 0.0]) + np.array([bx, by, half[2]])
@@ -105,6 +111,8 @@ class World:
                                        physicsClientId=c)
             q = pb.getQuaternionFromEuler((0, 0, self.spec.base_yaw_rad))
             self.table = pb.createMultiBody(0, col, vis, centre.tolist(), q, physicsClientId=c)
+            self.static_boxes.append(("table", half, transform(yaw, centre)))
+            self.table_top_z_world_m = 2 * half[2]
 
     # --- arm state -------------------------------------------------------------------------
     def reset_arm(self, q: np.ndarray) -> None:

@@ -1,0 +1,40 @@
+"""A planned joint trajectory as the Cartesian reference x_d(t) of the admittance loop.
+
+Sampled once at the control rate (the loop then indexes, no FK per step):
+    p_d(t), R_d(t) = FK_tcp(q(t)),   [v_d; ω_d](t) = J_tcp(q(t)) q̇(t)   (base frame, LOCAL_WORLD_ALIGNED)
+Held at the final pose after the trajectory ends.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sdlrun.core.joint_trajectory import JointTrajectory
+from sdlrun.sim.kinematics import ArmModel
+
+
+class JointPathReference:
+    def __init__(self, traj: JointTrajectory, arm: ArmModel, rate_hz: float):
+        self.T = 1.0 / rate_hz
+        n = int(np.ceil(traj.duration_s * rate_hz)) + 1
+        self.n = n
+        self.q = np.zeros((n, 6))
+        self.p = np.zeros((n, 3))
+        self.R = np.zeros((n, 3, 3))
+        self.v = np.zeros((n, 3))
+        self.w = np.zeros((n, 3))
+        for k in range(n):
+            q, qd, _ = traj.sample(k * self.T)
+            self.q[k] = q
+            self.p[k], self.R[k] = arm.fk(q)
+            tw = arm.jacobian(q) @ qd
+            self.v[k], self.w[k] = tw[:3], tw[3:]
+        self.duration_s = traj.duration_s
+        self._zero = np.zeros(3)
+
+    def sample(self, t_s: float):
+        k = int(round(t_s / self.T))
+        if k >= self.n - 1:
+            return self.p[-1], self._zero, self.R[-1], self._zero
+        k = max(k, 0)
+        return self.p[k], self.v[k], self.R[k], self.w[k]

@@ -1,0 +1,1 @@
+"""Grasp planning: IK, the collision scene, OMPL RRT*, time parameterisation."""

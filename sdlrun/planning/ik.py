@@ -1,0 +1,96 @@
+"""Damped-least-squares inverse kinematics (the paper's DLS) on the pinocchio arm model.
+
+One iteration (pose error e in the base frame, LOCAL_WORLD_ALIGNED Jacobian J of the frame):
+
+    e = [p_d − p(q);  log(R_d R(q)ᵀ)],   Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e,   q ← clip(q + α Δq, q_min, q_max)
+
+with the step α shrunk when ‖Δq‖ exceeds ``max_step_rad``. Several seeds are tried (the current
+configuration first, then seeded uniform samples within the limits); every converged solution is
+kept and the one nearest the current configuration (Euclidean in joint space) is returned.
+Failure is a value, ``IKResult(success=False, reason=...)``, never an exception.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sdlrun.core.frames import rotation_log
+from sdlrun.sim.kinematics import ArmModel
+
+
+@dataclass(frozen=True)
+class IKResult:
+    success: bool
+    q: np.ndarray | None  # (6,) rad, the chosen solution
+    position_error_m: float  # of the best attempt (chosen solution when success)
+    rotation_error_rad: float
+    iterations: int  # total over all seeds
+    seeds_tried: int
+    solutions: int  # converged seeds
+    reason: str = "ok"
+
+
+@dataclass(frozen=True)
+class IKSettings:
+    damping: float = 0.05
+    tolerance_m: float = 1e-4
+    tolerance_rad: float = 1e-3
+    max_iterations: int = 200
+    restarts: int = 8
+    max_step_rad: float = 0.5
+
+
+def _solve_from(arm: ArmModel, frame: str, p_d: np.ndarray, R_d: np.ndarray, q0: np.ndarray, s: IKSettings,
+                lower: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, float, float, int]:
+    q = np.clip(q0.astype(float), lower, upper)
+    lam2 = s.damping**2
+    eye = np.eye(6)
+    ep = er = np.inf
+    for it in range(1, s.max_iterations + 1):
+        p, R = arm.fk(q, frame)
+        e = np.concatenate((p_d - p, rotation_log(R_d @ R.T)))
+        ep, er = float(np.linalg.norm(e[:3])), float(np.linalg.norm(e[3:]))
+        if ep <= s.tolerance_m and er <= s.tolerance_rad:
+            return q, ep, er, it
+        J = arm.jacobian(q, frame)
+        dq = J.T @ np.linalg.solve(J @ J.T + lam2 * eye, e)
+        n = float(np.linalg.norm(dq))
+        if n > s.max_step_rad:
+            dq *= s.max_step_rad / n
+        q = np.clip(q + dq, lower, upper)
+    return q, ep, er, s.max_iterations
+
+
+def solve_ik(arm: ArmModel, p_d: np.ndarray, R_d: np.ndarray, q_current: np.ndarray, settings: IKSettings,
+             rng: np.random.Generator, frame: str = "tcp", lower: np.ndarray | None = None,
+             upper: np.ndarray | None = None) -> IKResult:
+    """Pose (p_d (3,) m, R_d (3, 3)) of ``frame`` in the base frame → joint angles nearest ``q_current``.
+
+    ``lower``/``upper`` narrow the URDF limits (e.g. to keep the planner's bounds)."""
+    lo = arm.lower if lower is None else np.maximum(arm.lower, lower)
+    hi = arm.upper if upper is None else np.minimum(arm.upper, upper)
+    q_current = np.asarray(q_current, float)
+    seeds = [q_current] + [rng.uniform(lo, hi) for _ in range(settings.restarts)]
+    best: tuple[float, np.ndarray, float, float] | None = None
+    closest: tuple[float, float, float] = (np.inf, np.inf, np.inf)
+    iters = 0
+    n_ok = 0
+    for seed in seeds:
+        q, ep, er, it = _solve_from(arm, frame, np.asarray(p_d, float), np.asarray(R_d, float), seed, settings,
+                                    lo, hi)
+        iters += it
+        if ep <= settings.tolerance_m and er <= settings.tolerance_rad:
+            n_ok += 1
+            dist = float(np.linalg.norm(q - q_current))
+            if best is None or dist < best[0]:
+                best = (dist, q, ep, er)
+        elif ep + er < closest[0]:
+            closest = (ep + er, ep, er)
+    if best is None:
+        return IKResult(False, None, closest[1], closest[2], iters, len(seeds), 0,
+                        f"no IK solution within {settings.tolerance_m * 1e3:g} mm / "
+                        f"{np.degrees(settings.tolerance_rad):.2g} deg from {len(seeds)} seeds "
+                        f"(best {closest[1] * 1e3:.1f} mm, {np.degrees(closest[2]):.1f} deg)")
+    return IKResult(True, best[1], best[2], best[3], iters, len(seeds), n_ok)

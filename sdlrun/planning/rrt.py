@@ -1,0 +1,200 @@
+"""Joint-space RRT* (or RRTConnect) through the OMPL 2.x Python bindings.
+
+Problem: the six UR5e joints within ``[lower, upper]`` (rad), validity from
+:class:`~sdlrun.planning.scene.CollisionScene`, path-length objective. OMPL's motion checker
+samples straight segments every ``check_resolution_rad`` (L2); OMPL takes that resolution as a
+*fraction* of the space's maximum extent, so it is divided by ``getMaximumExtent()``.
+
+Termination is by *iteration count* (``max_iterations`` evaluations of the termination condition,
+one per planner iteration), so a seeded plan is reproducible whatever the machine's load; the
+wall-clock ``time_limit_s`` is only a cap (``hit_time_limit`` records that it ended the search,
+which makes that plan load-dependent). RRT* keeps refining until the budget is spent; it posts its
+solution only when ``solve`` returns, so the time to first solution is read inside the
+termination condition, at the first iteration where the planner's best cost becomes finite.
+RRTConnect stops at its first solution. After optional simplification every returned
+path is re-checked at ``recheck_resolution_rad`` (max-norm) with zero margin; a path that fails is
+``solved = False``.
+
+Determinism: OMPL's RNG is process-global and takes a seed only before its first use, so
+:func:`plan_isolated` runs each query in a forked child that seeds it from the trial seed. The
+fork also isolates a crash inside OMPL and enforces a hard wall-clock limit.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing as mp
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from sdlrun.planning.scene import CollisionScene
+
+RECHECK_RESOLUTION_RAD = 0.005
+
+
+@dataclass(frozen=True)
+class PlannerSettings:
+    algorithm: str = "rrt_star"  # rrt_star | rrt_connect
+    time_limit_s: float = 2.0
+    range_rad: float = 1.0
+    goal_bias: float = 0.05
+    check_resolution_rad: float = 0.02
+    simplify: bool = True
+    max_iterations: int = 2000
+    recheck_resolution_rad: float = RECHECK_RESOLUTION_RAD
+
+
+@dataclass
+class PlanResult:
+    solved: bool
+    reason: str
+    planner: str
+    waypoints: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))  # (n, 6) rad
+    iterations: int = 0
+    iterations_to_first_solution: int = -1
+    hit_time_limit: bool = False
+    time_to_first_solution_s: float = float("nan")
+    planning_time_s: float = float("nan")
+    length_first_rad: float = float("nan")  # first solution
+    length_raw_rad: float = float("nan")  # at the time limit, before simplification
+    length_rad: float = float("nan")  # returned path
+    states: int = 0  # planner graph vertices
+    collision_checks: int = 0
+    checks_per_s: float = float("nan")
+
+    def row(self) -> dict:
+        d = asdict(self)
+        d.pop("waypoints")
+        d["waypoints"] = len(self.waypoints)
+        return d
+
+
+def _state(space, q):
+    s = space.allocState()
+    for i, v in enumerate(q):
+        s[i] = float(v)
+    return s
+
+
+def _path_array(path) -> np.ndarray:
+    return np.array([[path.getState(i)[j] for j in range(6)] for i in range(path.getStateCount())])
+
+
+def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+         settings: PlannerSettings, seed: int) -> PlanResult:
+    """Plan in this process. Deterministic only if OMPL's RNG has not been used here yet."""
+    from ompl import base as ob
+    from ompl import geometric as og
+    from ompl import util as ou
+
+    name = settings.algorithm
+    for label, q in (("start", q_start), ("goal", q_goal)):
+        if np.any(q < lower - 1e-9) or np.any(q > upper + 1e-9):
+            return PlanResult(False, f"{label} configuration outside the joint bounds", name)
+        hits = scene.collisions(q)
+        if hits:
+            a, b, d = hits[0]
+            return PlanResult(False, f"{label} configuration in collision: {a} vs {b} ({d * 1e3:.1f} mm)", name)
+    ou.setLogLevel(ou.LOG_WARN)
+    ou.RNG.setSeed(int(seed) % (2**31 - 1) + 1)
+    space = ob.RealVectorStateSpace(6)
+    bounds = ob.RealVectorBounds(6)
+    for i in range(6):
+        bounds.setLow(i, float(lower[i]))
+        bounds.setHigh(i, float(upper[i]))
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    valid = scene.valid
+    si.setStateValidityChecker(lambda s: valid((s[0], s[1], s[2], s[3], s[4], s[5])))
+    si.setStateValidityCheckingResolution(settings.check_resolution_rad / space.getMaximumExtent())
+    si.setup()
+    pdef = ob.ProblemDefinition(si)
+    pdef.setStartAndGoalStates(_state(space, q_start), _state(space, q_goal))
+    objective = ob.PathLengthOptimizationObjective(si)
+    pdef.setOptimizationObjective(objective)
+    planner = og.RRTstar(si) if name == "rrt_star" else og.RRTConnect(si)
+    planner.setRange(settings.range_rad)
+    if name == "rrt_star":
+        planner.setGoalBias(settings.goal_bias)
+    planner.setProblemDefinition(pdef)
+    planner.setup()
+    res = PlanResult(False, "", name)
+    star = name == "rrt_star"
+    limit, budget = settings.time_limit_s, settings.max_iterations
+    checks0 = scene.checks
+    t0 = time.perf_counter()
+
+    def terminate() -> bool:
+        res.iterations += 1
+        if star and res.iterations_to_first_solution < 0 and math.isfinite(planner.bestCost().value()):
+            res.iterations_to_first_solution = res.iterations
+            res.time_to_first_solution_s = time.perf_counter() - t0
+            res.length_first_rad = float(planner.bestCost().value())
+        if time.perf_counter() - t0 > limit:
+            res.hit_time_limit = True
+            return True
+        return res.iterations >= budget
+
+    planner.solve(ob.PlannerTerminationCondition(terminate))
+    if not pdef.hasExactSolution():
+        res.reason = (f"no solution within {settings.time_limit_s:g} s" if res.hit_time_limit else
+                      f"no solution within {budget} iterations")
+    else:
+        path = pdef.getSolutionPath()
+        if not star:
+            res.iterations_to_first_solution = res.iterations
+            res.time_to_first_solution_s = time.perf_counter() - t0
+            res.length_first_rad = float(path.length())
+        res.length_raw_rad = float(path.length())
+        if settings.simplify:
+            og.PathSimplifier(si).simplifyMax(path)
+        res.waypoints = _path_array(path)
+    res.planning_time_s = time.perf_counter() - t0
+    data = ob.PlannerData(si)
+    planner.getPlannerData(data)
+    res.states = int(data.numVertices())
+    res.collision_checks = scene.checks - checks0
+    res.checks_per_s = res.collision_checks / res.planning_time_s if res.planning_time_s > 0 else float("nan")
+    if len(res.waypoints):
+        res.length_rad = float(np.sum(np.linalg.norm(np.diff(res.waypoints, axis=0), axis=1)))
+        if scene.first_invalid(res.waypoints, settings.recheck_resolution_rad) is None:
+            res.solved, res.reason = True, "solved"
+        else:
+            res.reason = f"path failed the {settings.recheck_resolution_rad:g} rad re-check"
+    return res
+
+
+def _child(conn, scene, q_start, q_goal, lower, upper, settings, seed) -> None:
+    try:
+        conn.send(plan(scene, q_start, q_goal, lower, upper, settings, seed))
+    except Exception as e:  # reported to the parent as a failed plan
+        conn.send(PlanResult(False, f"planner raised {type(e).__name__}: {e}", settings.algorithm))
+    finally:
+        conn.close()
+
+
+def plan_isolated(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: np.ndarray,
+                  upper: np.ndarray, settings: PlannerSettings, seed: int) -> PlanResult:
+    """:func:`plan` in a forked child (fresh, seeded OMPL RNG; crash and hang isolation)."""
+    ctx = mp.get_context("fork")
+    parent, child = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=_child, args=(child, scene, np.asarray(q_start, float), np.asarray(q_goal, float),
+                                            np.asarray(lower, float), np.asarray(upper, float), settings, seed))
+    proc.start()
+    child.close()
+    wall = settings.time_limit_s + 30.0
+    try:
+        if parent.poll(wall):
+            try:
+                return parent.recv()
+            except EOFError:
+                pass
+        else:
+            proc.kill()
+            return PlanResult(False, f"planner exceeded {wall:g} s wall time and was killed", settings.algorithm)
+    finally:
+        proc.join(5.0)
+        parent.close()
+    return PlanResult(False, f"planner process died (exit code {proc.exitcode})", settings.algorithm)

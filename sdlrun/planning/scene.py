@@ -1,0 +1,120 @@
+"""Collision scene for planning: a second PyBullet DIRECT client, so planning never disturbs the
+simulated world. Everything here is in the robot base frame B (the client's world frame is B).
+
+A configuration q is valid when, after ``performCollisionDetection``,
+* no robot link is closer than ``margin_m`` to an obstacle box (table, mount, floor, holder, book), and
+* no pair of robot links that can collide (all pairs except parent/child, the gripper on wrist 3,
+  and the two fingers, which touch when closed) penetrates.
+Link geometry is the URDF's collision geometry (UR5e convex meshes, gripper boxes); fingers are
+set to the open stroke. Checks are counted (``checks``) for the planner statistics.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pybullet as pb
+
+from sdlrun.core.frames import quat_xyzw_from_wxyz
+from sdlrun.core.planar_pose import quaternion_wxyz
+from sdlrun.sim.assets import ARM_JOINTS, FINGER_JOINTS
+
+#: link pairs that always touch by construction (names), excluded from self-collision
+ALWAYS_TOUCHING = (("wrist_3_link", "gripper_body"), ("finger_left", "finger_right"))
+
+
+@dataclass(frozen=True)
+class Box:
+    """An obstacle box: half extents (m) and pose T_B_box (4×4) in the base frame."""
+
+    name: str
+    half_extents_m: tuple[float, float, float]
+    T_B_box: np.ndarray
+
+
+class CollisionScene:
+    """Robot + static boxes on a private DIRECT client; ``valid(q)`` is the OMPL validity checker."""
+
+    def __init__(self, urdf: Path, boxes: list[Box], margin_m: float = 0.01, finger_opening_m: float = 0.05):
+        self.cid = pb.connect(pb.DIRECT)
+        c = self.cid
+        self.margin = float(margin_m)
+        flags = pb.URDF_USE_SELF_COLLISION | pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
+        self.robot = pb.loadURDF(str(urdf), [0, 0, 0], [0, 0, 0, 1], useFixedBase=True, flags=flags,
+                                 physicsClientId=c)
+        names = {}
+        for j in range(pb.getNumJoints(self.robot, physicsClientId=c)):
+            info = pb.getJointInfo(self.robot, j, physicsClientId=c)
+            names[info[1].decode()] = j
+            names[info[12].decode()] = j  # link index == joint index
+        self.link_names = {v: k for k, v in names.items() if not k.endswith("joint") and "-" not in k}
+        self.arm = [names[n] for n in ARM_JOINTS]
+        for n in FINGER_JOINTS:
+            pb.resetJointState(self.robot, names[n], finger_opening_m / 2, physicsClientId=c)
+        for a, b in ALWAYS_TOUCHING:
+            pb.setCollisionFilterPair(self.robot, self.robot, names[a], names[b], 0, physicsClientId=c)
+        self.boxes = {}
+        for box in boxes:
+            col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=list(box.half_extents_m), physicsClientId=c)
+            q = quat_xyzw_from_wxyz(quaternion_wxyz(box.T_B_box[:3, :3]))
+            bid = pb.createMultiBody(0, col, -1, box.T_B_box[:3, 3].tolist(), q.tolist(), physicsClientId=c)
+            self.boxes[bid] = box.name
+            if box.name == "mount":  # the robot's base stands in it
+                for link in (-1, 0, 1):
+                    pb.setCollisionFilterPair(self.robot, bid, link, -1, 0, physicsClientId=c)
+        pb.setPhysicsEngineParameter(contactBreakingThreshold=max(0.02, 2 * self.margin), physicsClientId=c)
+        self.checks = 0
+
+    def set_q(self, q) -> None:
+        pb.resetJointStatesMultiDof(self.robot, self.arm, [[float(v)] for v in q], physicsClientId=self.cid)
+
+    def collisions(self, q) -> list[tuple[str, str, float]]:
+        """Every (link, other, distance m) closer than allowed at q (empty: q is valid)."""
+        self.checks += 1
+        self.set_q(q)
+        pb.performCollisionDetection(physicsClientId=self.cid)
+        hits = []
+        for p in pb.getContactPoints(bodyA=self.robot, physicsClientId=self.cid):
+            other, dist = p[2], p[8]
+            if other == self.robot:
+                if dist < 0.0:
+                    hits.append((self.link_names.get(p[3], str(p[3])), self.link_names.get(p[4], str(p[4])), dist))
+            elif dist < self.margin:
+                hits.append((self.link_names.get(p[3], str(p[3])), self.boxes.get(other, str(other)), dist))
+        return hits
+
+    def valid(self, q, margin_m: float | None = None) -> bool:
+        """True when q is collision-free (robot–obstacle distance ≥ margin, default the scene's)."""
+        self.checks += 1
+        self.set_q(q)
+        pb.performCollisionDetection(physicsClientId=self.cid)
+        m = self.margin if margin_m is None else margin_m
+        robot = self.robot
+        for p in pb.getContactPoints(bodyA=robot, physicsClientId=self.cid):
+            if p[8] < (0.0 if p[2] == robot else m):
+                return False
+        return True
+
+    def first_invalid(self, waypoints: np.ndarray, resolution_rad: float, margin_m: float = 0.0) -> np.ndarray | None:
+        """The first state, on the straight segments through ``waypoints`` interpolated at ≤ resolution_rad
+        (max-norm) spacing, that is in collision (None: the whole path is free)."""
+        for q0, q1 in zip(waypoints[:-1], waypoints[1:]):
+            n = max(1, int(np.ceil(np.max(np.abs(q1 - q0)) / resolution_rad)))
+            for i in range(n + 1):
+                q = q0 + (q1 - q0) * (i / n)
+                if not self.valid(q, margin_m):
+                    return q
+        return None
+
+    def close(self) -> None:
+        if pb.isConnected(self.cid):
+            pb.disconnect(self.cid)
+
+    def __enter__(self) -> CollisionScene:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+

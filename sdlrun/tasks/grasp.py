@@ -1,0 +1,228 @@
+"""``task: grasp``: vision → IK → RRT* → admittance execution → grasp, one seeded trial.
+
+1. Scene: the holder and book at a seeded pose within the config ranges; the arm at the observation
+   pose (IK of ``camera.observe_*``); settle and tare.
+2. Vision: render the eye-in-hand RGB-D frame, detect the cover, T_B_cover = T_B_cam · T_C_cover.
+3. Targets from the *detection*: book pose, pre-grasp and grasp TCP poses (both finger signs);
+   DLS IK for each, nearest to the current configuration.
+4. RRT* (forked, seeded) from the current configuration to the pre-grasp in a planning scene built
+   from the detected book; trapezoidal time parameterisation; x_d(t) = FK(q(t)).
+5. Execution under admittance with the configured force pulses (``transit``). On release:
+   ``resume`` keeps the plan, the spring brings the tool back; ``replan`` (for K_d = 0) stops at the
+   release, resets Δx and plans again from where the person left the arm. Then ``recover``: hold
+   the pre-grasp until no push is felt and ‖x − x_d‖ < tolerance.
+6. Grasp (admittance frozen: the payload would read as a push): descend, close, lift, hold.
+   ``grasp_success`` = book raised ≥ ``success_lift_m`` and touching both fingers at the end.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from sdlrun.config import Experiment
+from sdlrun.control.loop import AdmittanceExecutor, ExecutionResult
+from sdlrun.control.reference import JointPathReference
+from sdlrun.core.forces import ForceProfile
+from sdlrun.core.frames import geodesic_angle_rad, inverse
+from sdlrun.core.grasp import book_from_cover, grasp_candidates
+from sdlrun.core.joint_trajectory import JointTrajectory
+from sdlrun.core.trajectory import HoldPose, MinJerkLine
+from sdlrun.planning.ik import solve_ik
+from sdlrun.planning.rrt import PlanResult, plan_isolated
+from sdlrun.planning.scene import CollisionScene
+from sdlrun.sim.book import T_W_cover, cover_template
+from sdlrun.sim.camera import render
+from sdlrun.sim.grasp_scene import add_book_in_holder, book_pose_base, couple_fingers, finger_contacts
+from sdlrun.sim.kinematics import ArmModel
+from sdlrun.sim.world import World
+from sdlrun.tasks import grasp_setup as gs
+from sdlrun.tasks.common import TrialResult, control_settings, world_spec
+from sdlrun.tasks.grasp_monitor import RecoveryMonitor, ReleaseMonitor
+from sdlrun.tasks.grasp_outputs import write_grasp_outputs
+from sdlrun.tasks.vision_eval import camera_spec
+from sdlrun.vision.features import Template
+from sdlrun.vision.pipeline import Detector
+
+PH_TRANSIT, PH_RECOVER, PH_APPROACH, PH_CLOSE, PH_LIFT, PH_HOLD = 1, 2, 3, 4, 5, 6
+
+
+class TrialFailed(Exception):
+    def __init__(self, outcome: str, reason: str):
+        super().__init__(reason)
+        self.outcome, self.reason = outcome, reason
+
+
+class GraspTrial:
+    def __init__(self, exp: Experiment, seed: int, world: World):
+        self.exp, self.seed, self.world = exp, seed, world
+        self.rng = np.random.default_rng(seed)
+        self.arm = ArmModel(world.urdf)
+        self.settings = control_settings(exp)
+        self.forces = ForceProfile.from_config(exp.forces)
+        self.logs: list[np.ndarray] = []
+        self.plans: list[PlanResult] = []
+        self.metrics: dict = {}
+        self.timing: dict = {}
+        self.vision: dict = {}
+        self.lo, self.hi = self.arm.lower, self.arm.upper
+
+    # --- helpers ---------------------------------------------------------------------------
+    def _exec(self, reference, duration_s: float, phase: int, admittance: bool = True, monitor=None
+              ) -> ExecutionResult:
+        res = self.executor.run_segment(reference, self.forces, duration_s, admittance, monitor, phase)
+        self.logs.append(res.log)
+        if res.outcome in ("protective_stop", "error"):
+            raise TrialFailed(res.outcome, res.reason)
+        return res
+
+    def _q(self) -> np.ndarray:
+        return self.world.read_arm().q
+
+    def _ik(self, T: np.ndarray, q_near: np.ndarray, frame: str, what: str) -> np.ndarray:
+        r = solve_ik(self.arm, T[:3, 3], T[:3, :3], q_near, gs.ik_settings(self.exp), self.rng, frame)
+        if not r.success:
+            raise TrialFailed("ik_failed", f"{what}: {r.reason}")
+        return r.q
+
+    def _plan(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray) -> JointPathReference:
+        t0 = time.perf_counter()
+        seed = self.seed + 7919 * len(self.plans)
+        res = plan_isolated(scene, q_from, q_to, self.lo, self.hi, gs.planner_settings(self.exp), seed)
+        self.timing.setdefault("plan_wall_s", []).append(time.perf_counter() - t0)
+        self.plans.append(res)
+        if not res.solved:
+            raise TrialFailed("plan_failed", res.reason)
+        p = self.exp.planner
+        vmax = np.asarray(self.exp.robot.joint_velocity_limits_rad_s) * p.velocity_scale
+        traj = JointTrajectory(res.waypoints, vmax, np.full(6, p.acceleration_rad_s2))
+        return JointPathReference(traj, self.arm, self.settings.rate_hz)
+
+    # --- stages ----------------------------------------------------------------------------
+    def setup(self) -> None:
+        exp, w = self.exp, self.world
+        o = exp.object
+        self.template = cover_template(o.texture, o.size_m[1], o.size_m[2])
+        T_B_holder = gs.sample_holder(exp, w, self.rng)
+        self.book = add_book_in_holder(w, w.T_W_B @ T_B_holder, o.size_m, self.template, o.mass_kg, o.friction)
+        couple_fingers(w)
+        q_start = np.asarray(exp.robot.start_joints_rad, float)
+        if exp.camera.mount == "eye_in_hand":
+            q_start = self._ik(gs.observation_tool0(exp), q_start, "tool0", "observation pose")
+        w.reset_arm(q_start)
+        w.hold_fingers(exp.gripper.stroke_m, exp.gripper.force_N)
+        self.executor = AdmittanceExecutor(w, self.arm, self.settings, seed=self.seed)
+        p0, R0 = self.arm.fk(q_start)
+        pre = self.executor.settle(HoldPose(p0, R0))
+        if pre.outcome != "ok":
+            raise TrialFailed(pre.outcome, pre.reason)
+        self.T_B_book0 = book_pose_base(w, self.book)
+
+    def observe(self) -> np.ndarray:
+        """Detected book pose T_B_book (4×4) from one rendered frame."""
+        exp, w = self.exp, self.world
+        q = self._q()
+        T_B_tool0 = np.eye(4)
+        T_B_tool0[:3, 3], T_B_tool0[:3, :3] = self.arm.fk(q, "tool0")
+        T_B_cam = gs.T_base_cam(exp, T_B_tool0, w)
+        t0 = time.perf_counter()
+        frame = render(w.cid, camera_spec(exp), w.T_W_B @ T_B_cam, self.rng)
+        self.timing["render_s"] = time.perf_counter() - t0
+        det = Detector.from_config(Template(self.template), exp.vision)(frame.rgb, frame.depth_m, frame.K, T_B_cam)
+        self.timing["detection_latency_ms"] = det.timings_ms.get("total", float("nan"))
+        truth = inverse(w.T_W_B) @ T_W_cover(w.T_W_B @ self.T_B_book0, exp.object.size_m)
+        self.vision = {"found": det.found, "reason": det.reason, "inliers": det.inliers,
+                       "T_base_cam": T_B_cam.tolist(), "T_base_cover_true": truth.tolist(),
+                       "timings_ms": det.timings_ms}
+        self.metrics["inliers"] = det.inliers
+        if not det.found:
+            raise TrialFailed("no_detection", det.reason)
+        self.vision.update(T_base_cover=det.T_base_obj.tolist(), euler_zyx_rad=det.euler_zyx_rad.tolist(),
+                           euler_eq6_rad=det.euler_eq6_rad.tolist(), quaternion_wxyz=det.quaternion_wxyz.tolist())
+        self.metrics["pose_error_cm"] = 100 * float(np.linalg.norm(det.T_base_obj[:3, 3] - truth[:3, 3]))
+        self.metrics["rot_error_deg"] = float(np.degrees(geodesic_angle_rad(det.T_base_obj[:3, :3], truth[:3, :3])))
+        return book_from_cover(det.T_base_obj, exp.object.size_m)
+
+    def targets(self, T_B_book: np.ndarray) -> None:
+        g = self.exp.grasp
+        q_now = self._q()
+        best = None
+        last: TrialFailed | None = None
+        for T_grasp, T_pre in grasp_candidates(T_B_book, self.exp.object.size_m, g.depth_m, g.pregrasp_offset_m):
+            try:
+                q_pre = self._ik(T_pre, q_now, "tcp", "pre-grasp")
+                self._ik(T_grasp, q_pre, "tcp", "grasp")
+            except TrialFailed as e:
+                last = e
+                continue
+            d = float(np.linalg.norm(q_pre - q_now))
+            if best is None or d < best[0]:
+                best = (d, q_pre, T_pre, T_grasp)
+        if best is None:
+            raise last
+        _, self.q_pre, self.T_pre, self.T_grasp = best
+
+    def transit(self, scene: CollisionScene) -> None:
+        exp = self.exp
+        replan = exp.controller.on_release == "replan"
+        ref = self._plan(scene, self._q(), self.q_pre)
+        replans = 0
+        while True:
+            mon = ReleaseMonitor(exp.grasp, self.settings.rate_hz) if replan and replans < exp.planner.max_replans \
+                else None
+            res = self._exec(ref, ref.duration_s, PH_TRANSIT, monitor=mon)
+            if res.outcome != "stopped":
+                break
+            replans += 1
+            self.executor.adm.reset()
+            ref = self._plan(scene, self._q(), self.q_pre)
+        self.metrics["replans"] = replans
+        hold = HoldPose(self.T_pre[:3, 3], self.T_pre[:3, :3])
+        mon = RecoveryMonitor(exp.grasp, self.settings.rate_hz)
+        res = self._exec(hold, exp.grasp.recovery_timeout_s, PH_RECOVER, monitor=mon)
+        dev = self.logs[-1][-1, 1:4] - self.logs[-1][-1, 4:7] if len(self.logs[-1]) else np.full(3, np.nan)
+        self.metrics["recovered_deviation_cm"] = 100 * float(np.linalg.norm(dev))
+        if res.outcome != "stopped":
+            raise TrialFailed("grasp_failed", f"tool not back within {exp.grasp.recovery_tolerance_m * 1e3:g} mm "
+                                              f"of the plan after {exp.grasp.recovery_timeout_s:g} s")
+
+    def grasp(self) -> None:
+        g, w = self.exp.grasp, self.world
+        p_pre, R = self.T_pre[:3, 3], self.T_pre[:3, :3]
+        down = self.T_grasp[:3, 3] - p_pre
+        t_down = max(0.5, float(np.linalg.norm(down)) / g.approach_speed_m_s)
+        self._exec(MinJerkLine(p_pre, R, down, 0.0, t_down), t_down + 0.2, PH_APPROACH)
+        w.hold_fingers(0.0, self.exp.gripper.force_N)
+        self._exec(HoldPose(self.T_grasp[:3, 3], R), g.close_s, PH_CLOSE, admittance=False)
+        up = np.array([0.0, 0.0, g.lift_m])
+        self._exec(MinJerkLine(self.T_grasp[:3, 3], R, up, 0.0, g.lift_s), g.lift_s, PH_LIFT, admittance=False)
+        self._exec(HoldPose(self.T_grasp[:3, 3] + up, R), g.hold_s, PH_HOLD, admittance=False)
+        lift = float(book_pose_base(w, self.book)[2, 3] - self.T_B_book0[2, 3])
+        left, right = finger_contacts(w, self.book)
+        self.metrics.update(book_lift_cm=100 * lift, finger_contacts_left=left, finger_contacts_right=right)
+        if lift < g.success_lift_m or not (left and right):
+            raise TrialFailed("grasp_failed", f"book lifted {lift * 100:.1f} cm (need {g.success_lift_m * 100:g}), "
+                                              f"finger contacts {left}/{right}")
+
+
+def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plots: bool = True) -> TrialResult:
+    t0 = time.perf_counter()
+    outcome, reason = "success", "book lifted and held"
+    with World(world_spec(exp)) as world:
+        tr = GraspTrial(exp, seed, world)
+        try:
+            tr.setup()
+            T_B_book = tr.observe()
+            tr.targets(T_B_book)
+            with CollisionScene(world.urdf, gs.planning_boxes(world, T_B_book, exp.object.size_m),
+                                exp.planner.collision_margin_m, exp.gripper.stroke_m) as scene:
+                tr.transit(scene)
+            tr.grasp()
+        except TrialFailed as f:
+            outcome, reason = f.outcome, f.reason
+    metrics = write_grasp_outputs(tr, trial_dir, outcome, plots)
+    tr.timing["trial_wall_s"] = time.perf_counter() - t0
+    return TrialResult(trial, seed, outcome, reason, metrics, tr.timing)
+

@@ -1,0 +1,78 @@
+"""Per-trial files of ``task: grasp`` and its metrics row (whatever the outcome).
+
+timeseries.csv (every executed segment, one clock), plan.csv (the planned joint waypoints of every
+plan), vision.json (the detection and the simulator's truth beside it), force / displacement /
+3-D path plots. Deterministic values go to the metrics row; wall-clock ones stay in ``timing``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from sdlrun.control.log import N_COLUMNS
+from sdlrun.core.model import predict_deviation
+from sdlrun.results import write_atomic, write_csv_atomic
+from sdlrun.tasks.common import log_frame
+
+NAN = float("nan")
+#: phases in which a person may push (the admittance is live): transit and recover
+INTERACTION_PHASES = (1, 2)
+
+
+def _plan_metrics(plans) -> dict:
+    if not plans:
+        return {}
+    first = plans[0]
+    out = {
+        "planner": first.planner,
+        "plan_solved": first.solved,
+        "path_length_rad": first.length_rad,
+        "path_length_first_rad": first.length_first_rad,
+        "path_length_raw_rad": first.length_raw_rad,
+        "plan_iterations": first.iterations,
+        "plan_iterations_to_first_solution": first.iterations_to_first_solution,
+        "plan_states": first.states,
+        "plan_collision_checks": first.collision_checks,
+        "plan_hit_time_limit": any(p.hit_time_limit for p in plans),
+        "plans": len(plans),
+    }
+    return out
+
+
+def write_grasp_outputs(tr, trial_dir: Path, outcome: str, plots: bool) -> dict:
+    """Write the trial's files; return its metrics row (``trial``/``seed``/``outcome`` added by the caller)."""
+    log = np.concatenate(tr.logs) if tr.logs else np.zeros((0, N_COLUMNS))
+    write_csv_atomic(trial_dir / "timeseries.csv", log_frame(log))
+    rows = [{"plan": i, "waypoint": k, **{f"q{j + 1}_rad": float(q[j]) for j in range(6)}}
+            for i, p in enumerate(tr.plans) for k, q in enumerate(p.waypoints)]
+    write_csv_atomic(trial_dir / "plan.csv", pd.DataFrame(rows, columns=["plan", "waypoint"] +
+                                                          [f"q{j}_rad" for j in range(1, 7)]))
+    write_atomic(trial_dir / "vision.json", json.dumps(tr.vision, indent=2, default=float) + "\n")
+    for i, p in enumerate(tr.plans):
+        tr.timing.setdefault("plans", []).append({"plan": i, "time_to_first_solution_s": p.time_to_first_solution_s,
+                                                  "planning_time_s": p.planning_time_s,
+                                                  "checks_per_s": p.checks_per_s})
+    m = {"grasp_success": outcome == "success",
+         "pose_error_cm": NAN, "rot_error_deg": NAN, **tr.metrics, **_plan_metrics(tr.plans)}
+    dev = log[:, 1:4] - log[:, 4:7]
+    norm = np.linalg.norm(dev, axis=1)
+    inter = np.isin(log[:, 37], INTERACTION_PHASES)
+    m["max_deviation_cm"] = 100 * float(norm[inter].max()) if inter.any() else NAN
+    m["final_deviation_cm"] = 100 * float(norm[inter][-1]) if inter.any() else NAN
+    m["steps"] = len(log)
+    if plots and len(log) > 1:
+        from sdlrun.plots import displacement_plot, force_plot, path3d_plot
+
+        g = tr.settings.gains
+        model = predict_deviation(g.M, g.B, g.K, log[:, 0], log[:, 10:13])
+        force_plot(log[:, 0], log[:, 10:13], log[:, 13:16], trial_dir / "force.png")
+        displacement_plot(log[:, 0], dev, model, trial_dir / "displacement.png")
+        marks = {}
+        if hasattr(tr, "T_pre"):
+            marks = {"pre-grasp": tr.T_pre[:3, 3], "grasp": tr.T_grasp[:3, 3]}
+        path3d_plot(log[:, 1:4], log[:, 4:7], trial_dir / "path3d.png", marks)
+    return m
