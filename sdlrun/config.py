@@ -135,8 +135,9 @@ class PlannerConfig(_Model):
     max_iterations: int = Field(500, ge=1, description="planner iterations (deterministic budget; RRT* refines until it)")
     time_limit_s: PosFloat = Field(5.0, description="wall-clock cap on one plan")
     range_rad: PosFloat = 1.0
-    goal_bias: float = Field(0.05, ge=0.0, le=1.0)
+    goal_bias: float = Field(0.2, ge=0.0, le=1.0)
     check_resolution_rad: PosFloat = Field(0.01, description="motion-check step (L2, rad)")
+    joint_window_rad: PosFloat = Field(1.0, description="bounds: start/goal box widened by this, within the URDF limits")
     collision_margin_m: NonNegFloat = Field(0.01, description="robot-obstacle clearance required by the planner")
     simplify: bool = True
     velocity_scale: float = Field(0.25, gt=0.0, le=1.0, description="of robot.joint_velocity_limits_rad_s")

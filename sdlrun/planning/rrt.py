@@ -1,6 +1,8 @@
 """Joint-space RRT* (or RRTConnect) through the OMPL 2.x Python bindings.
 
-Problem: the six UR5e joints within ``[lower, upper]`` (rad), validity from
+Problem: the six UR5e joints within ``[lower, upper]`` (rad) narrowed to ``joint_window_rad`` beyond
+the box spanned by start and goal (the UR5e's ±2π joints make the full space 2⁵ times larger than
+any sensible path needs), validity from
 :class:`~sdlrun.planning.scene.CollisionScene`, path-length objective. OMPL's motion checker
 samples straight segments every ``check_resolution_rad`` (L2); OMPL takes that resolution as a
 *fraction* of the space's maximum extent, so it is divided by ``getMaximumExtent()``.
@@ -12,7 +14,7 @@ which makes that plan load-dependent). RRT* keeps refining until the budget is s
 solution only when ``solve`` returns, so the time to first solution is read inside the
 termination condition, at the first iteration where the planner's best cost becomes finite.
 RRTConnect stops at its first solution. After optional simplification every returned
-path is re-checked at ``recheck_resolution_rad`` (max-norm) with zero margin; a path that fails is
+path is re-checked at ``recheck_resolution_rad`` (max-norm) against the true-size obstacles; a path that fails is
 ``solved = False``.
 
 Determinism: OMPL's RNG is process-global and takes a seed only before its first use, so
@@ -43,6 +45,7 @@ class PlannerSettings:
     check_resolution_rad: float = 0.02
     simplify: bool = True
     max_iterations: int = 2000
+    joint_window_rad: float = float("inf")
     recheck_resolution_rad: float = RECHECK_RESOLUTION_RAD
 
 
@@ -90,6 +93,9 @@ def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: 
     from ompl import util as ou
 
     name = settings.algorithm
+    w = settings.joint_window_rad
+    lower = np.maximum(lower, np.minimum(q_start, q_goal) - w)
+    upper = np.minimum(upper, np.maximum(q_start, q_goal) + w)
     for label, q in (("start", q_start), ("goal", q_goal)):
         if np.any(q < lower - 1e-9) or np.any(q > upper + 1e-9):
             return PlanResult(False, f"{label} configuration outside the joint bounds", name)
@@ -159,7 +165,9 @@ def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: 
     res.checks_per_s = res.collision_checks / res.planning_time_s if res.planning_time_s > 0 else float("nan")
     if len(res.waypoints):
         res.length_rad = float(np.sum(np.linalg.norm(np.diff(res.waypoints, axis=0), axis=1)))
-        if scene.first_invalid(res.waypoints, settings.recheck_resolution_rad) is None:
+        with scene.exact():
+            bad = scene.first_invalid(res.waypoints, settings.recheck_resolution_rad)
+        if bad is None:
             res.solved, res.reason = True, "solved"
         else:
             res.reason = f"path failed the {settings.recheck_resolution_rad:g} rad re-check"

@@ -1,16 +1,20 @@
 """Collision scene for planning: a second PyBullet DIRECT client, so planning never disturbs the
 simulated world. Everything here is in the robot base frame B (the client's world frame is B).
 
-A configuration q is valid when, after ``performCollisionDetection``,
-* no robot link is closer than ``margin_m`` to an obstacle box (table, mount, floor, holder, book), and
-* no pair of robot links that can collide (all pairs except parent/child, the gripper on wrist 3,
-  and the two fingers, which touch when closed) penetrates.
+A configuration q is valid when, after ``performCollisionDetection``, no robot link penetrates an
+obstacle box (table, mount, floor, holder, book) grown by ``margin_m`` on every side, and no pair of
+robot links that can collide (all pairs except parent/child, the gripper on wrist 3, and the two
+fingers, which touch when closed) penetrates. The margin is built into the geometry because
+Bullet's box–box test reports penetrations only, not positive distances (a distance threshold
+silently does nothing for the gripper's boxes). ``exact()`` swaps in the boxes at their true size
+(for the final re-check of a path).
 Link geometry is the URDF's collision geometry (UR5e convex meshes, gripper boxes); fingers are
 set to the open stroke. Checks are counted (``checks``) for the planner statistics.
 """
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,6 +27,7 @@ from sdlrun.sim.assets import ARM_JOINTS, FINGER_JOINTS
 
 #: link pairs that always touch by construction (names), excluded from self-collision
 ALWAYS_TOUCHING = (("wrist_3_link", "gripper_body"), ("finger_left", "finger_right"))
+PARK_Z_M = -100.0  # where the unused set of obstacle boxes waits
 
 
 @dataclass(frozen=True)
@@ -55,56 +60,70 @@ class CollisionScene:
             pb.resetJointState(self.robot, names[n], finger_opening_m / 2, physicsClientId=c)
         for a, b in ALWAYS_TOUCHING:
             pb.setCollisionFilterPair(self.robot, self.robot, names[a], names[b], 0, physicsClientId=c)
-        self.boxes = {}
-        for box in boxes:
-            col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=list(box.half_extents_m), physicsClientId=c)
-            q = quat_xyzw_from_wxyz(quaternion_wxyz(box.T_B_box[:3, :3]))
-            bid = pb.createMultiBody(0, col, -1, box.T_B_box[:3, 3].tolist(), q.tolist(), physicsClientId=c)
-            self.boxes[bid] = box.name
-            if box.name == "mount":  # the robot's base stands in it
-                for link in (-1, 0, 1):
-                    pb.setCollisionFilterPair(self.robot, bid, link, -1, 0, physicsClientId=c)
-        pb.setPhysicsEngineParameter(contactBreakingThreshold=max(0.02, 2 * self.margin), physicsClientId=c)
+        self.boxes: dict[int, str] = {}
+        self._sets: dict[bool, list[tuple[int, list[float], list[float]]]] = {False: [], True: []}
+        for exact in (False, True):
+            grow = 0.0 if exact else self.margin
+            for box in boxes:
+                half = [h + grow for h in box.half_extents_m]
+                col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
+                q = quat_xyzw_from_wxyz(quaternion_wxyz(box.T_B_box[:3, :3])).tolist()
+                pos = box.T_B_box[:3, 3].tolist()
+                bid = pb.createMultiBody(0, col, -1, [0, 0, PARK_Z_M] if exact else pos, q, physicsClientId=c)
+                self.boxes[bid] = box.name
+                self._sets[exact].append((bid, pos, q))
+                if box.name == "mount":  # the robot's base stands in it
+                    for link in (-1, 0, 1):
+                        pb.setCollisionFilterPair(self.robot, bid, link, -1, 0, physicsClientId=c)
+        self._exact = False
         self.checks = 0
 
     def set_q(self, q) -> None:
         pb.resetJointStatesMultiDof(self.robot, self.arm, [[float(v)] for v in q], physicsClientId=self.cid)
 
-    def collisions(self, q) -> list[tuple[str, str, float]]:
-        """Every (link, other, distance m) closer than allowed at q (empty: q is valid)."""
-        self.checks += 1
-        self.set_q(q)
-        pb.performCollisionDetection(physicsClientId=self.cid)
-        hits = []
-        for p in pb.getContactPoints(bodyA=self.robot, physicsClientId=self.cid):
-            other, dist = p[2], p[8]
-            if other == self.robot:
-                if dist < 0.0:
-                    hits.append((self.link_names.get(p[3], str(p[3])), self.link_names.get(p[4], str(p[4])), dist))
-            elif dist < self.margin:
-                hits.append((self.link_names.get(p[3], str(p[3])), self.boxes.get(other, str(other)), dist))
-        return hits
+    def _place(self, exact: bool) -> None:
+        for e in (not exact, exact):
+            for bid, pos, q in self._sets[e]:
+                p = pos if e == exact else [pos[0], pos[1], PARK_Z_M]
+                pb.resetBasePositionAndOrientation(bid, p, q, physicsClientId=self.cid)
+        self._exact = exact
 
-    def valid(self, q, margin_m: float | None = None) -> bool:
-        """True when q is collision-free (robot–obstacle distance ≥ margin, default the scene's)."""
+    @contextmanager
+    def exact(self):
+        """Within the block, obstacles have their true size (no margin)."""
+        self._place(True)
+        try:
+            yield self
+        finally:
+            self._place(False)
+
+    def collisions(self, q) -> list[tuple[str, str, float]]:
+        """Every penetrating (link, other, distance m) pair at q (empty: q is valid)."""
         self.checks += 1
         self.set_q(q)
         pb.performCollisionDetection(physicsClientId=self.cid)
-        m = self.margin if margin_m is None else margin_m
-        robot = self.robot
-        for p in pb.getContactPoints(bodyA=robot, physicsClientId=self.cid):
-            if p[8] < (0.0 if p[2] == robot else m):
+        return [(self.link_names.get(p[3], str(p[3])),
+                 self.link_names.get(p[4], str(p[4])) if p[2] == self.robot else self.boxes.get(p[2], str(p[2])), p[8])
+                for p in pb.getContactPoints(bodyA=self.robot, physicsClientId=self.cid) if p[8] < 0.0]
+
+    def valid(self, q) -> bool:
+        """True when q is collision-free (with the margin unless inside ``exact()``)."""
+        self.checks += 1
+        self.set_q(q)
+        pb.performCollisionDetection(physicsClientId=self.cid)
+        for p in pb.getContactPoints(bodyA=self.robot, physicsClientId=self.cid):
+            if p[8] < 0.0:
                 return False
         return True
 
-    def first_invalid(self, waypoints: np.ndarray, resolution_rad: float, margin_m: float = 0.0) -> np.ndarray | None:
+    def first_invalid(self, waypoints: np.ndarray, resolution_rad: float) -> np.ndarray | None:
         """The first state, on the straight segments through ``waypoints`` interpolated at ≤ resolution_rad
         (max-norm) spacing, that is in collision (None: the whole path is free)."""
         for q0, q1 in zip(waypoints[:-1], waypoints[1:]):
             n = max(1, int(np.ceil(np.max(np.abs(q1 - q0)) / resolution_rad)))
             for i in range(n + 1):
                 q = q0 + (q1 - q0) * (i / n)
-                if not self.valid(q, margin_m):
+                if not self.valid(q):
                     return q
         return None
 
