@@ -2,7 +2,7 @@
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-CONFIG ?= configs/hold_step.yaml
+CONFIG ?= configs/paper_sim.yaml
 
 .PHONY: demo test install install-dev lint bench clean
 

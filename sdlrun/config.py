@@ -132,7 +132,8 @@ class PlannerConfig(_Model):
     """OMPL planner in the UR5e joint space (URDF limits), observation pose → pre-grasp."""
 
     algorithm: Literal["rrt_star", "rrt_connect"] = "rrt_star"
-    max_iterations: int = Field(500, ge=1, description="planner iterations (deterministic budget; RRT* refines until it)")
+    max_iterations: int = Field(5000, ge=1, description="planner iterations to find a solution (deterministic budget)")
+    refine_iterations: int = Field(300, ge=0, description="rrt_star: iterations spent improving the first solution")
     time_limit_s: PosFloat = Field(5.0, description="wall-clock cap on one plan")
     range_rad: PosFloat = 1.0
     goal_bias: float = Field(0.2, ge=0.0, le=1.0)

@@ -13,7 +13,8 @@ from sdlrun.config import Experiment
 from sdlrun.results import RunDir, default_run_dir, write_atomic, write_csv_atomic
 from sdlrun.tasks.common import TrialResult, trial_seed
 
-SUMMARY_COLUMNS = ("trial", "outcome", "max_deviation_cm", "final_deviation_cm", "model_rmse_pct_of_peak")
+SUMMARY_COLUMNS = ("trial", "outcome", "grasp_success", "pose_error_cm", "rot_error_deg", "path_length_rad",
+                   "max_deviation_cm", "recovered_deviation_cm", "final_deviation_cm", "model_rmse_pct_of_peak")
 
 
 @dataclass
@@ -49,6 +50,18 @@ def _run_trial(exp: Experiment, trial: int, run: RunDir) -> TrialResult:
     return result
 
 
+def timing_row(r: TrialResult) -> dict:
+    """The wall-clock figures of a trial (timing.csv): scalar timings, and the first plan's."""
+    row = {"trial": r.trial, "seed": r.seed}
+    row.update({k: v for k, v in r.timing.items() if isinstance(v, (int, float))})
+    plans = r.timing.get("plans") or []
+    if plans:
+        row["time_to_first_solution_s"] = plans[0]["time_to_first_solution_s"]
+        row["planning_time_s"] = sum(p["planning_time_s"] for p in plans)
+        row["collision_checks_per_s"] = plans[0]["checks_per_s"]
+    return row
+
+
 def run_experiment(exp: Experiment, out_dir: Path | None = None,
                    echo: Callable[[str], None] | None = None) -> RunSummary:
     run = RunDir(out_dir or default_run_dir(exp), exp)
@@ -60,6 +73,7 @@ def run_experiment(exp: Experiment, out_dir: Path | None = None,
             echo(f"trial {trial + 1}/{exp.trials.count}: {r.outcome} ({r.reason})")
     metrics = pd.DataFrame([r.row() for r in results])
     write_csv_atomic(run.path / "metrics.csv", metrics)
+    write_csv_atomic(run.path / "timing.csv", pd.DataFrame([timing_row(r) for r in results]))
     timing = {str(r.trial): r.timing for r in results}
     run.write_manifest(complete=True, extra={"trials": exp.trials.count, "timing": timing})
     return RunSummary(run.path, metrics)

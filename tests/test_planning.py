@@ -137,7 +137,7 @@ def test_goal_inside_an_obstacle_fails_fast(wall_scene):
 
 
 def test_planner_time_limit_is_honoured(wall_scene):
-    s = PlannerSettings(max_iterations=10**9, time_limit_s=0.3, joint_window_rad=1.0)
+    s = PlannerSettings(max_iterations=10**9, refine_iterations=10**9, time_limit_s=0.3, joint_window_rad=1.0)
     t0 = time.perf_counter()
     r = plan_isolated(wall_scene, Q_A, Q_B, np.full(6, -2 * np.pi), np.full(6, 2 * np.pi), s, seed=2)
     assert time.perf_counter() - t0 < 3.0

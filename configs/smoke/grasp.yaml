@@ -10,7 +10,7 @@ trials:
   object_yaw_range_deg: 5.0
 planner:
   algorithm: rrt_star
-  max_iterations: 200
+  refine_iterations: 100
 controller:
   admittance: {M_d: 5.0, B_d: 50.0, K_d: 100.0}
   on_release: resume

@@ -7,11 +7,11 @@ any sensible path needs), validity from
 samples straight segments every ``check_resolution_rad`` (L2); OMPL takes that resolution as a
 *fraction* of the space's maximum extent, so it is divided by ``getMaximumExtent()``.
 
-Termination is by *iteration count* (``max_iterations`` evaluations of the termination condition,
-one per planner iteration), so a seeded plan is reproducible whatever the machine's load; the
+Termination is by *iteration count* (evaluations of the termination condition, one per planner
+iteration): at most ``max_iterations`` to find a solution, then RRT* refines it for
+``refine_iterations`` more, so a seeded plan is reproducible whatever the machine's load; the
 wall-clock ``time_limit_s`` is only a cap (``hit_time_limit`` records that it ended the search,
-which makes that plan load-dependent). RRT* keeps refining until the budget is spent; it posts its
-solution only when ``solve`` returns, so the time to first solution is read inside the
+which makes that plan load-dependent). RRT* posts its solution only when ``solve`` returns, so the time to first solution is read inside the
 termination condition, at the first iteration where the planner's best cost becomes finite.
 RRTConnect stops at its first solution. After optional simplification every returned
 path is re-checked at ``recheck_resolution_rad`` (max-norm) against the true-size obstacles; a path that fails is
@@ -44,7 +44,8 @@ class PlannerSettings:
     goal_bias: float = 0.05
     check_resolution_rad: float = 0.02
     simplify: bool = True
-    max_iterations: int = 2000
+    max_iterations: int = 5000
+    refine_iterations: int = 300
     joint_window_rad: float = float("inf")
     recheck_resolution_rad: float = RECHECK_RESOLUTION_RAD
 
@@ -128,7 +129,7 @@ def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: 
     planner.setup()
     res = PlanResult(False, "", name)
     star = name == "rrt_star"
-    limit, budget = settings.time_limit_s, settings.max_iterations
+    limit, budget, refine = settings.time_limit_s, settings.max_iterations, settings.refine_iterations
     checks0 = scene.checks
     t0 = time.perf_counter()
 
@@ -141,7 +142,8 @@ def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: 
         if time.perf_counter() - t0 > limit:
             res.hit_time_limit = True
             return True
-        return res.iterations >= budget
+        first = res.iterations_to_first_solution
+        return res.iterations >= budget or (first > 0 and res.iterations - first >= refine)
 
     planner.solve(ob.PlannerTerminationCondition(terminate))
     if not pdef.hasExactSolution():

@@ -11,7 +11,8 @@
    ``resume`` keeps the plan, the spring brings the tool back; ``replan`` (for K_d = 0) stops at the
    release, resets Δx and plans again from where the person left the arm. Then ``recover``: hold
    the pre-grasp until no push is felt and ‖x − x_d‖ < tolerance.
-6. Grasp (admittance frozen: the payload would read as a push): descend, close, lift, hold.
+6. Grasp: descend under admittance (a push pauses the descent: hold, recover, continue from
+   there), then with the admittance frozen (the payload would read as a push) close, lift, hold.
    ``grasp_success`` = book raised ≥ ``success_lift_m`` and touching both fingers at the end.
 """
 
@@ -40,13 +41,14 @@ from sdlrun.sim.kinematics import ArmModel
 from sdlrun.sim.world import World
 from sdlrun.tasks import grasp_setup as gs
 from sdlrun.tasks.common import TrialResult, control_settings, world_spec
-from sdlrun.tasks.grasp_monitor import RecoveryMonitor, ReleaseMonitor
+from sdlrun.tasks.grasp_monitor import PushMonitor, RecoveryMonitor, ReleaseMonitor
 from sdlrun.tasks.grasp_outputs import write_grasp_outputs
 from sdlrun.tasks.vision_eval import camera_spec
 from sdlrun.vision.features import Template
 from sdlrun.vision.pipeline import Detector
 
 PH_TRANSIT, PH_RECOVER, PH_APPROACH, PH_CLOSE, PH_LIFT, PH_HOLD = 1, 2, 3, 4, 5, 6
+MAX_APPROACH_INTERRUPTIONS = 3
 
 
 class TrialFailed(Exception):
@@ -91,7 +93,7 @@ class GraspTrial:
         t0 = time.perf_counter()
         seed = self.seed + 7919 * len(self.plans)
         res = plan_isolated(scene, q_from, q_to, self.lo, self.hi, gs.planner_settings(self.exp), seed)
-        self.timing.setdefault("plan_wall_s", []).append(time.perf_counter() - t0)
+        self.timing["plan_wall_s"] = self.timing.get("plan_wall_s", 0.0) + time.perf_counter() - t0
         self.plans.append(res)
         if not res.solved:
             raise TrialFailed("plan_failed", res.reason)
@@ -179,21 +181,33 @@ class GraspTrial:
             self.executor.adm.reset()
             ref = self._plan(scene, self._q(), self.q_pre)
         self.metrics["replans"] = replans
-        hold = HoldPose(self.T_pre[:3, 3], self.T_pre[:3, :3])
-        mon = RecoveryMonitor(exp.grasp, self.settings.rate_hz)
-        res = self._exec(hold, exp.grasp.recovery_timeout_s, PH_RECOVER, monitor=mon)
+        self._recover(HoldPose(self.T_pre[:3, 3], self.T_pre[:3, :3]))
+
+    def _recover(self, hold: HoldPose) -> None:
+        """Hold until no push is felt and the tool is back on the plan (``recover`` phase)."""
+        g = self.exp.grasp
+        res = self._exec(hold, g.recovery_timeout_s, PH_RECOVER, monitor=RecoveryMonitor(g, self.settings.rate_hz))
         dev = self.logs[-1][-1, 1:4] - self.logs[-1][-1, 4:7] if len(self.logs[-1]) else np.full(3, np.nan)
         self.metrics["recovered_deviation_cm"] = 100 * float(np.linalg.norm(dev))
         if res.outcome != "stopped":
-            raise TrialFailed("grasp_failed", f"tool not back within {exp.grasp.recovery_tolerance_m * 1e3:g} mm "
-                                              f"of the plan after {exp.grasp.recovery_timeout_s:g} s")
+            raise TrialFailed("grasp_failed", f"tool not back within {g.recovery_tolerance_m * 1e3:g} mm "
+                                              f"of the plan after {g.recovery_timeout_s:g} s")
 
     def grasp(self) -> None:
         g, w = self.exp.grasp, self.world
-        p_pre, R = self.T_pre[:3, 3], self.T_pre[:3, :3]
-        down = self.T_grasp[:3, 3] - p_pre
-        t_down = max(0.5, float(np.linalg.norm(down)) / g.approach_speed_m_s)
-        self._exec(MinJerkLine(p_pre, R, down, 0.0, t_down), t_down + 0.2, PH_APPROACH)
+        p_from, R = self.T_pre[:3, 3], self.T_pre[:3, :3]
+        for _ in range(MAX_APPROACH_INTERRUPTIONS + 1):  # a push pauses the descent; it resumes after recovery
+            down = self.T_grasp[:3, 3] - p_from
+            t_down = max(0.5, float(np.linalg.norm(down)) / g.approach_speed_m_s)
+            res = self._exec(MinJerkLine(p_from, R, down, 0.0, t_down), t_down + 0.2, PH_APPROACH,
+                             monitor=PushMonitor(g))
+            if res.outcome != "stopped":
+                break
+            p_from = self.logs[-1][-1, 4:7].copy()
+            self.metrics["approach_interruptions"] = self.metrics.get("approach_interruptions", 0) + 1
+            self._recover(HoldPose(p_from, R))
+        else:
+            raise TrialFailed("grasp_failed", f"approach interrupted more than {MAX_APPROACH_INTERRUPTIONS} times")
         w.hold_fingers(0.0, self.exp.gripper.force_N)
         self._exec(HoldPose(self.T_grasp[:3, 3], R), g.close_s, PH_CLOSE, admittance=False)
         up = np.array([0.0, 0.0, g.lift_m])

@@ -50,3 +50,13 @@ class RecoveryMonitor:
         else:
             self.ok = 0
         return None
+
+
+class PushMonitor:
+    """Ends the approach as soon as a push is felt (‖F_meas‖ > push_threshold_N)."""
+
+    def __init__(self, grasp):
+        self.push2 = grasp.push_threshold_N**2
+
+    def __call__(self, t_s: float, p: np.ndarray, p_d: np.ndarray, f_meas: np.ndarray) -> str | None:
+        return f"push felt at t = {t_s:.3f} s" if float(f_meas @ f_meas) > self.push2 else None

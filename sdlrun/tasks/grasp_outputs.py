@@ -19,8 +19,8 @@ from sdlrun.results import write_atomic, write_csv_atomic
 from sdlrun.tasks.common import log_frame
 
 NAN = float("nan")
-#: phases in which a person may push (the admittance is live): transit and recover
-INTERACTION_PHASES = (1, 2)
+#: phases in which a person may push (the admittance is live): transit, recover, approach
+INTERACTION_PHASES = (1, 2, 3)
 
 
 def _plan_metrics(plans) -> dict:

@@ -73,4 +73,4 @@ def ik_settings(exp: Experiment) -> IKSettings:
 def planner_settings(exp: Experiment) -> PlannerSettings:
     p = exp.planner
     return PlannerSettings(p.algorithm, p.time_limit_s, p.range_rad, p.goal_bias, p.check_resolution_rad,
-                           p.simplify, p.max_iterations, joint_window_rad=p.joint_window_rad)
+                           p.simplify, p.max_iterations, p.refine_iterations, joint_window_rad=p.joint_window_rad)
