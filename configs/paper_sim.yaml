@@ -24,7 +24,6 @@ vision:
   pose_method: plane_fit
 planner:
   algorithm: rrt_star
-  time_limit_s: 2.0
 controller:
   admittance: {M_d: 5.0, B_d: 50.0, K_d: 100.0}
   on_release: resume
