@@ -64,6 +64,7 @@ def main() -> None:
         with CollisionScene(urdf, boxes, exp.planner.collision_margin_m, exp.gripper.stroke_m) as scene:
             for name in stats:
                 r = plan_isolated(scene, q0, q1, lo, hi, replace(base, algorithm=name), seed)
+                r.scene = i
                 stats[name].append(r)
     for name, rs in stats.items():
         ok = [r for r in rs if r.solved]
@@ -78,7 +79,7 @@ def main() -> None:
               f"{statistics.median([r.length_raw_rad for r in ok]):.3f} -> simplified "
               f"{statistics.median([r.length_rad for r in ok]):.3f} (medians)")
         print(f"  collision checks/s: median {statistics.median([r.checks_per_s for r in ok]):.0f}")
-        fails = [r.reason for r in rs if not r.solved]
+        fails = [f"scene {r.scene}: {r.reason} ({r.iterations} iterations)" for r in rs if not r.solved]
         if fails:
             print(f"  failures: {fails}")
     walls = []

@@ -16,3 +16,5 @@ forces:
   - {direction: -y, magnitude_N: 18.0, start_s: 4.0, duration_s: 1.5, shape: ramp, ramp_s: 0.1}
 sim:
   max_duration_s: 25.0
+effort:
+  enabled: true   # effort_reduction_pct: operator pull with admittance vs stiff (docs/metrics.md)

@@ -32,3 +32,5 @@ forces:
 sim:
   dt_s: 0.002
   max_duration_s: 20.0
+effort:
+  enabled: true   # effort_reduction_pct: operator pull with admittance vs stiff (docs/metrics.md)

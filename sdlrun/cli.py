@@ -165,3 +165,43 @@ def evaluate_vision(
     path, summary = run_vision_eval(exp, out or default_run_dir(exp), exp.vision.frames)
     typer.echo(summary.T.to_string(header=False, float_format=lambda v: f"{v:.3f}"))
     typer.echo(f"results: {path}")
+
+
+@app.command()
+def report(
+    run_dirs: Annotated[list[Path], typer.Argument(help="Run directories of simulate and/or evaluate-vision.")],
+    out: Annotated[Path | None, typer.Option("--out", help="Output directory (default RUN_DIR/report for one "
+                                                           "run, else results/report/<time>).")] = None,
+    reference: Annotated[Path | None, typer.Option("--reference", help="Paper figures YAML "
+                                                                       "(default data/paper_reference.yaml).")] = None,
+) -> None:
+    """Aggregate runs into report.md, a self-contained report.html and summary.csv.
+
+    Example: sdlrun report results/paper_sim/20261213T030000Z results/smoke_vision/20261213T031000Z
+    """
+    from sdlrun.report.render import write_report
+    from sdlrun.report.runs import ReportInputError, load_runs
+    from sdlrun.report.tables import default_reference_path, load_reference
+
+    try:
+        sims, visions = load_runs(run_dirs)
+    except ReportInputError as e:
+        for line in e.problems:
+            typer.echo(line, err=True)
+        raise typer.Exit(EXIT_BAD_CONFIG) from None
+    ref_path = reference or default_reference_path()
+    try:
+        ref = load_reference(ref_path)
+    except (OSError, ValueError, KeyError) as e:
+        typer.echo(f"{ref_path}: cannot read the paper's figures ({e})", err=True)
+        raise typer.Exit(EXIT_BAD_CONFIG) from None
+    if out is None:
+        if len(run_dirs) == 1:
+            out = run_dirs[0] / "report"
+        else:
+            import datetime as _dt
+
+            out = Path("results") / "report" / _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
+    written = write_report(sims, visions, out, ref)
+    typer.echo(f"report: {out / 'report.md'}, {out / 'report.html'}, {out / 'summary.csv'} "
+               f"({len(written) - 3} figure(s))")

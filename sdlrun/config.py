@@ -13,6 +13,7 @@ from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from sdlrun.core.admittance import AdmittanceGains, check_discrete_stability
+from sdlrun.core.metrics import MetricSettings
 
 Vec3 = tuple[float, float, float]
 PosFloat = Annotated[float, Field(gt=0)]
@@ -23,6 +24,21 @@ Gain = float | tuple[float, float, float]
 _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 UR5E_VELOCITY_LIMITS_RAD_S = (math.pi,) * 6
 UR5E_TORQUE_LIMITS_NM = (150.0, 150.0, 150.0, 28.0, 28.0, 28.0)
+
+
+def unit_direction(v: str | Vec3) -> Vec3:
+    """An axis string ('x', '-y', '+z') or a non-zero 3-vector, as a unit vector (base frame)."""
+    if isinstance(v, str):
+        s = v.strip().lower()
+        sign = -1.0 if s.startswith("-") else 1.0
+        axis = s.lstrip("+-")
+        if axis not in _AXES:
+            raise ValueError(f"axis string must be one of x, y, z with an optional sign, got {v!r}")
+        return tuple(sign * c for c in _AXES[axis])
+    n = math.sqrt(sum(c * c for c in v))
+    if not n > 1e-12:
+        raise ValueError("direction must be non-zero")
+    return tuple(c / n for c in v)
 
 
 class LocatedError(ValueError):
@@ -236,17 +252,7 @@ class ForcePulse(_Model):
     @field_validator("direction")
     @classmethod
     def _unit(cls, v: str | Vec3) -> Vec3:
-        if isinstance(v, str):
-            s = v.strip().lower()
-            sign = -1.0 if s.startswith("-") else 1.0
-            axis = s.lstrip("+-")
-            if axis not in _AXES:
-                raise ValueError(f"axis string must be one of x, y, z with an optional sign, got {v!r}")
-            return tuple(sign * c for c in _AXES[axis])
-        n = math.sqrt(sum(c * c for c in v))
-        if not n > 1e-12:
-            raise ValueError("direction must be non-zero")
-        return tuple(c / n for c in v)
+        return unit_direction(v)
 
     @model_validator(mode="after")
     def _ramp_fits(self) -> ForcePulse:
@@ -276,6 +282,41 @@ class HoldConfig(_Model):
     move_duration_s: PosFloat = 1.0
 
 
+class MetricsConfig(_Model):
+    """Windows and thresholds of the Table II metrics (definitions: docs/metrics.md)."""
+
+    savgol_window_s: PosFloat = Field(0.05, description="Savitzky-Golay differentiator window")
+    savgol_polyorder: int = Field(3, ge=3, le=7, description=">= 3 so that jerk is defined")
+    recovery_band: float = Field(0.05, gt=0.0, lt=1.0, description="recovery: |x - x_d| within this share of its peak")
+    settling_band: float = Field(0.02, gt=0.0, lt=1.0, description="settling: the same with this share")
+    band_floor_m: NonNegFloat = Field(0.002, description="absolute floor of both bands")
+    force_threshold_N: PosFloat = Field(0.5, description="pulse onset and release: applied force above this")
+
+    def settings(self) -> MetricSettings:
+        return MetricSettings(self.savgol_window_s, self.savgol_polyorder, self.recovery_band, self.settling_band,
+                              self.band_floor_m, self.force_threshold_N)
+
+
+class EffortConfig(_Model):
+    """Run-level human-effort study (effort_reduction_pct): a simulated operator's spring-damper hand,
+    whose anchor walks along ``direction`` at ``hand_speed_m_s``, pulls the tool until it has moved
+    ``pull_distance_m`` (or ``time_limit_s`` ends); once with the admittance, once stiff."""
+
+    enabled: bool = False
+    pull_distance_m: PosFloat = 0.05
+    direction: str | Vec3 = (0.0, -1.0, 0.0)
+    hand_stiffness_N_m: PosFloat = 400.0
+    hand_damping_Ns_m: NonNegFloat = 20.0
+    hand_speed_m_s: PosFloat = 0.1
+    force_limit_N: PosFloat = Field(30.0, description="the hand's force saturates here (a comfortable push)")
+    time_limit_s: PosFloat = 4.0
+
+    @field_validator("direction")
+    @classmethod
+    def _unit(cls, v: str | Vec3) -> Vec3:
+        return unit_direction(v)
+
+
 class OutputConfig(_Model):
     """Where results go."""
 
@@ -303,6 +344,8 @@ class Experiment(_Model):
     forces: list[ForcePulse] = []
     sim: SimConfig = SimConfig()
     hold: HoldConfig = HoldConfig()
+    metrics: MetricsConfig = MetricsConfig()
+    effort: EffortConfig = EffortConfig()
     output: OutputConfig = OutputConfig()
 
     @field_validator("forces")

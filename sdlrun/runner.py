@@ -75,5 +75,12 @@ def run_experiment(exp: Experiment, out_dir: Path | None = None,
     write_csv_atomic(run.path / "metrics.csv", metrics)
     write_csv_atomic(run.path / "timing.csv", pd.DataFrame([timing_row(r) for r in results]))
     timing = {str(r.trial): r.timing for r in results}
-    run.write_manifest(complete=True, extra={"trials": exp.trials.count, "timing": timing})
+    extra = {"trials": exp.trials.count, "timing": timing}
+    if exp.effort.enabled:
+        from sdlrun.tasks.effort import run_effort_study
+
+        extra["effort"] = run_effort_study(exp, run.path)
+        if echo:
+            echo(f"effort study: reduction {extra['effort']['effort_reduction_pct']:.1f} % (effort.csv)")
+    run.write_manifest(complete=True, extra=extra)
     return RunSummary(run.path, metrics)

@@ -10,3 +10,5 @@ sim:
   max_duration_s: 4.0
 output:
   plots: true
+effort:
+  enabled: true   # effort_reduction_pct: operator pull with admittance vs stiff (docs/metrics.md)

@@ -236,7 +236,7 @@ def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plo
             tr.grasp()
         except TrialFailed as f:
             outcome, reason = f.outcome, f.reason
-    metrics = write_grasp_outputs(tr, trial_dir, outcome, plots)
+    metrics = write_grasp_outputs(tr, trial_dir, outcome, plots, exp.metrics.settings())
     tr.timing["trial_wall_s"] = time.perf_counter() - t0
     return TrialResult(trial, seed, outcome, reason, metrics, tr.timing)
 

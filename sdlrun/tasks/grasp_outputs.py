@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from sdlrun.control.log import N_COLUMNS
+from sdlrun.core.metrics import MetricSettings, interaction_metrics
 from sdlrun.core.model import predict_deviation
 from sdlrun.results import write_atomic, write_csv_atomic
 from sdlrun.tasks.common import log_frame
@@ -43,7 +44,8 @@ def _plan_metrics(plans) -> dict:
     return out
 
 
-def write_grasp_outputs(tr, trial_dir: Path, outcome: str, plots: bool) -> dict:
+def write_grasp_outputs(tr, trial_dir: Path, outcome: str, plots: bool,
+                        metric_settings: MetricSettings) -> dict:
     """Write the trial's files; return its metrics row (``trial``/``seed``/``outcome`` added by the caller)."""
     log = np.concatenate(tr.logs) if tr.logs else np.zeros((0, N_COLUMNS))
     write_csv_atomic(trial_dir / "timeseries.csv", log_frame(log))
@@ -63,6 +65,8 @@ def write_grasp_outputs(tr, trial_dir: Path, outcome: str, plots: bool) -> dict:
     inter = np.isin(log[:, 37], INTERACTION_PHASES)
     m["max_deviation_cm"] = 100 * float(norm[inter].max()) if inter.any() else NAN
     m["final_deviation_cm"] = 100 * float(norm[inter][-1]) if inter.any() else NAN
+    m.update(interaction_metrics(log[:, 0], log[:, 1:4], log[:, 4:7], log[:, 10:13], log[:, 13:16],
+                                 tr.settings.gains, metric_settings, mask=inter))
     m["steps"] = len(log)
     if plots and len(log) > 1:
         from sdlrun.plots import displacement_plot, force_plot, path3d_plot

@@ -15,6 +15,7 @@ import numpy as np
 from sdlrun.config import Experiment
 from sdlrun.control.loop import AdmittanceExecutor
 from sdlrun.core.forces import ForceProfile
+from sdlrun.core.metrics import interaction_metrics
 from sdlrun.core.model import predict_deviation
 from sdlrun.core.trajectory import MinJerkLine
 from sdlrun.results import write_csv_atomic
@@ -55,6 +56,9 @@ def run_hold_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plot
     t_exec = time.perf_counter() - t0 - t_build
     write_csv_atomic(trial_dir / "timeseries.csv", log_frame(res.log))
     metrics, dev, model = deviation_metrics(res.log, settings.gains)
+    L = res.log
+    metrics.update(interaction_metrics(L[:, 0], L[:, 1:4], L[:, 4:7], L[:, 10:13], L[:, 13:16], settings.gains,
+                                       exp.metrics.settings()))
     metrics["steps"] = res.steps
     if plots and res.steps > 1:
         from sdlrun.plots import displacement_plot, force_plot

@@ -1,0 +1,268 @@
+"""Table II metrics from logged signals: pure functions (numpy/scipy). Definitions: docs/metrics.md.
+
+Notation (all in the robot base frame): x the actual tool position, x_d the nominal one,
+Δ = x − x_d (m), F the external force (N), u the force axis (unit vector of ∫F dt), T the
+sample period. Derivatives come from a Savitzky–Golay differentiator (:mod:`sdlrun.core.signals`).
+The *interaction window* runs from the first pulse onset (‖F_applied‖ > threshold) to the
+release of the last pulse plus the 2 % settling time (or the end of the log if it never settles).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sdlrun.core.model import predict_deviation, response_to_force, settling_time_after
+from sdlrun.core.signals import savgol_derivatives
+
+__all__ = ["MetricSettings", "damping_ratio_from_gains", "deviation_overshoot_pct", "energy_dissipated_J",
+           "force_axis", "force_tracking_rmse_N", "force_work_J", "force_at_samples", "identify_second_order", "interaction_metrics",
+           "log_decrement_zeta", "model_prediction", "pulse_window", "velocity_overshoot_pct"]
+
+NAN = math.nan
+
+
+@dataclass(frozen=True)
+class MetricSettings:
+    """Thresholds and filter of the metrics (config ``metrics``; defaults in docs/metrics.md)."""
+
+    savgol_window_s: float = 0.05
+    savgol_polyorder: int = 3
+    recovery_band: float = 0.05
+    settling_band: float = 0.02
+    band_floor_m: float = 0.002
+    force_threshold_N: float = 0.5
+
+
+def pulse_window(t_s: np.ndarray, F_N: np.ndarray, threshold_N: float) -> tuple[float, float] | None:
+    """(onset, release) times (s): first sample with ‖F‖ > threshold, and the sample after the last one."""
+    active = np.nonzero(np.linalg.norm(F_N, axis=1) > threshold_N)[0]
+    if active.size == 0:
+        return None
+    last = active[-1]
+    release = t_s[last + 1] if last + 1 < t_s.size else t_s[last]
+    return float(t_s[active[0]]), float(release)
+
+
+def force_axis(F_N: np.ndarray) -> np.ndarray:
+    """u = ∫F dt / ‖∫F dt‖ (uniform sampling); zero vector when there is no net force."""
+    s = np.asarray(F_N, float).sum(axis=0)
+    n = float(np.linalg.norm(s))
+    return s / n if n > 0 else np.zeros(3)
+
+
+def force_tracking_rmse_N(F_N, dx_m, dv_m_s, da_m_s2, M, B, K) -> float:
+    """RMSE (N) of F − (M Δẍ + B Δẋ + K Δx) over the samples given (3-D norm, diagonal gains)."""
+    r = np.asarray(F_N) - (np.asarray(M) * da_m_s2 + np.asarray(B) * dv_m_s + np.asarray(K) * dx_m)
+    return float(np.sqrt(np.mean(np.sum(r * r, axis=1)))) if len(r) else NAN
+
+
+def identify_second_order(F_N, x_m, v_m_s, a_m_s2) -> tuple[float, float, float]:
+    """Least-squares (M, B, K) of the scalar model F = M ẍ + B ẋ + K x over the given samples.
+
+    Solves min ‖[ẍ ẋ x] θ − F‖₂ (columns scaled to unit norm for conditioning); nan when the
+    regressors are rank-deficient (e.g. no motion).
+    """
+    A = np.column_stack([a_m_s2, v_m_s, x_m])
+    f = np.asarray(F_N, float)
+    if A.shape[0] < 3 or not np.all(np.isfinite(A)):
+        return (NAN, NAN, NAN)
+    scale = np.linalg.norm(A, axis=0)
+    if np.any(scale == 0):
+        return (NAN, NAN, NAN)
+    theta, _, rank, _ = np.linalg.lstsq(A / scale, f, rcond=None)
+    if rank < 3:
+        return (NAN, NAN, NAN)
+    M, B, K = theta / scale
+    return float(M), float(B), float(K)
+
+
+def damping_ratio_from_gains(M: float, B: float, K: float) -> float:
+    """ζ = B / (2 √(K M)); nan unless M > 0 and K > 0."""
+    return B / (2.0 * math.sqrt(K * M)) if M > 0 and K > 0 else NAN
+
+
+def log_decrement_zeta(t_s, x_m, v_m_s, t_release_s: float, floor_m: float) -> float:
+    """ζ from the logarithmic decrement of the free response after release (nan if < 2 extrema).
+
+    Extrema are where the smoothed velocity changes sign, |x| > floor; successive extrema are half
+    a period apart and alternate in sign, so δ_½ = ln(|x_k| / |x_{k+1}|) = π ζ / √(1 − ζ²) and
+
+        ζ = δ_½ / √(π² + δ_½²)
+
+    averaged over the consecutive pairs found.
+    """
+    after = np.nonzero(np.asarray(t_s) > t_release_s)[0]
+    if after.size < 3:
+        return NAN
+    v = np.asarray(v_m_s)[after]
+    x = np.asarray(x_m)[after]
+    idx = np.nonzero(np.sign(v[1:]) != np.sign(v[:-1]))[0] + 1
+    amps = [abs(x[i]) for i in idx if abs(x[i]) > floor_m]
+    if len(amps) < 2:
+        return NAN
+    d = [math.log(a / b) for a, b in zip(amps[:-1], amps[1:], strict=True) if a > b]
+    if not d:
+        return NAN
+    delta = float(np.mean(d))
+    return delta / math.sqrt(math.pi**2 + delta**2)
+
+
+def energy_dissipated_J(t_s, dv_m_s, B) -> float:
+    """∫ Σ_i B_i Δẋ_i² dt (J), trapezoidal rule."""
+    p = np.sum(np.asarray(B) * np.asarray(dv_m_s) ** 2, axis=1)
+    return float(np.trapezoid(p, t_s)) if len(p) > 1 else NAN
+
+
+def force_work_J(t_s, F_N, v_m_s) -> float:
+    """∫ F · ẋ dt (J): work done by the force on the tool, trapezoidal rule."""
+    p = np.sum(np.asarray(F_N) * np.asarray(v_m_s), axis=1)
+    return float(np.trapezoid(p, t_s)) if len(p) > 1 else NAN
+
+
+def velocity_overshoot_pct(peak_speed_m_s: float, model_peak_speed_m_s: float) -> float:
+    """max(0, 100 (v_peak / v_model − 1)): how much faster than the closed-form model the tool moved."""
+    if not model_peak_speed_m_s > 0:
+        return NAN
+    return max(0.0, 100.0 * (peak_speed_m_s / model_peak_speed_m_s - 1.0))
+
+
+def deviation_overshoot_pct(x_u_m, t_s, t_release_s: float) -> float:
+    """100 (max Δ_u before release / Δ_u at release − 1), ≥ 0: the step overshoot when the pulse
+    lasts long enough for the response to settle (nan if the deviation at release is ~0)."""
+    before = np.asarray(t_s) < t_release_s
+    if not before.any():
+        return NAN
+    xb = np.asarray(x_u_m)[before]
+    level = xb[-1]
+    if abs(level) < 1e-9:
+        return NAN
+    return max(0.0, 100.0 * (float(np.max(xb * np.sign(level))) / abs(level) - 1.0))
+
+
+def _smooth_jumps_mask(F_u: np.ndarray, half_window: int) -> np.ndarray:
+    """False within half a filter window of a force jump (> 10 % of peak in one sample)."""
+    ok = np.ones(F_u.size, bool)
+    peak = float(np.max(np.abs(F_u))) if F_u.size else 0.0
+    for j in np.nonzero(np.abs(np.diff(F_u)) > 0.1 * peak)[0]:
+        ok[max(0, j - half_window):j + half_window + 2] = False
+    return ok
+
+
+#: the metrics.csv columns :func:`interaction_metrics` fills (docs/metrics.md)
+INTERACTION_COLUMNS: tuple[str, ...] = (
+    "force_tracking_rmse_N", "recovery_time_s", "settling_time_s", "damping_ratio", "damping_ratio_method",
+    "damping_ratio_fit", "damping_ratio_design", "identified_M_kg", "identified_B_Ns_m", "identified_K_N_m",
+    "deviation_overshoot_pct", "energy_dissipated_J", "force_work_J", "peak_speed_m_s", "model_peak_speed_m_s",
+    "velocity_overshoot_pct", "peak_jerk_m_s3",
+)
+
+
+def force_at_samples(F_N: np.ndarray) -> np.ndarray:
+    """The force at the sample instants, (F[k−1] + F[k]) / 2 (F[−1] = 0).
+
+    A logged force sample F[k] acts over the period after t_k (zero-order hold), so the state at
+    t_k has seen F up to t_k⁻; the smooth force that a differentiator pairs with it is the mean of
+    the held values on either side (without this a half-period lag biases the identified mass).
+    """
+    F = np.asarray(F_N, float)
+    prev = np.vstack([np.zeros((1,) + F.shape[1:]), F[:-1]])
+    return 0.5 * (prev + F)
+
+
+def _contiguous_span(mask: np.ndarray) -> slice:
+    idx = np.nonzero(mask)[0]
+    return slice(int(idx[0]), int(idx[-1]) + 1) if idx.size else slice(0, 0)
+
+
+def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: MetricSettings = MetricSettings(),
+                        mask=None) -> dict:
+    """The Table II per-trial metrics of one logged execution (keys :data:`INTERACTION_COLUMNS`).
+
+    Inputs are the timeseries.csv columns: t_s (n,), x_m, xd_m, F_applied_N (ground-truth push),
+    F_meas_N (sensor estimate, what the controller saw), each (n, 3), base frame; ``gains`` has
+    diagonal M, B, K (3,). ``mask`` (n,) bool selects the samples where the admittance was live
+    (their contiguous span is used). Without a pulse every value is nan except the design ζ.
+    """
+    M, B, K = (np.asarray(v, float) for v in (gains.M, gains.B, gains.K))
+    out: dict = dict.fromkeys(INTERACTION_COLUMNS, NAN)
+    out["damping_ratio_method"] = "n/a"
+    t = np.asarray(t_s, float)
+    span = _contiguous_span(np.ones(t.size, bool) if mask is None else np.asarray(mask, bool))
+    t, x, xd = t[span], np.asarray(x_m, float)[span], np.asarray(xd_m, float)[span]
+    Fa, Fm = np.asarray(F_applied_N, float)[span], np.asarray(F_meas_N, float)[span]
+    s = settings
+    win = pulse_window(t, Fa, s.force_threshold_N) if t.size > s.savgol_polyorder + 2 else None
+    u0 = force_axis(Fa) if win else np.zeros(3)
+    if not u0.any():
+        u0 = np.array([0.0, -1.0, 0.0])
+    out["damping_ratio_design"] = damping_ratio_from_gains(*(float(u0**2 @ g) for g in (M, B, K)))
+    if win is None:
+        return out
+    onset, release = win
+    dt = float(np.median(np.diff(t)))
+    dev = x - xd
+    dx_s, dv, da = savgol_derivatives(dev, dt, s.savgol_window_s, s.savgol_polyorder, (0, 1, 2))
+    v_x, jerk = savgol_derivatives(x, dt, s.savgol_window_s, s.savgol_polyorder, (1, 3))
+    dnorm = np.linalg.norm(dev, axis=1)
+    out["recovery_time_s"] = settling_time_after(t, dnorm, release, s.recovery_band, s.band_floor_m)
+    settle = settling_time_after(t, dnorm, release, s.settling_band, s.band_floor_m)
+    out["settling_time_s"] = settle
+    end = release + settle if math.isfinite(settle) else t[-1]
+    W = (t >= onset) & (t <= end + 1e-12)
+    u = force_axis(Fa[W])
+    Fm = force_at_samples(Fm)
+    out["force_tracking_rmse_N"] = force_tracking_rmse_N(Fm[W], dev[W], dv[W], da[W], M, B, K)
+    Fu, xu, vu, au = Fm @ u, dev @ u, dv @ u, da @ u
+    half = int(round(s.savgol_window_s / dt)) // 2
+    ok = W & _smooth_jumps_mask(Fu, half)
+    Mi, Bi, Ki = identify_second_order(Fu[ok], xu[ok], vu[ok], au[ok])
+    out.update(identified_M_kg=Mi, identified_B_Ns_m=Bi, identified_K_N_m=Ki)
+    z_fit = damping_ratio_from_gains(Mi, Bi, Ki)
+    z_log = log_decrement_zeta(t[W], (dx_s @ u)[W], vu[W], release, s.band_floor_m)
+    out["damping_ratio_fit"] = z_fit
+    out["damping_ratio"], out["damping_ratio_method"] = (z_log, "log_decrement") if math.isfinite(z_log) \
+        else (z_fit, "fit")
+    out["deviation_overshoot_pct"] = deviation_overshoot_pct(xu[W], t[W], release)
+    out["energy_dissipated_J"] = energy_dissipated_J(t[W], dv[W], B)
+    out["force_work_J"] = force_work_J(t[W], Fa[W], v_x[W])
+    v_model = np.stack([response_to_force(M[i], B[i], K[i], t, Fa[:, i])[1] for i in range(3)], axis=1)
+    out["peak_speed_m_s"] = float(np.max(np.abs(vu[W])))
+    out["model_peak_speed_m_s"] = float(np.max(np.abs((v_model @ u)[W])))
+    out["velocity_overshoot_pct"] = velocity_overshoot_pct(out["peak_speed_m_s"], out["model_peak_speed_m_s"])
+    out["peak_jerk_m_s3"] = float(np.max(np.linalg.norm(jerk[W], axis=1)))
+    return out
+
+
+def model_prediction(gains, t_s, F_N, settings: MetricSettings = MetricSettings()) -> dict:
+    """What the ideal target model (eq10, x_d fixed) gives for a force history: the closed-form
+    counterpart of :func:`interaction_metrics` (peak deviation cm, recovery/settling s, peak speed,
+    energy J, peak jerk (same differentiator), static deflection cm of the largest force)."""
+    t = np.asarray(t_s, float)
+    F = np.asarray(F_N, float)
+    win = pulse_window(t, F, settings.force_threshold_N)
+    if win is None:
+        return {}
+    dev = predict_deviation(gains.M, gains.B, gains.K, t, F)
+    M, B, K = (np.asarray(v, float) for v in (gains.M, gains.B, gains.K))
+    v = np.stack([response_to_force(M[i], B[i], K[i], t, F[:, i])[1] for i in range(3)], axis=1)
+    u = force_axis(F)
+    norm = np.linalg.norm(dev, axis=1)
+    dt = float(np.median(np.diff(t)))
+    (jerk,) = savgol_derivatives(dev, dt, settings.savgol_window_s, settings.savgol_polyorder, (3,))
+    fmax = float(np.max(np.linalg.norm(F, axis=1)))
+    k_u = float(u**2 @ K)
+    return {
+        "max_deviation_cm": 100 * float(norm.max()),
+        "static_deflection_cm": 100 * fmax / k_u if k_u > 0 else math.inf,
+        "recovery_time_s": settling_time_after(t, norm, win[1], settings.recovery_band, settings.band_floor_m),
+        "settling_time_s": settling_time_after(t, norm, win[1], settings.settling_band, settings.band_floor_m),
+        "damping_ratio": damping_ratio_from_gains(float(u**2 @ M), float(u**2 @ B), k_u),
+        "energy_dissipated_J": energy_dissipated_J(t, v, B),
+        "peak_speed_m_s": float(np.max(np.abs(v @ u))),
+        "peak_jerk_m_s3": float(np.max(np.linalg.norm(jerk, axis=1))),
+        "force_tracking_rmse_N": 0.0,
+        "velocity_overshoot_pct": 0.0,
+    }

@@ -1,0 +1,1 @@
+"""``sdlrun report``: Table I / Table II, paper vs physics, figures, summary.csv from run directories."""

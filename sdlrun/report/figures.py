@@ -1,0 +1,108 @@
+"""Report figures (PNG bytes): force and displacement vs time as mean ± std over trials, with the
+closed-form model; 3-D tool paths; vision error vs viewpoint. matplotlib (Agg)."""
+
+from __future__ import annotations
+
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from sdlrun.core.forces import ForceProfile
+from sdlrun.core.metrics import force_axis
+from sdlrun.core.model import predict_deviation
+from sdlrun.report.runs import SimRun, VisionRun
+
+__all__ = ["interaction_figure", "path3d_figure", "vision_figure"]
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buf, format="png", dpi=100, metadata={"Software": None})
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def _band(ax, t, curves, label, color):
+    c = np.stack(curves)
+    mean, std = c.mean(axis=0), c.std(axis=0)
+    ax.plot(t, mean, color=color, label=f"{label} (mean, n={len(curves)})")
+    if len(curves) > 1:
+        ax.fill_between(t, mean - std, mean + std, color=color, alpha=0.25, label=f"{label} ± std")
+
+
+def interaction_figure(run: SimRun) -> bytes | None:
+    """(a) applied and measured force along the force axis, (b) deviation x − x_d along it, with the
+    ideal model (configured gains and pulses), each as mean ± std over trials on a common clock."""
+    logs = run.timeseries()
+    if not logs or not run.exp.forces:
+        return None
+    rate = run.exp.controller.rate_hz
+    t_end = min(float(a[-1, 0]) for a in logs)
+    t = np.arange(0.0, t_end, 1.0 / rate)
+    u = force_axis(np.concatenate([a[:, 10:13] for a in logs]))
+    if not u.any() or t.size < 2:
+        return None
+
+    def along(a, cols):
+        return np.interp(t, a[:, 0], a[:, cols] @ u)
+
+    prof = ForceProfile.from_config(run.exp.forces)
+    F_cfg = np.array([prof.at(float(x)) for x in t])
+    g = run.exp.controller.admittance.gains()
+    model = predict_deviation(g.M, g.B, g.K, t, F_cfg) @ u
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.5, 6), sharex=True)
+    _band(a1, t, [along(a, slice(10, 13)) for a in logs], "applied", "tab:blue")
+    _band(a1, t, [along(a, slice(13, 16)) for a in logs], "measured", "tab:orange")
+    a1.set_ylabel("force along u (N)")
+    a1.set_title(f"{run.exp.name}: (a) force, (b) displacement; u = {np.round(u, 3).tolist()}")
+    dev = [np.interp(t, a[:, 0], (a[:, 1:4] - a[:, 4:7]) @ u) * 100 for a in logs]
+    _band(a2, t, dev, "x − x_d", "tab:green")
+    a2.plot(t, model * 100, "k--", lw=1, label="ideal model (config)")
+    a2.set_ylabel("deviation along u (cm)")
+    a2.set_xlabel("execution time (s)")
+    for ax in (a1, a2):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    return _png(fig)
+
+
+def path3d_figure(run: SimRun) -> bytes | None:
+    """Actual (solid) and nominal (dashed) TCP paths of every trial, base frame."""
+    logs = run.timeseries()
+    if not logs or run.exp.task != "grasp":
+        return None
+    fig = plt.figure(figsize=(6.5, 5.5))
+    ax = fig.add_subplot(projection="3d")
+    for i, a in enumerate(logs):
+        ax.plot(a[:, 1], a[:, 2], a[:, 3], lw=1, label="actual" if i == 0 else None, color="tab:blue")
+        ax.plot(a[:, 4], a[:, 5], a[:, 6], "--", lw=0.8, label="nominal" if i == 0 else None, color="tab:gray")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.set_title(f"{run.exp.name}: TCP paths of {len(logs)} trial(s)")
+    ax.legend(fontsize=8)
+    return _png(fig)
+
+
+def vision_figure(run: VisionRun) -> bytes | None:
+    """Position and rotation error of detected positive frames vs the off-normal viewing angle."""
+    f = run.frames
+    d = f[f.detected.astype(bool) & f.object_present.astype(bool)]
+    if not len(d) or "off_normal_deg" not in d.columns:
+        return None
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
+    a1.scatter(d.off_normal_deg, d.pos_error_cm, s=12)
+    a1.set_xlabel("off-normal angle (deg)")
+    a1.set_ylabel("position error (cm)")
+    a2.scatter(d.off_normal_deg, d.rot_error_deg, s=12, color="tab:orange")
+    a2.set_xlabel("off-normal angle (deg)")
+    a2.set_ylabel("rotation error (deg)")
+    fig.suptitle(f"{run.exp.name}: pose error of {len(d)} detections")
+    for ax in (a1, a2):
+        ax.grid(alpha=0.3)
+    return _png(fig)

@@ -1,0 +1,132 @@
+"""Read finished run directories (``simulate`` and ``evaluate-vision``) for ``sdlrun report``.
+
+Everything is checked before anything is written: a directory that is not a complete sdlrun run
+raises :class:`ReportInputError` with one line per problem, naming the file.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from sdlrun.config import Experiment
+from sdlrun.control.log import COLUMNS
+from sdlrun.loader import ConfigError, load_experiment
+
+__all__ = ["ReportInputError", "SimRun", "VisionRun", "load_runs"]
+
+
+class ReportInputError(Exception):
+    """Run directories that cannot be reported; ``problems`` holds one line each."""
+
+    def __init__(self, problems: list[str]):
+        self.problems = list(problems)
+        super().__init__("\n".join(self.problems))
+
+
+@dataclass
+class SimRun:
+    """A ``simulate`` run: its resolved config, metrics.csv, timing.csv and effort.csv (if any)."""
+
+    path: Path
+    exp: Experiment
+    metrics: pd.DataFrame
+    timing: pd.DataFrame | None
+    effort: pd.DataFrame | None
+
+    def timeseries(self) -> list[np.ndarray]:
+        """Each trial's timeseries.csv as an (n, len(COLUMNS)) array, in trial order (missing skipped)."""
+        out = []
+        for t in self.metrics["trial"]:
+            f = self.path / "trials" / f"{int(t):04d}" / "timeseries.csv"
+            if f.is_file():
+                a = pd.read_csv(f)[list(COLUMNS)].to_numpy(float)
+                if len(a):
+                    out.append(a)
+        return out
+
+
+@dataclass
+class VisionRun:
+    """An ``evaluate-vision`` run: its resolved config and frames.csv."""
+
+    path: Path
+    exp: Experiment
+    frames: pd.DataFrame
+
+    def overlays(self) -> list[Path]:
+        return sorted((self.path / "overlays").glob("*.png"))
+
+
+def _read_csv(path: Path, problems: list[str], required: tuple[str, ...]) -> pd.DataFrame | None:
+    try:
+        df = pd.read_csv(path)
+    except (OSError, ValueError) as e:
+        problems.append(f"{path}: unreadable CSV ({e})")
+        return None
+    missing = [c for c in required if c not in df.columns]
+    if missing:
+        problems.append(f"{path}: missing column(s) {', '.join(missing)}")
+        return None
+    return df
+
+
+def _load_one(path: Path, problems: list[str]) -> SimRun | VisionRun | None:
+    if not path.is_dir():
+        problems.append(f"{path}: not a directory")
+        return None
+    manifest = path / "manifest.json"
+    if not manifest.is_file():
+        problems.append(f"{manifest}: missing (not an sdlrun run directory)")
+        return None
+    try:
+        m = json.loads(manifest.read_text())
+    except (OSError, ValueError) as e:
+        problems.append(f"{manifest}: unreadable ({e})")
+        return None
+    if not m.get("complete", False):
+        problems.append(f"{manifest}: complete is false (the run did not finish)")
+        return None
+    try:
+        exp = load_experiment(path / "config.resolved.yaml")
+    except ConfigError as e:
+        problems.extend(e.problems)
+        return None
+    except OSError as e:
+        problems.append(f"{path / 'config.resolved.yaml'}: {e}")
+        return None
+    if (path / "frames.csv").is_file():
+        frames = _read_csv(path / "frames.csv", problems,
+                           ("frame", "object_present", "detected", "correct", "pos_error_cm", "rot_error_deg",
+                            "latency_ms"))
+        return None if frames is None else VisionRun(path, exp, frames)
+    if (path / "metrics.csv").is_file():
+        metrics = _read_csv(path / "metrics.csv", problems, ("trial", "outcome"))
+        if metrics is None:
+            return None
+        timing = pd.read_csv(path / "timing.csv") if (path / "timing.csv").is_file() else None
+        effort = _read_csv(path / "effort.csv", problems, ("mode", "effort_Ns")) \
+            if (path / "effort.csv").is_file() else None
+        return SimRun(path, exp, metrics, timing, effort)
+    problems.append(f"{path}: neither metrics.csv (simulate) nor frames.csv (evaluate-vision)")
+    return None
+
+
+def load_runs(paths: list[Path]) -> tuple[list[SimRun], list[VisionRun]]:
+    """Load every directory; raise :class:`ReportInputError` listing all problems at once."""
+    problems: list[str] = []
+    sims: list[SimRun] = []
+    visions: list[VisionRun] = []
+    for p in paths:
+        r = _load_one(Path(p), problems)
+        if isinstance(r, SimRun):
+            sims.append(r)
+        elif isinstance(r, VisionRun):
+            visions.append(r)
+    if problems:
+        raise ReportInputError(problems)
+    return sims, visions
