@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from sdlrun.loader import load_experiment
-from sdlrun.planning.rrt import plan_isolated
+from sdlrun.planning.rrt import plan_with_restarts
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.sim.world import World
 from sdlrun.tasks import grasp_setup as gs
@@ -63,7 +63,8 @@ def main() -> None:
     for i, seed, urdf, boxes, q0, q1, lo, hi in problems(exp, args.scenes):
         with CollisionScene(urdf, boxes, exp.planner.collision_margin_m, exp.gripper.stroke_m) as scene:
             for name in stats:
-                r = plan_isolated(scene, q0, q1, lo, hi, replace(base, algorithm=name), seed)
+                r = plan_with_restarts(scene, q0, q1, lo, hi, replace(base, algorithm=name), seed,
+                                       exp.planner.attempts)
                 r.scene = i
                 stats[name].append(r)
     for name, rs in stats.items():
@@ -78,6 +79,7 @@ def main() -> None:
         print(f"  cost first {statistics.median([r.length_first_rad for r in ok]):.3f} rad -> at budget "
               f"{statistics.median([r.length_raw_rad for r in ok]):.3f} -> simplified "
               f"{statistics.median([r.length_rad for r in ok]):.3f} (medians)")
+        print(f"  searches (attempts): {sum(r.attempts for r in rs)} for {len(rs)} scenes")
         print(f"  collision checks/s: median {statistics.median([r.checks_per_s for r in ok]):.0f}")
         fails = [f"scene {r.scene}: {r.reason} ({r.iterations} iterations)" for r in rs if not r.solved]
         if fails:

@@ -147,10 +147,13 @@ def evaluate_vision(
     frames: Annotated[int | None, typer.Option("--frames", min=1, help="Override vision.frames.")] = None,
     out: Annotated[Path | None, typer.Option("--out", help="Run directory (default results/<name>/<time>).")] = None,
     overrides: SetOpt = None,
+    pairs: Annotated[Path | None, typer.Option("--pairs", help="Directory with pairs.csv (template, scene, H[, "
+                                                              "points]): stages 1-3 on real image pairs.")] = None,
 ) -> None:
     """Render seeded RGB-D frames (positives and negatives), run detection and pose, score against truth.
 
     Example: sdlrun evaluate-vision configs/smoke/vision.yaml --frames 12
+    With --pairs DIR: homography on image pairs with known H (pairs.csv, pairs_summary.csv).
     """
     extra = list(overrides or [])
     if frames is not None:
@@ -160,6 +163,19 @@ def evaluate_vision(
     except ConfigError as e:
         _fail_config(e)
     from sdlrun.results import default_run_dir
+
+    if pairs is not None:
+        from sdlrun.tasks.vision_pairs import PairsInputError, run_pairs_eval
+
+        try:
+            path, summary = run_pairs_eval(exp, pairs, out or default_run_dir(exp))
+        except PairsInputError as e:
+            for line in e.problems:
+                typer.echo(line, err=True)
+            raise typer.Exit(EXIT_BAD_CONFIG) from None
+        typer.echo(summary.T.to_string(header=False, float_format=lambda v: f"{v:.3f}"))
+        typer.echo(f"results: {path}")
+        return
     from sdlrun.tasks.vision_eval import run_vision_eval
 
     path, summary = run_vision_eval(exp, out or default_run_dir(exp), exp.vision.frames)

@@ -142,6 +142,7 @@ class VisionConfig(_Model):
     distance_range_m: tuple[PosFloat, PosFloat] = (0.4, 0.6)
     off_normal_range_deg: tuple[NonNegFloat, NonNegFloat] = (0.0, 40.0)
     distractor_texture: str = Field("coffee", description="cover of the distractor book in negative frames")
+    overlays: int = Field(4, ge=0, description="evaluate-vision: overlay images (quad, axes) of the first frames")
 
 
 class PlannerConfig(_Model):
@@ -160,6 +161,7 @@ class PlannerConfig(_Model):
     velocity_scale: float = Field(0.25, gt=0.0, le=1.0, description="of robot.joint_velocity_limits_rad_s")
     acceleration_rad_s2: PosFloat = Field(1.5, description="joint acceleration limit of the time parameterisation")
     max_replans: int = Field(2, ge=0, description="controller.on_release: replan")
+    attempts: int = Field(2, ge=1, le=10, description="fresh seeded searches when one fails; time_limit_s is shared")
 
 
 class GraspConfig(_Model):

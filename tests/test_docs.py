@@ -21,7 +21,7 @@ def test_readme_has_the_two_commands_and_each_cli_command():
     text = (ROOT / "README.md").read_text()
     first_screen = "\n".join(text.splitlines()[:40])
     assert "make demo" in first_screen and "make test" in first_screen
-    for cmd in ("sdlrun simulate", "sdlrun validate", "sdlrun schema"):
+    for cmd in ("sdlrun simulate", "sdlrun validate", "sdlrun schema", "sdlrun report", "sdlrun evaluate-vision"):
         assert cmd in text
 
 

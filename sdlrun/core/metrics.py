@@ -18,7 +18,8 @@ from sdlrun.core.model import predict_deviation, response_to_force, settling_tim
 from sdlrun.core.signals import savgol_derivatives
 
 __all__ = ["MetricSettings", "damping_ratio_from_gains", "deviation_overshoot_pct", "energy_dissipated_J",
-           "force_axis", "force_tracking_rmse_N", "force_work_J", "force_at_samples", "identify_second_order", "interaction_metrics",
+           "force_axis", "force_tracking_rmse_N", "force_work_J", "force_at_samples", "identify_second_order",
+           "interaction_metrics",
            "log_decrement_zeta", "model_prediction", "pulse_window", "velocity_overshoot_pct"]
 
 NAN = math.nan

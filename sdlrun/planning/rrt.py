@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 import multiprocessing as mp
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
@@ -67,6 +67,7 @@ class PlanResult:
     states: int = 0  # planner graph vertices
     collision_checks: int = 0
     checks_per_s: float = float("nan")
+    attempts: int = 1  # searches run (plan_with_restarts)
 
     def row(self) -> dict:
         d = asdict(self)
@@ -208,3 +209,27 @@ def plan_isolated(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray
         proc.join(5.0)
         parent.close()
     return PlanResult(False, f"planner process died (exit code {proc.exitcode})", settings.algorithm)
+
+
+def plan_with_restarts(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: np.ndarray,
+                       upper: np.ndarray, settings: PlannerSettings, seed: int, attempts: int = 1) -> PlanResult:
+    """Up to ``attempts`` isolated searches, each with ``time_limit_s / attempts``; the k-th (k ≥ 1) is
+    seeded with SeedSequence([seed, k]). A search that found no solution restarts from a fresh tree:
+    RRT*'s failures on these scenes are trees trapped behind the holder (the same problem solves with
+    another seed in tens of iterations), not infeasible problems. A start or goal in collision or
+    out of bounds is not retried. ``planning_time_s`` and ``time_to_first_solution_s`` include the
+    time spent by earlier attempts."""
+    per = replace(settings, time_limit_s=settings.time_limit_s / max(1, attempts))
+    spent = 0.0
+    res = PlanResult(False, "no attempt", settings.algorithm)
+    for k in range(max(1, attempts)):
+        s_k = seed if k == 0 else int(np.random.SeedSequence([seed, k]).generate_state(1)[0])
+        res = plan_isolated(scene, q_start, q_goal, lower, upper, per, s_k)
+        res.attempts = k + 1
+        res.time_to_first_solution_s += spent
+        if math.isfinite(res.planning_time_s):
+            spent += res.planning_time_s
+        res.planning_time_s = spent
+        if res.solved or "configuration" in res.reason:
+            break
+    return res

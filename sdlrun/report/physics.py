@@ -27,8 +27,8 @@ def _gains_text(exp) -> str:
 
 
 def _pulse_text(exp) -> str:
-    return "; ".join(f"{p.magnitude_N:g} N along {tuple(round(c, 3) + 0.0 for c in p.direction)} for {p.duration_s:g} s "
-                     f"({p.shape})" for p in exp.forces)
+    return "; ".join(f"{p.magnitude_N:g} N along {tuple(round(c, 3) + 0.0 for c in p.direction)} "
+                     f"for {p.duration_s:g} s ({p.shape})" for p in exp.forces)
 
 
 def paper_vs_physics(sims: list[SimRun], ref: dict) -> list[str]:
@@ -51,8 +51,9 @@ def paper_vs_physics(sims: list[SimRun], ref: dict) -> list[str]:
             zp = float(t2["damping_ratio"][col])
             if z >= 1.0 > zp:
                 a = run.exp.controller.admittance
+                b_needed = 2 * zp * math.sqrt(_s(a.K_d) * _s(a.M_d))
                 lines.append(f"- ζ = B/(2√(KM)) = {z:.3f} ≥ 1: the target model is overdamped and cannot show the "
-                             f"paper's ζ = {zp:g} ({col}); that ζ would need B_d = {2 * zp * math.sqrt(_s(a.K_d) * _s(a.M_d)):.1f} "
+                             f"paper's ζ = {zp:g} ({col}); that ζ would need B_d = {b_needed:.1f} "
                              f"N s/m with these M_d, K_d.")
         fmax = max(p.magnitude_N for p in run.exp.forces)
         for col in ("simulation", "experiment"):

@@ -17,8 +17,8 @@ from sdlrun.results import write_atomic, write_csv_atomic
 
 __all__ = ["SUMMARY_COLUMNS", "write_report"]
 
-SUMMARY_COLUMNS = ("table", "group", "name", "label", "unit", "mean", "std", "n", "p95", "closed_form", "paper_simulation",
-                   "paper_experiment", "source", "note")
+SUMMARY_COLUMNS = ("table", "group", "name", "label", "unit", "mean", "std", "n", "p95", "closed_form",
+                   "paper_simulation", "paper_experiment", "source", "note")
 _HEAD = ("Metric", "Unit", "sdlrun", "p95", "closed form", "paper (sim)", "paper (exp)", "source / note")
 
 
@@ -71,7 +71,8 @@ def _figures(sims: list[SimRun], visions: list[VisionRun]) -> list[tuple[str, st
 def summary_frame(rows: list[tuple[str, Row]]) -> pd.DataFrame:
     """One row per (group, metric); group "all" for Table I, the experiment name for Table II."""
     return pd.DataFrame([{
-        "table": r.table, "group": group, "name": r.key, "label": r.label, "unit": r.unit, "mean": r.mean, "std": r.std, "n": r.n,
+        "table": r.table, "group": group, "name": r.key, "label": r.label, "unit": r.unit,
+        "mean": r.mean, "std": r.std, "n": r.n,
         "p95": r.p95, "closed_form": r.model, "paper_simulation": r.paper_simulation,
         "paper_experiment": r.paper_experiment, "source": r.source,
         "note": r.ours if r.ours.startswith("n/a") else r.model_note,

@@ -112,6 +112,10 @@ def _load_one(path: Path, problems: list[str]) -> SimRun | VisionRun | None:
         effort = _read_csv(path / "effort.csv", problems, ("mode", "effort_Ns")) \
             if (path / "effort.csv").is_file() else None
         return SimRun(path, exp, metrics, timing, effort)
+    if (path / "pairs.csv").is_file():
+        problems.append(f"{path}: an evaluate-vision --pairs run (pairs_summary.csv is its summary); report reads "
+                        "simulate and evaluate-vision frame runs")
+        return None
     problems.append(f"{path}: neither metrics.csv (simulate) nor frames.csv (evaluate-vision)")
     return None
 

@@ -32,7 +32,7 @@ from sdlrun.core.grasp import book_from_cover, grasp_candidates
 from sdlrun.core.joint_trajectory import JointTrajectory
 from sdlrun.core.trajectory import HoldPose, MinJerkLine
 from sdlrun.planning.ik import solve_ik
-from sdlrun.planning.rrt import PlanResult, plan_isolated
+from sdlrun.planning.rrt import PlanResult, plan_with_restarts
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.sim.book import T_W_cover, cover_template
 from sdlrun.sim.camera import render
@@ -92,7 +92,8 @@ class GraspTrial:
     def _plan(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray) -> JointPathReference:
         t0 = time.perf_counter()
         seed = self.seed + 7919 * len(self.plans)
-        res = plan_isolated(scene, q_from, q_to, self.lo, self.hi, gs.planner_settings(self.exp), seed)
+        res = plan_with_restarts(scene, q_from, q_to, self.lo, self.hi, gs.planner_settings(self.exp), seed,
+                                 self.exp.planner.attempts)
         self.timing["plan_wall_s"] = self.timing.get("plan_wall_s", 0.0) + time.perf_counter() - t0
         self.plans.append(res)
         if not res.solved:

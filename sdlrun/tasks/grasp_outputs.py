@@ -40,6 +40,7 @@ def _plan_metrics(plans) -> dict:
         "plan_collision_checks": first.collision_checks,
         "plan_hit_time_limit": any(p.hit_time_limit for p in plans),
         "plans": len(plans),
+        "plan_attempts": sum(p.attempts for p in plans),
     }
     return out
 

@@ -18,11 +18,12 @@ import pybullet as pb
 
 from sdlrun.config import Experiment
 from sdlrun.core.frames import geodesic_angle_rad, inverse, rot_z, transform
-from sdlrun.results import RunDir, write_csv_atomic
+from sdlrun.results import RunDir, write_atomic, write_csv_atomic
 from sdlrun.sim.book import T_W_cover, add_book, cover_template
 from sdlrun.sim.camera import CameraSpec, look_at, render
 from sdlrun.tasks.common import trial_seed
 from sdlrun.vision.features import Template
+from sdlrun.vision.overlay import overlay_png
 from sdlrun.vision.pipeline import Detector
 
 
@@ -33,7 +34,8 @@ def camera_spec(exp: Experiment) -> CameraSpec:
                       c.pixel_noise_std * s)
 
 
-def evaluate_frames(exp: Experiment, frames: int) -> pd.DataFrame:
+def evaluate_frames(exp: Experiment, frames: int, overlay_dir: Path | None = None) -> pd.DataFrame:
+    """One row per rendered frame; the first ``vision.overlays`` frames also get an overlay PNG."""
     v, o = exp.vision, exp.object
     cid = pb.connect(pb.DIRECT)
     try:
@@ -68,6 +70,11 @@ def evaluate_frames(exp: Experiment, frames: int) -> pd.DataFrame:
                 rot_err = math.degrees(geodesic_angle_rad(det.T_cam_obj[:3, :3], truth[:3, :3]))
             correct = bool(det.found and present and pos_err <= v.correct_position_cm
                            and rot_err <= v.correct_rotation_deg)
+            if overlay_dir is not None and f < v.overlays:
+                tag = f"frame {f}: " + (f"{pos_err:.2f} cm, {rot_err:.1f} deg" if det.found and present
+                                        else ("negative" if not present else det.reason))
+                write_atomic(overlay_dir / f"frame_{f:04d}.png", overlay_png(fr.rgb, fr.K, det.quad_px,
+                                                                             det.T_cam_obj, label=tag))
             t = det.timings_ms
             rows.append({"frame": f, "object_present": present, "detected": det.found, "correct": correct,
                          "pos_error_cm": pos_err, "rot_error_deg": rot_err, "latency_ms": t.get("total", float("nan")),
@@ -102,7 +109,7 @@ def summarise(frames: pd.DataFrame) -> pd.DataFrame:
 
 def run_vision_eval(exp: Experiment, out: Path, frames: int) -> tuple[Path, pd.DataFrame]:
     run = RunDir(out, exp)
-    table = evaluate_frames(exp, frames)
+    table = evaluate_frames(exp, frames, run.path / "overlays")
     write_csv_atomic(run.path / "frames.csv", table)
     summary = summarise(table)
     write_csv_atomic(run.path / "summary.csv", summary)

@@ -2,8 +2,10 @@
 
 eq1: [a, b, c]ᵀ = H [x, y, 1]ᵀ;  eq2: x' = a/c, y' = b/c  (template pixel → scene pixel).
 RANSAC returns an H even from a handful of chance inliers, so a result is accepted only when:
-inliers ≥ min_inliers; the projected template quad is convex and keeps its orientation
-(det of H's upper-left 2×2 > 0); its area is plausible (≥ min_area_frac of the image, ≤ 4× it);
+inliers ≥ min_inliers; the template corners project in front (w = h₃ᵀ[x, y, 1] > 0); the map keeps
+the template's orientation: the Jacobian of eq2 has det J(p) = det(H) / w(p)³ > 0 at the corners,
+which for an affine H is the upper-left 2×2 determinant (that test alone rejects valid steep
+perspective views, where the upper 2×2 of a correct H can be negative); the quad is convex; its area is plausible (≥ min_area_frac of the image, ≤ 4× it);
 every corner angle lies in [20°, 160°]; corners lie near the image (within half a frame outside).
 """
 
@@ -41,11 +43,11 @@ def gate(H: np.ndarray, corners_px: np.ndarray, image_wh: tuple[int, int], min_a
     """None when H passes every gate, else the reason."""
     if not np.all(np.isfinite(H)) or abs(H[2, 2]) < 1e-12:
         return "degenerate homography"
-    if np.linalg.det(H[:2, :2]) <= 0:
-        return "homography flips the template (det of upper 2x2 <= 0)"
-    denom = np.hstack([corners_px, np.ones((4, 1))]) @ H[2]
-    if np.any(denom <= 0):
+    w_c = np.hstack([corners_px, np.ones((4, 1))]) @ H[2]
+    if np.any(w_c * np.sign(H[2, 2]) <= 0):
         return "template corners project behind the camera"
+    if np.linalg.det(H) * np.sign(H[2, 2]) <= 0:  # det J = det H / w³ with w > 0 (H scaled so h33 > 0)
+        return "homography flips the template (det of its Jacobian <= 0)"
     quad = apply_h(H, corners_px)
     if not cv2.isContourConvex(quad.astype(np.float32).reshape(-1, 1, 2)):
         return "projected quad is not convex"

@@ -14,7 +14,7 @@ import numpy as np
 
 from sdlrun.core.planar_pose import euler_paper_eq6, euler_zyx, pose_plane_fit, pose_three_point, quaternion_wxyz
 from sdlrun.vision.features import Matcher, Template, detect, is_binary, make_detector, to_gray
-from sdlrun.vision.homography import estimate
+from sdlrun.vision.homography import HomographyResult, estimate
 
 
 @dataclass
@@ -49,13 +49,9 @@ class Detector:
         return cls(template, v.detector, v.matcher, v.ratio, v.ransac_reproj_px, v.min_inliers, v.max_features,
                    v.pose_method)
 
-    def __call__(self, rgb, depth_m, K: np.ndarray, T_base_cam: np.ndarray | None = None) -> Detection:
-        t: dict[str, float] = {}
-        bad = _check_frame(rgb, depth_m)
-        if bad:
-            return Detection(False, bad)
+    def homography(self, gray: np.ndarray) -> tuple[HomographyResult, dict[str, float]]:
+        """Stages 1–3 on a grayscale image: (result, per-stage wall-clock ms)."""
         t0 = time.perf_counter()
-        gray = to_gray(np.asarray(rgb))
         feats = detect(self.detector, gray)
         t1 = time.perf_counter()
         src, dst = self.matcher.match(self.template_features, feats)
@@ -63,7 +59,17 @@ class Detector:
         hres = estimate(src, dst, self.template.corners_px, (gray.shape[1], gray.shape[0]), self.reproj,
                         self.min_inliers)
         t3 = time.perf_counter()
-        t.update(features=1e3 * (t1 - t0), matching=1e3 * (t2 - t1), homography=1e3 * (t3 - t2))
+        return hres, {"features": 1e3 * (t1 - t0), "matching": 1e3 * (t2 - t1), "homography": 1e3 * (t3 - t2)}
+
+    def __call__(self, rgb, depth_m, K: np.ndarray, T_base_cam: np.ndarray | None = None) -> Detection:
+        t: dict[str, float] = {}
+        bad = _check_frame(rgb, depth_m)
+        if bad:
+            return Detection(False, bad)
+        t0 = time.perf_counter()
+        gray = to_gray(np.asarray(rgb))
+        hres, t = self.homography(gray)
+        t3 = time.perf_counter()
         if not hres.ok:
             return Detection(False, hres.reason, inliers=hres.inliers, timings_ms=t)
         fn = pose_plane_fit if self.pose_method == "plane_fit" else pose_three_point

@@ -1,0 +1,102 @@
+"""`evaluate-vision --pairs`: stages 1-3 on photograph pairs with known homographies."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pandas as pd
+import pytest
+from skimage import data as skdata
+
+from sdlrun.cli import app
+
+CONFIG = "configs/smoke/vision.yaml"
+
+
+def tilt_H(deg: float, tpl_wh=(512, 512), out_wh=(800, 700), f=600.0, width_m=0.5, dist_m=1.0) -> np.ndarray:
+    """Template px → scene px for the template as a plane turned by ``deg`` about its vertical axis."""
+    w, h = tpl_wh
+    a = math.radians(deg)
+    K = np.array([[f, 0, out_wh[0] / 2], [0, f, out_wh[1] / 2], [0, 0, 1]])
+    R = np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
+    s = width_m / w
+    A = np.array([[s, 0, -w / 2 * s], [0, s, -h / 2 * s], [0, 0, 1]])
+    return K @ np.column_stack([R[:, 0], R[:, 1], [0, 0, dist_m]]) @ A
+
+
+def write_pair(d: Path, name: str, tpl: np.ndarray, H: np.ndarray, out_wh, points: bool = True) -> dict:
+    cv2.imwrite(str(d / "template.png"), cv2.cvtColor(tpl, cv2.COLOR_RGB2BGR))
+    scene = cv2.warpPerspective(tpl, H, out_wh, borderValue=(90, 90, 90))
+    cv2.imwrite(str(d / f"{name}.png"), cv2.cvtColor(scene, cv2.COLOR_RGB2BGR))
+    np.savetxt(d / f"{name}_H.txt", H)
+    row = {"template": "template.png", "scene": f"{name}.png", "H": f"{name}_H.txt", "points": ""}
+    if points:
+        rng = np.random.default_rng(0)
+        p = rng.uniform(50, 460, (20, 2))
+        q = np.column_stack([p, np.ones(20)]) @ H.T
+        np.savetxt(d / f"{name}_pts.txt", np.column_stack([p, q[:, :2] / q[:, 2:]]))
+        row["points"] = f"{name}_pts.txt"
+    return row
+
+
+@pytest.fixture(scope="module")
+def pairs_dir(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("pairs")
+    tpl = skdata.astronaut()
+    rows = [write_pair(d, "mild", tpl, tilt_H(25), (800, 700)),
+            write_pair(d, "large", tpl, np.diag([2.6, 2.6, 1.0]) @ tilt_H(20, out_wh=(654, 538)), (1700, 1400))]
+    pd.DataFrame(rows).to_csv(d / "pairs.csv", index=False)
+    return d
+
+
+@pytest.fixture(scope="module")
+def steep_dir(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("steep")
+    pd.DataFrame([write_pair(d, "steep", skdata.astronaut(), tilt_H(75), (800, 700))]).to_csv(d / "pairs.csv",
+                                                                                             index=False)
+    return d
+
+
+def _run(runner, pairs: Path, out: Path, *sets: str) -> pd.DataFrame:
+    args = ["evaluate-vision", CONFIG, "--pairs", str(pairs), "--out", str(out)]
+    for s in sets:
+        args += ["--set", s]
+    res = runner.invoke(app, args)
+    assert res.exit_code == 0, res.output
+    return pd.read_csv(out / "pairs.csv")
+
+
+def test_sift_and_orb_recover_known_homographies(runner, pairs_dir, tmp_path):
+    sift = _run(runner, pairs_dir, tmp_path / "sift")
+    assert sift.detected.all()
+    assert (sift.corner_error_px < 1.0).all(), sift
+    assert (sift.transfer_error_px < 1.0).all()
+    orb = _run(runner, pairs_dir, tmp_path / "orb", "vision.detector=orb")
+    assert orb.loc[0, "detected"] and orb.loc[0, "corner_error_px"] < 3.0, orb
+    s = pd.read_csv(tmp_path / "sift" / "pairs_summary.csv")
+    assert s.loc[0, "pairs"] == 2 and s.loc[0, "detected"] == 2
+
+
+def test_steep_view_needs_asift(runner, steep_dir, tmp_path):
+    sift = _run(runner, steep_dir, tmp_path / "sift")
+    assert not sift.loc[0, "detected"]
+    asift = _run(runner, steep_dir, tmp_path / "asift", "vision.detector=asift")
+    assert asift.loc[0, "detected"], asift.loc[0, "reason"]
+    assert asift.loc[0, "corner_error_px"] < 5.0 and asift.loc[0, "transfer_error_px"] < 3.0
+
+
+def test_bad_pairs_file_names_line_and_column(runner, pairs_dir, tmp_path):
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "pairs.csv").write_text("template,scene,H\n" + f"{pairs_dir}/template.png,{pairs_dir}/mild.png,"
+                                   f"{pairs_dir}/mild_H.txt\n" + "nope.png,also.png,\n")
+    (bad / "H.txt").write_text("1 2\n3 4\n")
+    out = tmp_path / "out"
+    res = runner.invoke(app, ["evaluate-vision", CONFIG, "--pairs", str(bad), "--out", str(out)])
+    assert res.exit_code == 2
+    assert f"{bad / 'pairs.csv'}:3: template: file not found: {bad / 'nope.png'}" in res.output
+    assert f"{bad / 'pairs.csv'}:3: H: empty" in res.output
+    assert not out.exists()
