@@ -135,6 +135,9 @@ class VisionConfig(_Model):
     min_inliers: int = Field(15, ge=4)
     max_features: int = Field(2000, ge=50)
     pose_method: Literal["three_point", "plane_fit"] = "plane_fit"
+    image_scale: float = Field(0.4, gt=0.0, le=1.0, description="features on the frame resized by this (speed)")
+    fallback_scale: float | None = Field(0.7, gt=0.0, le=1.0, description="retry at this scale when the first "
+                                         "search fails (null: no retry)")
     correct_position_cm: PosFloat = 2.0
     correct_rotation_deg: PosFloat = 10.0
     frames: int = Field(40, ge=1, description="evaluate-vision: rendered frames")
@@ -143,6 +146,12 @@ class VisionConfig(_Model):
     off_normal_range_deg: tuple[NonNegFloat, NonNegFloat] = (0.0, 40.0)
     distractor_texture: str = Field("coffee", description="cover of the distractor book in negative frames")
     overlays: int = Field(4, ge=0, description="evaluate-vision: overlay images (quad, axes) of the first frames")
+    light_ambient_range: tuple[NonNegFloat, NonNegFloat] = Field((0.45, 0.8), description="evaluate-vision")
+    light_diffuse_range: tuple[NonNegFloat, NonNegFloat] = Field((0.2, 0.5), description="evaluate-vision")
+    occlusion_share: float = Field(0.2, ge=0.0, le=1.0, description="evaluate-vision: positive frames with a bar "
+                                   "(a gripper finger) in front of the cover")
+    occlusion_width_range: tuple[NonNegFloat, NonNegFloat] = Field((0.15, 0.3), description="bar width, share of the "
+                                                                   "cover width")
 
 
 class PlannerConfig(_Model):

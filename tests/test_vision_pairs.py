@@ -74,7 +74,7 @@ def test_sift_and_orb_recover_known_homographies(runner, pairs_dir, tmp_path):
     assert sift.detected.all()
     assert (sift.corner_error_px < 1.0).all(), sift
     assert (sift.transfer_error_px < 1.0).all()
-    orb = _run(runner, pairs_dir, tmp_path / "orb", "vision.detector=orb")
+    orb = _run(runner, pairs_dir, tmp_path / "orb", "vision.detector=orb", "vision.image_scale=1.0")
     assert orb.loc[0, "detected"] and orb.loc[0, "corner_error_px"] < 3.0, orb
     s = pd.read_csv(tmp_path / "sift" / "pairs_summary.csv")
     assert s.loc[0, "pairs"] == 2 and s.loc[0, "detected"] == 2

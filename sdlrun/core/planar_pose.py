@@ -45,15 +45,22 @@ def apply_h(H: np.ndarray, pts: np.ndarray) -> np.ndarray:
 def sample_depth(depth_m: np.ndarray, uv: np.ndarray, half_window: int = 2) -> np.ndarray:
     """Median of valid (finite, > 0) depths in a (2r+1)² window around each pixel; nan if none."""
     h, w = depth_m.shape
+    uv = np.asarray(uv, float).reshape(-1, 2)
+    if uv.size == 0:
+        return np.zeros(0)
+    iu, iv = np.rint(uv[:, 0]).astype(np.int64), np.rint(uv[:, 1]).astype(np.int64)
+    inside = (iu >= 0) & (iu < w) & (iv >= 0) & (iv < h)
+    r = np.arange(-half_window, half_window + 1)
+    du, dv = np.meshgrid(r, r)
+    U, V = iu[:, None] + du.ravel(), iv[:, None] + dv.ravel()  # (n, (2r+1)²) window pixels
+    ok = (U >= 0) & (U < w) & (V >= 0) & (V < h)
+    vals = np.full(U.shape, np.nan)
+    vals[ok] = depth_m[V[ok], U[ok]]
+    vals[~(np.isfinite(vals) & (vals > 0))] = np.nan
+    valid = inside & np.isfinite(vals).any(axis=1)
     out = np.full(len(uv), np.nan)
-    for n, (u, v) in enumerate(np.asarray(uv)):
-        iu, iv = int(round(u)), int(round(v))
-        if not (0 <= iu < w and 0 <= iv < h):
-            continue
-        patch = depth_m[max(0, iv - half_window): iv + half_window + 1, max(0, iu - half_window): iu + half_window + 1]
-        good = patch[np.isfinite(patch) & (patch > 0)]
-        if good.size:
-            out[n] = float(np.median(good))
+    if valid.any():
+        out[valid] = np.nanmedian(vals[valid], axis=1)
     return out
 
 

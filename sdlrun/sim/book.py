@@ -46,7 +46,7 @@ def cover_image(name_or_path: str) -> np.ndarray:
 
 def cover_template(name_or_path: str, width_m: float, height_m: float) -> np.ndarray:
     """The cover as it appears on the book (RGB), resized to the cover's aspect ratio."""
-    w, h = int(round(width_m * TEMPLATE_PX_PER_M / 4)), int(round(height_m * TEMPLATE_PX_PER_M / 4))
+    w, h = int(round(width_m * TEMPLATE_PX_PER_M / 2)), int(round(height_m * TEMPLATE_PX_PER_M / 2))
     return cv2.resize(cover_image(name_or_path), (w, h), interpolation=cv2.INTER_AREA)
 
 

@@ -31,6 +31,15 @@ class CameraSpec:
         return intrinsics(self.width, self.height, self.fov_v_deg)
 
 
+@dataclass(frozen=True)
+class Light:
+    """TinyRenderer lighting: direction (world, towards the light), ambient and diffuse coefficients."""
+
+    direction: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    ambient: float = 0.6
+    diffuse: float = 0.35
+
+
 @dataclass
 class Frame:
     rgb: np.ndarray  # (H, W, 3) uint8
@@ -53,14 +62,17 @@ def look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray = np.array([0.0,
     return T
 
 
-def render(cid: int, spec: CameraSpec, T_W_cam: np.ndarray, rng: np.random.Generator | None = None) -> Frame:
+def render(cid: int, spec: CameraSpec, T_W_cam: np.ndarray, rng: np.random.Generator | None = None,
+           light: Light | None = None) -> Frame:
     eye = T_W_cam[:3, 3]
     R = T_W_cam[:3, :3]
     view = pb.computeViewMatrix(eye.tolist(), (eye + R[:, 2]).tolist(), (-R[:, 1]).tolist(), physicsClientId=cid)
     proj = pb.computeProjectionMatrixFOV(spec.fov_v_deg, spec.width / spec.height, spec.near_m, spec.far_m,
                                          physicsClientId=cid)
+    lit = {} if light is None else {"lightDirection": list(light.direction), "lightAmbientCoeff": light.ambient,
+                                    "lightDiffuseCoeff": light.diffuse, "lightSpecularCoeff": 0.05}
     _, _, rgba, dbuf, seg = pb.getCameraImage(spec.width, spec.height, view, proj, renderer=pb.ER_TINY_RENDERER,
-                                              shadow=0, physicsClientId=cid)
+                                              shadow=0, physicsClientId=cid, **lit)
     rgb = np.asarray(rgba, np.uint8).reshape(spec.height, spec.width, 4)[:, :, :3].copy()
     d = np.asarray(dbuf, float).reshape(spec.height, spec.width)
     far, near = spec.far_m, spec.near_m

@@ -10,6 +10,9 @@ precision = correct / detected; recall = correct / frames with the object presen
 from __future__ import annotations
 
 import math
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -20,11 +23,11 @@ from sdlrun.config import Experiment
 from sdlrun.core.frames import geodesic_angle_rad, inverse, rot_z, transform
 from sdlrun.results import RunDir, write_atomic, write_csv_atomic
 from sdlrun.sim.book import T_W_cover, add_book, cover_template
-from sdlrun.sim.camera import CameraSpec, look_at, render
+from sdlrun.sim.camera import CameraSpec, Frame, Light, look_at, render
 from sdlrun.tasks.common import trial_seed
 from sdlrun.vision.features import Template
 from sdlrun.vision.overlay import overlay_png
-from sdlrun.vision.pipeline import Detector
+from sdlrun.vision.pipeline import Detection, Detector
 
 
 def camera_spec(exp: Experiment) -> CameraSpec:
@@ -34,8 +37,24 @@ def camera_spec(exp: Experiment) -> CameraSpec:
                       c.pixel_noise_std * s)
 
 
-def evaluate_frames(exp: Experiment, frames: int, overlay_dir: Path | None = None) -> pd.DataFrame:
-    """One row per rendered frame; the first ``vision.overlays`` frames also get an overlay PNG."""
+@dataclass
+class SampledFrame:
+    """A rendered frame with its ground truth and the sampled conditions."""
+
+    frame: int
+    present: bool
+    image: Frame
+    T_cam_cover: np.ndarray  # (4, 4) simulator truth, camera frame
+    distance_m: float
+    off_normal_deg: float
+    occluded: bool
+    light: Light
+    render_ms: float
+
+
+def sample_frames(exp: Experiment, frames: int) -> Iterator[SampledFrame]:
+    """Seeded frames: viewpoint (distance, angle off the cover normal), lighting, an occluding bar
+    in a share of positive frames, and negatives showing the distractor cover (seed: (run seed, frame))."""
     v, o = exp.vision, exp.object
     cid = pb.connect(pb.DIRECT)
     try:
@@ -47,9 +66,7 @@ def evaluate_frames(exp: Experiment, frames: int, overlay_dir: Path | None = Non
         T_cov = T_W_cover(T_book, o.size_m)
         q_book = pb.getQuaternionFromEuler((0.0, 0.0, math.radians(o.yaw_deg)))
         place, away = T_book[:3, 3].tolist(), [0.8, 5.0, 0.5]
-        detector = Detector.from_config(Template(tpl_img), v)
         spec = camera_spec(exp)
-        rows = []
         for f in range(frames):
             rng = np.random.default_rng(trial_seed(exp.seed, f))
             present = bool(rng.random() >= v.negative_share)
@@ -61,28 +78,64 @@ def evaluate_frames(exp: Experiment, frames: int, overlay_dir: Path | None = Non
             eye = T_cov[:3, 3] + dist * (math.cos(ang) * T_cov[:3, 2] + math.sin(ang) * T_cov[:3, 0])
             eye = eye + np.array([0.0, 0.0, rng.uniform(-0.05, 0.1)])
             T_cam = look_at(eye, T_cov[:3, 3] + rng.uniform(-0.03, 0.03, 3))
-            fr = render(cid, spec, T_cam, rng)
-            det = detector(fr.rgb, fr.depth_m, fr.K)
-            truth = inverse(T_cam) @ T_cov
-            pos_err = rot_err = float("nan")
-            if det.found and present:
-                pos_err = 100 * float(np.linalg.norm(det.T_cam_obj[:3, 3] - truth[:3, 3]))
-                rot_err = math.degrees(geodesic_angle_rad(det.T_cam_obj[:3, :3], truth[:3, :3]))
-            correct = bool(det.found and present and pos_err <= v.correct_position_cm
-                           and rot_err <= v.correct_rotation_deg)
-            if overlay_dir is not None and f < v.overlays:
-                tag = f"frame {f}: " + (f"{pos_err:.2f} cm, {rot_err:.1f} deg" if det.found and present
-                                        else ("negative" if not present else det.reason))
-                write_atomic(overlay_dir / f"frame_{f:04d}.png", overlay_png(fr.rgb, fr.K, det.quad_px,
-                                                                             det.T_cam_obj, label=tag))
-            t = det.timings_ms
-            rows.append({"frame": f, "object_present": present, "detected": det.found, "correct": correct,
-                         "pos_error_cm": pos_err, "rot_error_deg": rot_err, "latency_ms": t.get("total", float("nan")),
-                         "inliers": det.inliers, "reason": det.reason, "distance_m": dist,
-                         "off_normal_deg": math.degrees(abs(ang)),
-                         **{f"{k}_ms": t.get(k, float("nan")) for k in ("features", "matching", "homography", "pose")}})
+            light = Light(tuple(rng.normal(size=3) * [1, 1, 0.3] + [0, 0, 1]), rng.uniform(*v.light_ambient_range),
+                          rng.uniform(*v.light_diffuse_range))
+            occluded = present and bool(rng.random() < v.occlusion_share)
+            bar = _add_bar(cid, T_cov, o.size_m, rng, v.occlusion_width_range, q_book) if occluded else None
+            t0 = time.perf_counter()
+            fr = render(cid, spec, T_cam, rng, light)
+            render_ms = 1e3 * (time.perf_counter() - t0)
+            if bar is not None:
+                pb.removeBody(bar, physicsClientId=cid)
+            yield SampledFrame(f, present, fr, inverse(T_cam) @ T_cov, dist, math.degrees(abs(ang)), occluded, light,
+                               render_ms)
     finally:
         pb.disconnect(cid)
+
+
+def _add_bar(cid, T_cov, size_m, rng, width_range, q_book) -> int:
+    """A dark vertical bar 2 cm in front of the cover over a random share of its width (a finger);
+    returns its body id (removed after the frame)."""
+    w = rng.uniform(*width_range) * size_m[1]
+    offset = rng.uniform(-size_m[1] / 3, size_m[1] / 3)
+    pos = T_cov[:3, 3] + 0.02 * T_cov[:3, 2] + offset * T_cov[:3, 0]
+    vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[0.005, w / 2, 0.6 * size_m[2]],
+                               rgbaColor=[0.25, 0.25, 0.28, 1], physicsClientId=cid)
+    return pb.createMultiBody(0, -1, vis, pos.tolist(), q_book, physicsClientId=cid)
+
+
+def score(det: Detection, sf: SampledFrame, v) -> dict:
+    """The frames.csv row of one detection against the simulator's truth."""
+    pos_err = rot_err = float("nan")
+    truth = sf.T_cam_cover
+    if det.found and sf.present:
+        pos_err = 100 * float(np.linalg.norm(det.T_cam_obj[:3, 3] - truth[:3, 3]))
+        rot_err = math.degrees(geodesic_angle_rad(det.T_cam_obj[:3, :3], truth[:3, :3]))
+    correct = bool(det.found and sf.present and pos_err <= v.correct_position_cm and rot_err <= v.correct_rotation_deg)
+    t = det.timings_ms
+    return {"frame": sf.frame, "object_present": sf.present, "detected": det.found, "correct": correct,
+            "pos_error_cm": pos_err, "rot_error_deg": rot_err, "latency_ms": t.get("total", float("nan")),
+            "inliers": det.inliers, "reason": det.reason, "distance_m": sf.distance_m,
+            "off_normal_deg": sf.off_normal_deg, "occluded": sf.occluded, "light_ambient": sf.light.ambient,
+            **{f"{k}_ms": t.get(k, float("nan")) for k in ("features", "matching", "homography", "pose")}}
+
+
+def evaluate_frames(exp: Experiment, frames: int, overlay_dir: Path | None = None) -> pd.DataFrame:
+    """One row per rendered frame; the first ``vision.overlays`` frames also get an overlay PNG."""
+    v, o = exp.vision, exp.object
+    detector = Detector.from_config(Template(cover_template(o.texture, o.size_m[1], o.size_m[2])), v)
+    rows = []
+    for sf in sample_frames(exp, frames):
+        fr = sf.image
+        det = detector(fr.rgb, fr.depth_m, fr.K)
+        row = score(det, sf, v)
+        rows.append(row)
+        if overlay_dir is not None and sf.frame < v.overlays:
+            tag = f"frame {sf.frame}: " + (f"{row['pos_error_cm']:.2f} cm, {row['rot_error_deg']:.1f} deg"
+                                           if det.found and sf.present else
+                                           ("negative" if not sf.present else det.reason))
+            write_atomic(overlay_dir / f"frame_{sf.frame:04d}.png",
+                         overlay_png(fr.rgb, fr.K, det.quad_px, det.T_cam_obj, label=tag))
     return pd.DataFrame(rows)
 
 

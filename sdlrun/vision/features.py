@@ -58,22 +58,34 @@ class Matcher:
 
     def __init__(self, binary: bool, kind: str = "flann", ratio: float = 0.75):
         self.ratio = ratio
+        self._trained: np.ndarray | None = None  # descriptors the index was built on
         if binary or kind == "bf":
             self._m = cv2.BFMatcher(cv2.NORM_HAMMING if binary else cv2.NORM_L2)
         else:
             self._m = cv2.FlannBasedMatcher({"algorithm": FLANN_KDTREE, "trees": 4}, {"checks": 48})
 
     def match(self, template: Features, scene: Features) -> tuple[np.ndarray, np.ndarray]:
-        """Matched point pairs (template (k, 2), scene (k, 2))."""
+        """Matched point pairs (template (k, 2), scene (k, 2)).
+
+        The matcher's index is built once on the template's descriptors (the FLANN kd-tree is the
+        costly part) and every scene descriptor queries it: for each scene feature, its two nearest
+        template descriptors, kept when d₁ < ratio · d₂.
+        """
         empty = np.zeros((0, 2), np.float32)
-        if template.descriptors is None or scene.descriptors is None or len(scene.points_px) < 2:
+        if template.descriptors is None or len(template.points_px) < 2 or scene.descriptors is None \
+                or len(scene.points_px) < 1:
             return empty, empty
-        pairs = self._m.knnMatch(template.descriptors, scene.descriptors, k=2)
+        if self._trained is not template.descriptors:
+            self._m.clear()
+            self._m.add([template.descriptors])
+            self._m.train()
+            self._trained = template.descriptors
+        pairs = self._m.knnMatch(scene.descriptors, k=2)
         good = [p[0] for p in pairs if len(p) == 2 and p[0].distance < self.ratio * p[1].distance]
         if not good:
             return empty, empty
-        ti = np.fromiter((g.queryIdx for g in good), int)
-        si = np.fromiter((g.trainIdx for g in good), int)
+        si = np.fromiter((g.queryIdx for g in good), int)
+        ti = np.fromiter((g.trainIdx for g in good), int)
         return template.points_px[ti], scene.points_px[si]
 
 

@@ -10,10 +10,11 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
+import cv2
 import numpy as np
 
 from sdlrun.core.planar_pose import euler_paper_eq6, euler_zyx, pose_plane_fit, pose_three_point, quaternion_wxyz
-from sdlrun.vision.features import Matcher, Template, detect, is_binary, make_detector, to_gray
+from sdlrun.vision.features import Features, Matcher, Template, detect, is_binary, make_detector, to_gray
 from sdlrun.vision.homography import HomographyResult, estimate
 
 
@@ -36,30 +37,52 @@ class Detector:
 
     def __init__(self, template: Template, detector: str = "sift", matcher: str = "flann", ratio: float = 0.75,
                  ransac_reproj_px: float = 4.0, min_inliers: int = 15, max_features: int = 2000,
-                 pose_method: str = "plane_fit"):
+                 pose_method: str = "plane_fit", image_scale: float = 1.0, fallback_scale: float | None = None):
         self.template = template
         self.name, self.max_features = detector, max_features
         self.detector = make_detector(detector, max_features)
         self.matcher = Matcher(is_binary(detector), matcher, ratio)
         self.reproj, self.min_inliers, self.pose_method = ransac_reproj_px, min_inliers, pose_method
         self.template_features = template.features(detector, max_features)
+        self.scales = (image_scale,) if fallback_scale is None or fallback_scale <= image_scale \
+            else (image_scale, fallback_scale)
 
     @classmethod
     def from_config(cls, template: Template, v) -> Detector:
         return cls(template, v.detector, v.matcher, v.ratio, v.ransac_reproj_px, v.min_inliers, v.max_features,
-                   v.pose_method)
+                   v.pose_method, v.image_scale, v.fallback_scale)
 
     def homography(self, gray: np.ndarray) -> tuple[HomographyResult, dict[str, float]]:
-        """Stages 1–3 on a grayscale image: (result, per-stage wall-clock ms)."""
-        t0 = time.perf_counter()
-        feats = detect(self.detector, gray)
-        t1 = time.perf_counter()
-        src, dst = self.matcher.match(self.template_features, feats)
-        t2 = time.perf_counter()
-        hres = estimate(src, dst, self.template.corners_px, (gray.shape[1], gray.shape[0]), self.reproj,
-                        self.min_inliers)
-        t3 = time.perf_counter()
-        return hres, {"features": 1e3 * (t1 - t0), "matching": 1e3 * (t2 - t1), "homography": 1e3 * (t3 - t2)}
+        """Stages 1–3 on a grayscale image: (result, per-stage wall-clock ms).
+
+        With ``image_scale`` s < 1 the features come from the image resized by s (area filter) and
+        their points are mapped back, x = (x_s + ½)/s − ½, so H is in full-resolution pixels.
+        OpenCV's SIFT doubles its input for the first octave, so the cost falls roughly as s². When
+        the scaled search fails its gates and ``fallback_scale`` is set, it is repeated once at that
+        scale (a two-level pyramid: cheap first, fine only when needed); stage times add up.
+        """
+        t = {"features": 0.0, "matching": 0.0, "homography": 0.0}
+        hres = HomographyResult(False, "not run")
+        for s in self.scales:
+            t0 = time.perf_counter()
+            if s < 1.0:
+                small = cv2.resize(gray, None, fx=s, fy=s, interpolation=cv2.INTER_AREA)
+                feats = detect(self.detector, small)
+                feats = Features((feats.points_px + 0.5) / s - 0.5, feats.descriptors)
+            else:
+                feats = detect(self.detector, gray)
+            t1 = time.perf_counter()
+            src, dst = self.matcher.match(self.template_features, feats)
+            t2 = time.perf_counter()
+            hres = estimate(src, dst, self.template.corners_px, (gray.shape[1], gray.shape[0]), self.reproj,
+                            self.min_inliers)
+            t3 = time.perf_counter()
+            t["features"] += 1e3 * (t1 - t0)
+            t["matching"] += 1e3 * (t2 - t1)
+            t["homography"] += 1e3 * (t3 - t2)
+            if hres.ok:
+                break
+        return hres, t
 
     def __call__(self, rgb, depth_m, K: np.ndarray, T_base_cam: np.ndarray | None = None) -> Detection:
         t: dict[str, float] = {}
@@ -71,6 +94,7 @@ class Detector:
         hres, t = self.homography(gray)
         t3 = time.perf_counter()
         if not hres.ok:
+            t["total"] = 1e3 * (t3 - t0)
             return Detection(False, hres.reason, inliers=hres.inliers, timings_ms=t)
         fn = pose_plane_fit if self.pose_method == "plane_fit" else pose_three_point
         pose = fn(hres.H, np.asarray(depth_m, float), K, self.template.width_px, self.template.height_px)

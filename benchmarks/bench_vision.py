@@ -1,0 +1,129 @@
+"""Per-frame detection latency on one core: the OpenCV-tutorial baseline vs sdlrun's detector variants,
+on the same seeded rendered frames (640×480), with precision, recall and pose error beside each.
+
+Baseline (OpenCV "Feature Matching + Homography" tutorial): full-frame SIFT with default settings,
+a FLANN matcher built afresh for every frame, ratio 0.7, findHomography(RANSAC, 5 px); the pose is
+then computed by sdlrun's plane fit so that accuracy is comparable.
+
+Run:  .venv/bin/python benchmarks/bench_vision.py [--frames 60] [--config configs/smoke/vision.yaml]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from sdlrun.core.planar_pose import pose_plane_fit  # noqa: E402
+from sdlrun.loader import load_experiment  # noqa: E402
+from sdlrun.sim.book import cover_template  # noqa: E402
+from sdlrun.tasks.vision_eval import sample_frames, score  # noqa: E402
+from sdlrun.vision.features import Template, to_gray  # noqa: E402
+from sdlrun.vision.homography import gate  # noqa: E402
+from sdlrun.vision.pipeline import Detection, Detector  # noqa: E402
+
+
+class TutorialBaseline:
+    """cv2 tutorial pipeline, timed like Detector (features, matching, homography, pose)."""
+
+    def __init__(self, template: Template):
+        self.t = template
+        self.sift = cv2.SIFT_create()
+        self.kp_t, self.des_t = self.sift.detectAndCompute(template.gray, None)
+
+    def __call__(self, rgb, depth, K) -> Detection:
+        t0 = time.perf_counter()
+        gray = to_gray(rgb)
+        kp, des = self.sift.detectAndCompute(gray, None)
+        t1 = time.perf_counter()
+        flann = cv2.FlannBasedMatcher({"algorithm": 1, "trees": 5}, {"checks": 50})
+        good = []
+        if des is not None and len(des) >= 2:
+            good = [m for m, n in (p for p in flann.knnMatch(self.des_t, des, k=2) if len(p) == 2)
+                    if m.distance < 0.7 * n.distance]
+        t2 = time.perf_counter()
+        H = None
+        if len(good) >= 10:
+            src = np.float32([self.kp_t[m.queryIdx].pt for m in good])
+            dst = np.float32([kp[m.trainIdx].pt for m in good])
+            H, _ = cv2.findHomography(src, dst, cv2.RANSAC, 5.0)
+        t3 = time.perf_counter()
+        timings = {"features": 1e3 * (t1 - t0), "matching": 1e3 * (t2 - t1), "homography": 1e3 * (t3 - t2)}
+        if H is None or gate(H, self.t.corners_px, (gray.shape[1], gray.shape[0])):
+            timings["total"] = 1e3 * (t3 - t0)
+            return Detection(False, "no homography", timings_ms=timings)
+        pose = pose_plane_fit(H, np.asarray(depth, float), K, self.t.width_px, self.t.height_px)
+        timings["pose"] = 1e3 * (time.perf_counter() - t3)
+        timings["total"] = 1e3 * (time.perf_counter() - t0)
+        if not pose.ok:
+            return Detection(False, pose.reason, timings_ms=timings)
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = pose.R_cam_obj, pose.p_cam_obj
+        return Detection(True, "ok", T, timings_ms=timings)
+
+
+def pct(v, q):
+    return float(np.percentile(v, q)) if len(v) else float("nan")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--frames", type=int, default=60)
+    ap.add_argument("--config", default=str(ROOT / "configs" / "smoke" / "vision.yaml"))
+    ap.add_argument("--repeats", type=int, default=3, help="timing repeats per frame (median kept)")
+    args = ap.parse_args()
+    cv2.setNumThreads(1)
+    exp = load_experiment(Path(args.config))
+    v, o = exp.vision, exp.object
+    frames = list(sample_frames(exp, args.frames))
+    tpl = Template(cover_template(o.texture, o.size_m[1], o.size_m[2]))
+    variants = {
+        "tutorial baseline": TutorialBaseline(tpl),
+        "sdlrun sift, scale 1.0": Detector.from_config(tpl, v.model_copy(update={"image_scale": 1.0})),
+        "sdlrun sift, scale 0.5": Detector.from_config(tpl, v.model_copy(update={"image_scale": 0.5})),
+        "sdlrun sift, scale 0.4": Detector.from_config(tpl, v.model_copy(update={"image_scale": 0.4})),
+        "sdlrun sift, scale 0.4, fallback 1.0": Detector.from_config(tpl, v.model_copy(update={
+            "image_scale": 0.4, "fallback_scale": 1.0})),
+        "sdlrun sift, scale 0.4, fallback 0.7": Detector.from_config(tpl, v.model_copy(update={
+            "image_scale": 0.4, "fallback_scale": 0.7})),
+        "sdlrun orb, scale 1.0": Detector.from_config(tpl, v.model_copy(update={"detector": "orb",
+                                                                                "image_scale": 1.0})),
+    }
+    print(f"{len(frames)} frames ({sum(f.present for f in frames)} positive, "
+          f"{sum(f.occluded for f in frames)} occluded); render median "
+          f"{statistics.median(f.render_ms for f in frames):.1f} ms/frame (TinyRenderer, CPU)")
+    base_med = None
+    for name, det in variants.items():
+        rows, totals, stages = [], [], {k: [] for k in ("features", "matching", "homography", "pose")}
+        for sf in frames:
+            runs = [det(sf.image.rgb, sf.image.depth_m, sf.image.K) for _ in range(args.repeats)]
+            d = min(runs, key=lambda r: r.timings_ms.get("total", 1e9))  # least-disturbed repeat
+            rows.append(score(d, sf, v))
+            totals.append(statistics.median(r.timings_ms.get("total", float("nan")) for r in runs))
+            for k in stages:
+                if k in d.timings_ms:
+                    stages[k].append(d.timings_ms[k])
+        det_n = sum(r["detected"] for r in rows)
+        correct = sum(r["correct"] for r in rows)
+        pos = sum(r["object_present"] for r in rows)
+        errs = [r["pos_error_cm"] for r in rows if r["correct"]]
+        rots = [r["rot_error_deg"] for r in rows if r["correct"]]
+        med = statistics.median(totals)
+        base_med = base_med or med
+        print(f"\n{name}: latency median {med:.1f} ms, p95 {pct(totals, 95):.1f} ms ({1000 / med:.0f} FPS), "
+              f"speed-up vs baseline {base_med / med:.2f}x")
+        print("  stages (median ms): " + ", ".join(f"{k} {statistics.median(x):.1f}" for k, x in stages.items() if x))
+        print(f"  precision {correct / max(det_n, 1):.3f}, recall {correct / max(pos, 1):.3f}, "
+              f"pos error mean {np.mean(errs):.3f} cm (p95 {pct(errs, 95):.3f}), rot error mean {np.mean(rots):.2f} deg")
+
+
+if __name__ == "__main__":
+    main()
