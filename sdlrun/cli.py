@@ -9,6 +9,7 @@ from typing import Annotated
 import typer
 
 from sdlrun import __version__
+from sdlrun.errors import InputProblems
 from sdlrun.loader import ConfigError, load_experiment
 
 app = typer.Typer(
@@ -42,7 +43,8 @@ def main(
     """sdlrun: simulate, evaluate-vision, report, validate, schema."""
 
 
-def _fail_config(err: ConfigError) -> None:
+def _fail_config(err: InputProblems) -> None:
+    """Print one line per problem and exit 2."""
     for line in err.problems:
         typer.echo(line, err=True)
     raise typer.Exit(EXIT_BAD_CONFIG)
@@ -109,18 +111,32 @@ def schema(
 
 @app.command()
 def simulate(
-    config: Annotated[Path, typer.Argument(help="Experiment YAML file.")],
+    config: Annotated[Path | None, typer.Argument(help="Experiment YAML file (omit with --resume).")] = None,
     out: Annotated[Path | None, typer.Option("--out", help="Run directory (default results/<name>/<time>).")] = None,
     overrides: SetOpt = None,
     trials: Annotated[int | None, typer.Option("--trials", min=1, help="Override trials.count.")] = None,
     seed: Annotated[int | None, typer.Option("--seed", min=0, help="Override the run seed.")] = None,
     gui: Annotated[bool, typer.Option("--gui", help="Open the PyBullet GUI.")] = False,
     quiet: Annotated[bool, typer.Option("--quiet", help="Print only the run directory and summary.")] = False,
+    workers: Annotated[int, typer.Option("--workers", min=1, help="Local worker processes.")] = 1,
+    executor: Annotated[str, typer.Option("--executor", help="local (process pool) or ray.")] = "local",
+    address: Annotated[str | None, typer.Option("--address", help="Ray cluster address (default: start a "
+                                                                  "local one).")] = None,
+    resume: Annotated[Path | None, typer.Option("--resume", help="Complete an interrupted run directory.")] = None,
+    sweep: Annotated[list[str] | None, typer.Option(
+        "--sweep", help="Sweep a config path, e.g. --sweep controller.admittance.B_d=20,50,80 (repeatable: grid)")] = None,
 ) -> None:
     """Run an experiment's trials in simulation and write a run directory.
 
     Example: sdlrun simulate configs/hold_step.yaml --trials 1 --set forces.0.magnitude_N=6
+    Campaigns: --workers 2, --executor ray, --sweep path=v1,v2, --resume RUN_DIR.
     """
+    from sdlrun.executors import ExecutorUnavailable
+    from sdlrun.progress import make_progress
+
+    if executor not in ("local", "ray"):
+        typer.echo(f"--executor: must be local or ray, got {executor!r}", err=True)
+        raise typer.Exit(EXIT_BAD_CONFIG)
     extra = list(overrides or [])
     if trials is not None:
         extra.append(f"trials.count={trials}")
@@ -128,13 +144,41 @@ def simulate(
         extra.append(f"seed={seed}")
     if gui:
         extra.append("sim.gui=true")
+    if resume is not None:
+        if config is not None or extra or sweep:
+            typer.echo("--resume takes only the run directory (its config.resolved.yaml); drop CONFIG, --set, "
+                       "--trials, --seed, --sweep", err=True)
+            raise typer.Exit(EXIT_BAD_CONFIG)
+        config, out = resume / "config.resolved.yaml", resume
+        if not config.is_file():
+            typer.echo(f"{config}: missing (not an sdlrun run directory)", err=True)
+            raise typer.Exit(EXIT_BAD_CONFIG)
+    if config is None:
+        typer.echo("missing CONFIG (or --resume RUN_DIR)", err=True)
+        raise typer.Exit(EXIT_BAD_CONFIG)
+    from sdlrun.sweep import SweepError, expand_sweep
+
     try:
         exp = load_experiment(config, extra)
+        points = expand_sweep(config, extra, list(sweep or []), exp)
     except ConfigError as e:
         _fail_config(e)
-    from sdlrun.runner import run_experiment
+    except SweepError as e:
+        _fail_config(e)
+    opts = {"executor": executor, "workers": workers, "address": address, "resume": resume is not None}
+    progress = make_progress(quiet, typer.echo)
+    try:
+        if points:
+            from sdlrun.sweep import run_sweep
 
-    summary = run_experiment(exp, out_dir=out, echo=None if quiet else typer.echo)
+            summary = run_sweep(exp, points, out, progress, None if quiet else typer.echo, **opts)
+        else:
+            from sdlrun.runner import run_experiment
+
+            summary = run_experiment(exp, out_dir=out, echo=None if quiet else typer.echo, progress=progress, **opts)
+    except ExecutorUnavailable as e:
+        typer.echo(str(e), err=True)
+        raise typer.Exit(EXIT_BAD_CONFIG) from None
     typer.echo(summary.table())
     typer.echo(f"results: {summary.run_dir}")
     if summary.failed_runs:
@@ -170,9 +214,7 @@ def evaluate_vision(
         try:
             path, summary = run_pairs_eval(exp, pairs, out or default_run_dir(exp))
         except PairsInputError as e:
-            for line in e.problems:
-                typer.echo(line, err=True)
-            raise typer.Exit(EXIT_BAD_CONFIG) from None
+            _fail_config(e)
         typer.echo(summary.T.to_string(header=False, float_format=lambda v: f"{v:.3f}"))
         typer.echo(f"results: {path}")
         return
@@ -200,11 +242,9 @@ def report(
     from sdlrun.report.tables import default_reference_path, load_reference
 
     try:
-        sims, visions = load_runs(run_dirs)
+        sims, visions, sweeps = load_runs(run_dirs)
     except ReportInputError as e:
-        for line in e.problems:
-            typer.echo(line, err=True)
-        raise typer.Exit(EXIT_BAD_CONFIG) from None
+        _fail_config(e)
     ref_path = reference or default_reference_path()
     try:
         ref = load_reference(ref_path)
@@ -218,6 +258,10 @@ def report(
             import datetime as _dt
 
             out = Path("results") / "report" / _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
-    written = write_report(sims, visions, out, ref)
+    written = write_report(sims, visions, out, ref, sweeps)
     typer.echo(f"report: {out / 'report.md'}, {out / 'report.html'}, {out / 'summary.csv'} "
                f"({len(written) - 3} figure(s))")
+
+
+if __name__ == "__main__":
+    app()

@@ -38,6 +38,8 @@ def unit_direction(v: str | Vec3) -> Vec3:
     n = math.sqrt(sum(c * c for c in v))
     if not n > 1e-12:
         raise ValueError("direction must be non-zero")
+    if abs(n - 1.0) < 1e-12:  # idempotent: re-validating a resolved config leaves it bit-identical
+        return tuple(float(c) for c in v)
     return tuple(c / n for c in v)
 
 
@@ -328,6 +330,23 @@ class EffortConfig(_Model):
         return unit_direction(v)
 
 
+class SweepConfig(_Model):
+    """A parameter study: every point is a sub-run (``points/pNNN``) with its own resolved config."""
+
+    mode: Literal["grid", "zip"] = Field("grid", description="grid: every combination; zip: i-th values together")
+    parameters: dict[str, list[float | int | bool | str | list[float]]] = Field(
+        ..., min_length=1, description="config path -> values, e.g. controller.admittance.B_d: [20, 50, 80]")
+
+    @model_validator(mode="after")
+    def _shapes(self) -> SweepConfig:
+        for k, v in self.parameters.items():
+            if not v:
+                raise LocatedError(("parameters", k), "needs at least one value")
+        if self.mode == "zip" and len({len(v) for v in self.parameters.values()}) > 1:
+            raise LocatedError(("parameters",), "zip needs the same number of values for every parameter")
+        return self
+
+
 class OutputConfig(_Model):
     """Where results go."""
 
@@ -357,6 +376,7 @@ class Experiment(_Model):
     hold: HoldConfig = HoldConfig()
     metrics: MetricsConfig = MetricsConfig()
     effort: EffortConfig = EffortConfig()
+    sweep: SweepConfig | None = None
     output: OutputConfig = OutputConfig()
 
     @field_validator("forces")

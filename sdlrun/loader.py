@@ -16,18 +16,15 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from sdlrun.config import Experiment, LocatedError
+from sdlrun.errors import InputProblems
 
 __all__ = ["ConfigError", "load_experiment", "parse_overrides", "validate_data"]
 
 Path_t = tuple[str | int, ...]
 
 
-class ConfigError(Exception):
+class ConfigError(InputProblems):
     """Bad configuration. ``problems`` holds one formatted line per problem."""
-
-    def __init__(self, problems: list[str]):
-        self.problems = list(problems)
-        super().__init__("\n".join(self.problems))
 
 
 def _marks(node: yaml.Node, path: Path_t, out: dict[Path_t, tuple[int, int]], dups: list[tuple[Path_t, yaml.Mark]]):

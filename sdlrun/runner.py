@@ -1,8 +1,12 @@
-"""Run an experiment's trials and write the run directory (serial executor)."""
+"""Run an experiment's trials (any executor), resume an interrupted run, and write the run-level files.
+
+The run-level CSVs are always rebuilt from the trials' ``result.json`` files in trial-id order, so
+serial, ``--workers N``, Ray and resumed runs give byte-identical ``metrics.csv`` and
+``summary.csv``: trial seeds derive from (run seed, trial id), never from completion order.
+"""
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -10,8 +14,14 @@ from pathlib import Path
 import pandas as pd
 
 from sdlrun.config import Experiment
-from sdlrun.results import RunDir, default_run_dir, write_atomic, write_csv_atomic
-from sdlrun.tasks.common import TrialResult, trial_seed
+from sdlrun.core.stats import describe
+from sdlrun.executors import run_trials
+from sdlrun.planner_log import write_planner_log
+from sdlrun.progress import Progress
+from sdlrun.results import RunDir, default_run_dir, write_csv_atomic
+from sdlrun.trial import TrialResult, load_result
+
+__all__ = ["RunSummary", "run_experiment", "run_summary_frame", "timing_row"]
 
 SUMMARY_COLUMNS = ("trial", "outcome", "grasp_success", "pose_error_cm", "rot_error_deg", "path_length_rad",
                    "max_deviation_cm", "recovered_deviation_cm", "final_deviation_cm", "model_rmse_pct_of_peak")
@@ -32,24 +42,6 @@ class RunSummary:
         return self.metrics[cols].to_string(index=False, float_format=lambda v: f"{v:.3f}")
 
 
-def _run_trial(exp: Experiment, trial: int, run: RunDir) -> TrialResult:
-    seed = trial_seed(exp.seed, trial)
-    tdir = run.trial_dir(trial)
-    try:
-        if exp.task == "hold":
-            from sdlrun.tasks.hold import run_hold_trial
-
-            result = run_hold_trial(exp, trial, seed, tdir, plots=exp.output.plots)
-        else:
-            from sdlrun.tasks.grasp import run_grasp_trial
-
-            result = run_grasp_trial(exp, trial, seed, tdir, plots=exp.output.plots)
-    except Exception as e:  # a trial that raises is a recorded outcome; the run goes on
-        result = TrialResult(trial, seed, "error", f"{type(e).__name__}: {e}")
-    write_atomic(tdir / "result.json", json.dumps({**result.row(), "timing": result.timing}, indent=2) + "\n")
-    return result
-
-
 def timing_row(r: TrialResult) -> dict:
     """The wall-clock figures of a trial (timing.csv): scalar timings, and the first plan's."""
     row = {"trial": r.trial, "seed": r.seed}
@@ -62,20 +54,34 @@ def timing_row(r: TrialResult) -> dict:
     return row
 
 
-def run_experiment(exp: Experiment, out_dir: Path | None = None,
-                   echo: Callable[[str], None] | None = None) -> RunSummary:
-    run = RunDir(out_dir or default_run_dir(exp), exp)
-    results: list[TrialResult] = []
-    for trial in range(exp.trials.count):
-        r = _run_trial(exp, trial, run)
-        results.append(r)
-        if echo:
-            echo(f"trial {trial + 1}/{exp.trials.count}: {r.outcome} ({r.reason})")
+def run_summary_frame(metrics: pd.DataFrame) -> pd.DataFrame:
+    """summary.csv of a simulate run: one row per numeric metric (name, mean, std, n, p95), plus the
+    outcome counts; deterministic (from metrics.csv only)."""
+    rows = [{"name": f"outcome_{k}", "mean": float(v), "std": float("nan"), "n": int(len(metrics)), "p95": float("nan")}
+            for k, v in metrics["outcome"].value_counts().sort_index().items()]
+    for col in metrics.columns:
+        if col in ("trial", "seed"):
+            continue
+        s = metrics[col]
+        if s.dtype == bool:
+            s = s.astype(float)
+        if pd.api.types.is_numeric_dtype(s):
+            rows.append({"name": col, **describe(s.tolist())})
+    return pd.DataFrame(rows, columns=["name", "mean", "std", "n", "p95"])
+
+
+def _finish(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None) -> RunSummary:
+    results = [load_result(run.path, t) for t in range(exp.trials.count)]
+    missing = [t for t, r in enumerate(results) if r is None]
+    if missing:
+        raise RuntimeError(f"trials without a result after the run: {missing}")
     metrics = pd.DataFrame([r.row() for r in results])
     write_csv_atomic(run.path / "metrics.csv", metrics)
     write_csv_atomic(run.path / "timing.csv", pd.DataFrame([timing_row(r) for r in results]))
-    timing = {str(r.trial): r.timing for r in results}
-    extra = {"trials": exp.trials.count, "timing": timing}
+    write_csv_atomic(run.path / "summary.csv", run_summary_frame(metrics))
+    if exp.task == "grasp":
+        write_planner_log(run.path / "planner.log", exp, results)
+    extra = {"trials": exp.trials.count, "timing": {str(r.trial): r.timing for r in results}}
     if exp.effort.enabled:
         from sdlrun.tasks.effort import run_effort_study
 
@@ -84,3 +90,29 @@ def run_experiment(exp: Experiment, out_dir: Path | None = None,
             echo(f"effort study: reduction {extra['effort']['effort_reduction_pct']:.1f} % (effort.csv)")
     run.write_manifest(complete=True, extra=extra)
     return RunSummary(run.path, metrics)
+
+
+def run_experiment(exp: Experiment, out_dir: Path | None = None, echo: Callable[[str], None] | None = None,
+                   progress: Progress | None = None, executor: str = "local", workers: int = 1,
+                   address: str | None = None, resume: bool = False) -> RunSummary:
+    """Run (or, with ``resume``, complete) the trials of ``exp`` into a run directory.
+
+    With ``resume`` the directory must exist; trials with a readable ``result.json`` are kept and the
+    rest rerun (their partial files removed first).
+    """
+    path = Path(out_dir) if out_dir is not None else default_run_dir(exp)
+    run = RunDir(path, exp)
+    trials = list(range(exp.trials.count))
+    done = [t for t in trials if resume and load_result(run.path, t) is not None]
+    todo = [t for t in trials if t not in done]
+    if progress is not None:
+        progress.start(len(trials), len(done))
+    exp_json = exp.model_dump_json()
+    try:
+        for r in run_trials(exp_json, run.path, todo, executor, workers, address):
+            if progress is not None:
+                progress.advance(r)
+    finally:
+        if progress is not None:
+            progress.close()
+    return _finish(run, exp, echo)

@@ -87,3 +87,41 @@ def test_failed_detection_is_a_recorded_outcome_and_the_run_goes_on(tmp_path, ru
     m, _ = simulate(runner, tmp_path / "r", "trials.count=2", "vision.min_inliers=100000", "output.plots=false")
     assert list(m.outcome) == ["no_detection", "no_detection"]
     assert all(r.startswith("too few matches") for r in m.reason)
+
+
+def _read_ompl_log(path):
+    """A reader following ompl_benchmark_statistics.py's readBenchmarkLog (header, planners, runs)."""
+    lines = iter(path.read_text().splitlines())
+    assert next(lines).split()[1] == "version"
+    name = next(lines).split()
+    assert name[0] == "Experiment"
+    assert next(lines).split()[0] == "Running" and next(lines).startswith("Starting")
+    assert next(lines).startswith("<<<|")
+    while not next(lines).startswith("|>>>"):
+        pass
+    assert next(lines).split()[-2:] == ["random", "seed"]
+    assert next(lines).split()[-3:] == ["seconds", "per", "run"]
+    assert next(lines).split()[-3:] == ["MB", "per", "run"]
+    assert next(lines).split()[-3:] == ["runs", "per", "planner"]
+    assert next(lines).split()[-3:] == ["collect", "the", "data"]
+    assert next(lines).split()[-2:] == ["enum", "types"]
+    planners = {}
+    for _ in range(int(next(lines).split()[0])):
+        pname = next(lines)
+        for _ in range(int(next(lines).split()[0])):
+            assert " = " in next(lines)
+        props = ["_".join(next(lines).split()[:-1]) for _ in range(int(next(lines).split()[0]))]
+        runs = [dict(zip(props, next(lines).split("; ")[:-1], strict=True)) for _ in range(int(next(lines).split()[0]))]
+        assert next(lines) == "."
+        planners[pname] = runs
+    return planners
+
+
+def test_planner_log_is_in_ompl_benchmark_format(pushed):
+    out, m, _ = pushed
+    planners = _read_ompl_log(out / "planner.log")
+    runs = planners["geometric_RRTstar"]
+    assert len(runs) == int(m.iloc[0].plans)
+    assert runs[0]["solved"] == "1" and float(runs[0]["simplified_solution_length"]) == pytest.approx(
+        m.iloc[0].path_length_rad)
+    assert int(runs[0]["collision_checks"]) == int(m.iloc[0].plan_collision_checks)

@@ -81,9 +81,10 @@ def test_sift_and_orb_recover_known_homographies(runner, pairs_dir, tmp_path):
 
 
 def test_steep_view_needs_asift(runner, steep_dir, tmp_path):
-    sift = _run(runner, steep_dir, tmp_path / "sift")
+    full = "vision.image_scale=1.0"  # accuracy at full resolution (the speed pyramid is for video frames)
+    sift = _run(runner, steep_dir, tmp_path / "sift", full)
     assert not sift.loc[0, "detected"]
-    asift = _run(runner, steep_dir, tmp_path / "asift", "vision.detector=asift")
+    asift = _run(runner, steep_dir, tmp_path / "asift", "vision.detector=asift", full)
     assert asift.loc[0, "detected"], asift.loc[0, "reason"]
     assert asift.loc[0, "corner_error_px"] < 5.0 and asift.loc[0, "transfer_error_px"] < 3.0
 

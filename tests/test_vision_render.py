@@ -114,3 +114,22 @@ def test_malformed_frames_give_no_detection(scene, rgb, depth, reason):
 
     det = Detector(scene[1])(rgb, depth, CameraSpec().K)
     assert not det.found and reason in det.reason
+
+
+def test_detection_does_not_depend_on_earlier_detections(scene):
+    """OpenCV's process-wide RNG (FLANN trees, RANSAC) must not leak between frames or trials."""
+    import cv2
+
+    from sdlrun.vision.pipeline import Detector
+
+    cid, tpl, T_cov, _ = scene
+    a = render(cid, CameraSpec(), _view(T_cov, 0.45, 10))
+    b = render(cid, CameraSpec(), _view(T_cov, 0.55, -30))
+    fresh = Detector(Template(tpl.gray))(b.rgb, b.depth_m, b.K)
+    d = Detector(Template(tpl.gray))
+    d(a.rgb, a.depth_m, a.K)
+    cv2.setRNGSeed(4242)  # and whatever else used the RNG in between
+    cv2.findHomography(np.random.rand(30, 2).astype(np.float32), np.random.rand(30, 2).astype(np.float32), cv2.RANSAC)
+    after = d(b.rgb, b.depth_m, b.K)
+    assert fresh.found and after.found and fresh.inliers == after.inliers
+    assert np.array_equal(fresh.T_cam_obj, after.T_cam_obj)

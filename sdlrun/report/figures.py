@@ -106,3 +106,51 @@ def vision_figure(run: VisionRun) -> bytes | None:
     for ax in (a1, a2):
         ax.grid(alpha=0.3)
     return _png(fig)
+
+
+SWEEP_METRICS = (("max_deviation_cm", "max deviation (cm)"), ("settling_time_s", "settling time (s)"),
+                 ("recovery_time_s", "recovery time (s)"), ("damping_ratio", "identified ζ"),
+                 ("force_tracking_rmse_N", "force-tracking RMSE (N)"), ("energy_dissipated_J", "energy (J)"),
+                 ("peak_jerk_m_s3", "peak jerk (m/s³)"), ("grasp_success", "grasp success"))
+
+
+def sweep_figure(sweep) -> bytes | None:
+    """Each metric (mean ± std over a point's trials) vs the first swept parameter, one line per value
+    of the second (if any)."""
+    params = sweep.parameters
+    if not params:
+        return None
+    x_key = params[0]
+    g_key = params[1] if len(params) > 1 else None
+    rows = []
+    for (_, prow), run in zip(sweep.table.iterrows(), sweep.points, strict=True):
+        m = run.metrics
+        for key, _ in SWEEP_METRICS:
+            if key in m.columns:
+                v = np.asarray(m[key].astype(str).replace({"True": "1", "False": "0"}).astype(float))
+                v = v[np.isfinite(v)]
+                if v.size:
+                    rows.append((key, prow[x_key], prow[g_key] if g_key else None, v.mean(),
+                                 v.std(ddof=1) if v.size > 1 else 0.0))
+    keys = [k for k, _ in SWEEP_METRICS if any(r[0] == k for r in rows)]
+    if not keys:
+        return None
+    ncol = min(4, len(keys))
+    nrow = (len(keys) + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(3.6 * ncol, 3.0 * nrow), squeeze=False)
+    labels = dict(SWEEP_METRICS)
+    for ax, key in zip(axes.ravel(), keys, strict=False):
+        groups = sorted({r[2] for r in rows if r[0] == key}, key=str)
+        for gv in groups:
+            pts = sorted((r for r in rows if r[0] == key and r[2] == gv), key=lambda r: float(r[1]))
+            ax.errorbar([float(r[1]) for r in pts], [r[3] for r in pts], yerr=[r[4] for r in pts], marker="o",
+                        capsize=3, label=f"{g_key.split('.')[-1]} = {gv}" if g_key else None)
+        ax.set_xlabel(x_key.split(".")[-1])
+        ax.set_ylabel(labels[key])
+        ax.grid(alpha=0.3)
+        if g_key:
+            ax.legend(fontsize=7)
+    for ax in axes.ravel()[len(keys):]:
+        ax.set_visible(False)
+    fig.suptitle(f"{sweep.exp.name}: metrics vs {x_key} (mean ± std over trials)")
+    return _png(fig)

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from sdlrun.report.figures import interaction_figure, path3d_figure, vision_figure
+from sdlrun.report.figures import interaction_figure, path3d_figure, sweep_figure, vision_figure
 from sdlrun.report.physics import paper_vs_physics
 from sdlrun.report.runs import SimRun, VisionRun
 from sdlrun.report.tables import Row, fmt, table1, table2
@@ -50,9 +50,13 @@ def _runs_lines(sims: list[SimRun], visions: list[VisionRun]) -> list[str]:
     return lines
 
 
-def _figures(sims: list[SimRun], visions: list[VisionRun]) -> list[tuple[str, str, bytes | Path]]:
+def _figures(sims: list[SimRun], visions: list[VisionRun], sweeps) -> list[tuple[str, str, bytes | Path]]:
     """(file name, caption, PNG bytes or an existing PNG path)."""
     figs: list[tuple[str, str, bytes | Path]] = []
+    for i, sw in enumerate(sweeps):
+        png = sweep_figure(sw)
+        if png:
+            figs.append((f"sweep{i}_metrics.png", f"{sw.exp.name}: metrics vs {', '.join(sw.parameters)}", png))
     for i, r in enumerate(sims):
         for tag, fn, cap in (("interaction", interaction_figure, "force and displacement, mean ± std over trials"),
                              ("path3d", path3d_figure, "3-D TCP paths")):
@@ -87,14 +91,17 @@ def _groups(sims: list[SimRun]) -> list[tuple[str, list[SimRun]]]:
     return list(out.items()) or [("(none)", [])]
 
 
-def write_report(sims: list[SimRun], visions: list[VisionRun], out: Path, ref: dict) -> list[Path]:
+def write_report(sims: list[SimRun], visions: list[VisionRun], out: Path, ref: dict,
+                 sweeps: list | None = None) -> list[Path]:
     """Compute the tables and figures, then write every file (each atomically); return their paths."""
     t1 = table1(sims, visions, ref)
     t2s = [(name, table2(group, ref)) for name, group in _groups(sims)]
     notes = paper_vs_physics(sims, ref)
-    figs = _figures(sims, visions)
+    sweeps = list(sweeps or [])
+    figs = _figures(sims, visions, sweeps)
     runs = _runs_lines(sims, visions)
-    sweep_note = "Sweeps: no sweep runs among the inputs (metric-vs-parameter plots need `sweep:` runs)."
+    sweep_note = (f"Sweeps: {len(sweeps)} ({', '.join(f'{s.exp.name}: {len(s.points)} points' for s in sweeps)})"
+                  if sweeps else "Sweeps: no sweep runs among the inputs (metric-vs-parameter plots need sweep runs).")
     md = ["# sdlrun report", "", "## Runs", "", *[f"- {x}" for x in runs], "",
           "## Table I: vision and grasping", "", _md_table(t1), "",
           *[f"## Table II: compliant interaction ({name})\n\n{_md_table(t2)}\n" for name, t2 in t2s],

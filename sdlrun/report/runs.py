@@ -15,17 +15,14 @@ import pandas as pd
 
 from sdlrun.config import Experiment
 from sdlrun.control.log import COLUMNS
+from sdlrun.errors import InputProblems
 from sdlrun.loader import ConfigError, load_experiment
 
-__all__ = ["ReportInputError", "SimRun", "VisionRun", "load_runs"]
+__all__ = ["ReportInputError", "SimRun", "SweepRun", "VisionRun", "load_runs"]
 
 
-class ReportInputError(Exception):
+class ReportInputError(InputProblems):
     """Run directories that cannot be reported; ``problems`` holds one line each."""
-
-    def __init__(self, problems: list[str]):
-        self.problems = list(problems)
-        super().__init__("\n".join(self.problems))
 
 
 @dataclass
@@ -62,6 +59,21 @@ class VisionRun:
         return sorted((self.path / "overlays").glob("*.png"))
 
 
+@dataclass
+class SweepRun:
+    """A sweep's parent directory: sweep.csv (point, parameters, run_dir) and its points' runs."""
+
+    path: Path
+    exp: Experiment
+    table: pd.DataFrame
+    points: list[SimRun]
+
+    @property
+    def parameters(self) -> list[str]:
+        return list(self.exp.sweep.parameters) if self.exp.sweep else \
+            [c for c in self.table.columns if "." in c]
+
+
 def _read_csv(path: Path, problems: list[str], required: tuple[str, ...]) -> pd.DataFrame | None:
     try:
         df = pd.read_csv(path)
@@ -75,7 +87,7 @@ def _read_csv(path: Path, problems: list[str], required: tuple[str, ...]) -> pd.
     return df
 
 
-def _load_one(path: Path, problems: list[str]) -> SimRun | VisionRun | None:
+def _load_one(path: Path, problems: list[str]) -> SimRun | VisionRun | SweepRun | None:
     if not path.is_dir():
         problems.append(f"{path}: not a directory")
         return None
@@ -99,6 +111,14 @@ def _load_one(path: Path, problems: list[str]) -> SimRun | VisionRun | None:
     except OSError as e:
         problems.append(f"{path / 'config.resolved.yaml'}: {e}")
         return None
+    if (path / "sweep.csv").is_file():
+        table = _read_csv(path / "sweep.csv", problems, ("point", "run_dir"))
+        if table is None:
+            return None
+        points = [_load_one(path / d, problems) for d in table.run_dir]
+        if any(not isinstance(p, SimRun) for p in points):
+            return None
+        return SweepRun(path, exp, table, points)
     if (path / "frames.csv").is_file():
         frames = _read_csv(path / "frames.csv", problems,
                            ("frame", "object_present", "detected", "correct", "pos_error_cm", "rot_error_deg",
@@ -120,17 +140,22 @@ def _load_one(path: Path, problems: list[str]) -> SimRun | VisionRun | None:
     return None
 
 
-def load_runs(paths: list[Path]) -> tuple[list[SimRun], list[VisionRun]]:
-    """Load every directory; raise :class:`ReportInputError` listing all problems at once."""
+def load_runs(paths: list[Path]) -> tuple[list[SimRun], list[VisionRun], list[SweepRun]]:
+    """Load every directory (a sweep contributes its points to the simulate runs); raise
+    :class:`ReportInputError` listing all problems at once."""
     problems: list[str] = []
     sims: list[SimRun] = []
     visions: list[VisionRun] = []
+    sweeps: list[SweepRun] = []
     for p in paths:
         r = _load_one(Path(p), problems)
         if isinstance(r, SimRun):
             sims.append(r)
         elif isinstance(r, VisionRun):
             visions.append(r)
+        elif isinstance(r, SweepRun):
+            sweeps.append(r)
+            sims.extend(r.points)
     if problems:
         raise ReportInputError(problems)
-    return sims, visions
+    return sims, visions, sweeps

@@ -84,7 +84,9 @@ class GraspTrial:
         return self.world.read_arm().q
 
     def _ik(self, T: np.ndarray, q_near: np.ndarray, frame: str, what: str) -> np.ndarray:
+        t0 = time.perf_counter()
         r = solve_ik(self.arm, T[:3, 3], T[:3, :3], q_near, gs.ik_settings(self.exp), self.rng, frame)
+        self.timing["ik_s"] = self.timing.get("ik_s", 0.0) + time.perf_counter() - t0
         if not r.success:
             raise TrialFailed("ik_failed", f"{what}: {r.reason}")
         return r.q
@@ -229,6 +231,7 @@ def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plo
         tr = GraspTrial(exp, seed, world)
         try:
             tr.setup()
+            tr.timing["setup_s"] = time.perf_counter() - t0
             T_B_book = tr.observe()
             tr.targets(T_B_book)
             with CollisionScene(world.urdf, gs.planning_boxes(world, T_B_book, exp.object.size_m),
@@ -237,7 +240,9 @@ def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plo
             tr.grasp()
         except TrialFailed as f:
             outcome, reason = f.outcome, f.reason
+    t_write = time.perf_counter()
     metrics = write_grasp_outputs(tr, trial_dir, outcome, plots, exp.metrics.settings())
+    tr.timing["write_s"] = time.perf_counter() - t_write
     tr.timing["trial_wall_s"] = time.perf_counter() - t0
     return TrialResult(trial, seed, outcome, reason, metrics, tr.timing)
 

@@ -55,10 +55,8 @@ def write_grasp_outputs(tr, trial_dir: Path, outcome: str, plots: bool,
     write_csv_atomic(trial_dir / "plan.csv", pd.DataFrame(rows, columns=["plan", "waypoint"] +
                                                           [f"q{j}_rad" for j in range(1, 7)]))
     write_atomic(trial_dir / "vision.json", json.dumps(tr.vision, indent=2, default=float) + "\n")
-    for i, p in enumerate(tr.plans):
-        tr.timing.setdefault("plans", []).append({"plan": i, "time_to_first_solution_s": p.time_to_first_solution_s,
-                                                  "planning_time_s": p.planning_time_s,
-                                                  "checks_per_s": p.checks_per_s})
+    for i, p in enumerate(tr.plans):  # every plan's record (wall-clock and counts): planner.log, timing
+        tr.timing.setdefault("plans", []).append({"plan": i, **p.row()})
     m = {"grasp_success": outcome == "success",
          "pose_error_cm": NAN, "rot_error_deg": NAN, **tr.metrics, **_plan_metrics(tr.plans)}
     dev = log[:, 1:4] - log[:, 4:7]

@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 
 from sdlrun.config import Experiment
+from sdlrun.errors import InputProblems
 from sdlrun.core.planar_pose import apply_h
 from sdlrun.results import RunDir, write_csv_atomic
 from sdlrun.vision.features import Template
@@ -35,10 +36,8 @@ PAIR_COLUMNS = ("pair", "template", "scene", "detected", "reason", "corner_error
                 "inliers", "latency_ms")
 
 
-class PairsInputError(Exception):
-    def __init__(self, problems: list[str]):
-        self.problems = list(problems)
-        super().__init__("\n".join(self.problems))
+class PairsInputError(InputProblems):
+    """A pairs directory whose pairs.csv or files cannot be used."""
 
 
 @dataclass

@@ -17,6 +17,8 @@ from sdlrun.core.planar_pose import euler_paper_eq6, euler_zyx, pose_plane_fit, 
 from sdlrun.vision.features import Features, Matcher, Template, detect, is_binary, make_detector, to_gray
 from sdlrun.vision.homography import HomographyResult, estimate
 
+OPENCV_RNG_SEED = 20260612
+
 
 @dataclass
 class Detection:
@@ -61,6 +63,10 @@ class Detector:
         the scaled search fails its gates and ``fallback_scale`` is set, it is repeated once at that
         scale (a two-level pyramid: cheap first, fine only when needed); stage times add up.
         """
+        # OpenCV's RNG (FLANN kd-tree construction, RANSAC sampling) is per-thread process state:
+        # reseed it so that a detection depends on its frame only, not on earlier detections in this
+        # process (otherwise serial and parallel campaigns differ).
+        cv2.setRNGSeed(OPENCV_RNG_SEED)
         t = {"features": 0.0, "matching": 0.0, "homography": 0.0}
         hres = HomographyResult(False, "not run")
         for s in self.scales:

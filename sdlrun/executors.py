@@ -1,0 +1,115 @@
+"""Executors: run trial ids and stream back :class:`TrialResult` values as trials finish.
+
+All three run :func:`sdlrun.trial.run_trial`, an importable function (nothing is pickled from
+``__main__``) that writes the trial's directory and, last and atomically, its ``result.json``; a trial
+that raises is recorded there as outcome ``error``. What is shipped per task is the experiment as
+JSON (a few kB) and a trial id; every worker keeps its imported modules and the generated URDF warm
+across the trials it runs.
+
+* ``serial``: in this process.
+* ``local`` (``--workers N``): a ``spawn`` process pool. A worker that dies (segfault, OOM kill)
+  breaks the pool; it is rebuilt and the unfinished trials resubmitted, each at most
+  ``retries`` times, after which the trial is recorded as ``error`` ("worker process died").
+* ``ray`` (``--executor ray [--address ADDR]``): Ray core tasks with ``max_retries`` for system
+  failures; ``ray.init()`` without an address starts a local cluster (temp files under the system
+  temp dir), with one it joins that cluster. Needs the ``sdlrun[ray]`` extra and a filesystem the
+  workers share with the driver (the run directory).
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import secrets
+from collections.abc import Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from pathlib import Path
+
+from sdlrun.trial import TrialResult, error_result, run_trial_json, trial_seed
+
+__all__ = ["ExecutorUnavailable", "run_trials"]
+
+
+class ExecutorUnavailable(RuntimeError):
+    """The requested executor cannot start (e.g. Ray not installed)."""
+
+
+def _serial(exp_json: str, run_path: Path, trials: list[int]) -> Iterator[TrialResult]:
+    for t in trials:
+        yield run_trial_json(exp_json, str(run_path), t)
+
+
+def _local(exp_json: str, run_path: Path, trials: list[int], workers: int, retries: int) -> Iterator[TrialResult]:
+    ctx = mp.get_context("spawn")
+    todo = list(trials)
+    tries = dict.fromkeys(trials, 0)
+    while todo:
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+        futures = {pool.submit(run_trial_json, exp_json, str(run_path), t): t for t in todo}
+        todo = []
+        broken = False
+        pending = set(futures)
+        while pending:
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for f in done:
+                t = futures[f]
+                try:
+                    yield f.result()
+                except BrokenProcessPool:
+                    broken = True
+                    tries[t] += 1
+                    if tries[t] > retries:
+                        yield error_result(t, trial_seed_of(exp_json, t), "worker process died", run_path)
+                    else:
+                        todo.append(t)
+        pool.shutdown(wait=not broken, cancel_futures=True)
+        todo.sort()
+
+
+def trial_seed_of(exp_json: str, trial: int) -> int:
+    import json
+
+    return trial_seed(int(json.loads(exp_json)["seed"]), trial)
+
+
+def _ray(exp_json: str, run_path: Path, trials: list[int], address: str | None, retries: int) -> Iterator[TrialResult]:
+    try:
+        import ray
+    except ImportError as e:
+        raise ExecutorUnavailable("--executor ray needs Ray: pip install 'sdlrun[ray]'") from e
+    started = False
+    if not ray.is_initialized():
+        if address is None and not any(k in os.environ for k in ("RAY_AUTH_TOKEN", "RAY_AUTH_TOKEN_PATH")):
+            # a throwaway local cluster: give it a fresh in-memory token so that Ray does not write one
+            # to ~/.ray/auth_token (its session files stay under the system temp dir)
+            os.environ["RAY_AUTH_TOKEN"] = secrets.token_hex(32)
+        ray.init(address=address, include_dashboard=False, log_to_driver=False, configure_logging=False)
+        started = True
+    try:
+        remote = ray.remote(max_retries=retries)(run_trial_json)
+        refs = {remote.remote(exp_json, str(run_path), t): t for t in trials}
+        pending = list(refs)
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            for ref in done:
+                try:
+                    yield ray.get(ref)
+                except ray.exceptions.RayError as e:  # retries exhausted (node or worker lost)
+                    t = refs[ref]
+                    yield error_result(t, trial_seed_of(exp_json, t), f"ray task failed: {type(e).__name__}", run_path)
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def run_trials(exp_json: str, run_path: Path, trials: list[int], executor: str = "local", workers: int = 1,
+               address: str | None = None, retries: int = 2) -> Iterator[TrialResult]:
+    """Yield each trial's result as it finishes (completion order; callers sort by trial id)."""
+    if executor == "ray":
+        return _ray(exp_json, run_path, trials, address, retries)
+    if executor != "local":
+        raise ExecutorUnavailable(f"unknown executor {executor!r} (local, ray)")
+    if workers <= 1 or len(trials) <= 1:
+        return _serial(exp_json, run_path, trials)
+    return _local(exp_json, run_path, trials, min(workers, len(trials)), retries)

@@ -1,0 +1,121 @@
+"""Parameter sweeps: a ``sweep:`` section (grid or zip over config paths) and ``--sweep path=v1,v2``.
+
+Each point is a complete sub-run ``RUN/points/pNNN`` whose resolved config is the base config with
+the point's values set (through the same override machinery as ``--set``, so a bad value names its
+path), ``sweep`` removed, and the name ``<name>.pNNN``. ``RUN/sweep.csv`` lists the points.
+CLI sweeps form a grid with each other and with the YAML points.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import yaml
+
+from sdlrun.config import Experiment
+from sdlrun.errors import InputProblems
+from sdlrun.loader import ConfigError, load_experiment
+from sdlrun.results import RunDir, default_run_dir, write_csv_atomic
+
+__all__ = ["SweepError", "SweepPoint", "SweepSummary", "expand_sweep", "run_sweep"]
+
+
+class SweepError(InputProblems):
+    """Bad sweep specification or a point whose values do not validate."""
+
+
+@dataclass
+class SweepPoint:
+    index: int
+    params: dict[str, Any]
+    exp: Experiment
+
+    @property
+    def dirname(self) -> str:
+        return f"p{self.index:03d}"
+
+
+def _cli_axes(specs: list[str]) -> dict[str, list[Any]]:
+    axes, problems = {}, []
+    for raw in specs:
+        key, sep, values = raw.partition("=")
+        if not sep or not key.strip() or not values.strip():
+            problems.append(f"--sweep {raw}: expected PATH=V1,V2,..., e.g. controller.admittance.B_d=20,50,80")
+            continue
+        try:
+            axes[key.strip()] = [yaml.safe_load(v) for v in values.split(",")]
+        except yaml.YAMLError:
+            problems.append(f"--sweep {raw}: values must be YAML scalars separated by commas")
+    if problems:
+        raise SweepError(problems)
+    return axes
+
+
+def _combos(mode: str, axes: dict[str, list[Any]]) -> list[dict[str, Any]]:
+    if not axes:
+        return [{}]
+    keys = list(axes)
+    if mode == "zip":
+        return [dict(zip(keys, vals, strict=True)) for vals in zip(*axes.values(), strict=True)]
+    return [dict(zip(keys, vals, strict=True)) for vals in itertools.product(*axes.values())]
+
+
+def expand_sweep(config: Path, overrides: list[str], cli: list[str], exp: Experiment) -> list[SweepPoint]:
+    """The sweep's points, each validated; [] when neither the config nor the CLI sweeps anything."""
+    yaml_points = _combos(exp.sweep.mode, dict(exp.sweep.parameters)) if exp.sweep else [{}]
+    cli_points = _combos("grid", _cli_axes(cli))
+    combos = [{**a, **b} for a in yaml_points for b in cli_points]
+    if combos == [{}]:
+        return []
+    points, problems = [], []
+    for i, params in enumerate(combos):
+        sets = [f"{k}={json.dumps(v)}" for k, v in params.items()] + ["sweep=null", f"name={exp.name}.p{i:03d}"]
+        try:
+            points.append(SweepPoint(i, params, load_experiment(config, list(overrides) + sets)))
+        except ConfigError as e:
+            label = ", ".join(f"{k}={v}" for k, v in params.items())
+            problems += [f"sweep point {i} ({label}): {line}" for line in e.problems]
+    if problems:
+        raise SweepError(problems)
+    return points
+
+
+@dataclass
+class SweepSummary:
+    run_dir: Path
+    points: pd.DataFrame
+    failed_runs: int
+
+    def table(self) -> str:
+        return self.points.to_string(index=False, float_format=lambda v: f"{v:.3f}")
+
+
+def run_sweep(exp: Experiment, points: list[SweepPoint], out: Path | None, progress, echo,
+              executor: str = "local", workers: int = 1, address: str | None = None,
+              resume: bool = False) -> SweepSummary:
+    from sdlrun.runner import run_experiment
+
+    run = RunDir(Path(out) if out is not None else default_run_dir(exp), exp)
+    rows, failed = [], 0
+    for p in points:
+        if echo:
+            echo(f"sweep point {p.index + 1}/{len(points)}: " + ", ".join(f"{k}={v}" for k, v in p.params.items()))
+        s = run_experiment(p.exp, run.path / "points" / p.dirname, echo, progress, executor, workers, address, resume)
+        failed += s.failed_runs
+        m = s.metrics
+        row = {"point": p.index, **{k: v for k, v in p.params.items()}, "run_dir": f"points/{p.dirname}",
+               "trials": len(m)}
+        for col in ("grasp_success", "max_deviation_cm", "settling_time_s", "damping_ratio"):
+            if col in m.columns:
+                row[f"{col}_mean"] = float(pd.to_numeric(m[col], errors="coerce").astype(float).mean())
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    write_csv_atomic(run.path / "sweep.csv", table)
+    run.write_manifest(complete=True, extra={"sweep": {"points": len(points),
+                                                       "parameters": list(points[0].params)}})
+    return SweepSummary(run.path, table, failed)

@@ -1,0 +1,91 @@
+"""One trial, as every executor runs it: an importable function from (experiment JSON, run dir,
+trial id) to a :class:`TrialResult`, whose ``result.json`` is written last and atomically, so a
+trial directory without it is incomplete (``--resume`` reruns it)."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from functools import lru_cache
+from pathlib import Path
+
+from sdlrun.config import Experiment
+from sdlrun.results import write_atomic
+from sdlrun.tasks.common import TrialResult, trial_seed
+
+__all__ = ["TrialResult", "error_result", "load_result", "run_trial", "run_trial_json", "trial_dir", "trial_seed"]
+
+RESULT_FILE = "result.json"
+
+
+def trial_dir(run_path: Path, trial: int) -> Path:
+    return Path(run_path) / "trials" / f"{trial:04d}"
+
+
+def _write(result: TrialResult, tdir: Path) -> TrialResult:
+    payload = {**result.row(), "timing": result.timing}
+    write_atomic(tdir / RESULT_FILE, json.dumps(payload, indent=2, default=_json_default) + "\n")
+    return result
+
+
+def _json_default(v):
+    if hasattr(v, "item"):  # numpy scalars
+        return v.item()
+    if hasattr(v, "tolist"):
+        return v.tolist()
+    raise TypeError(f"not JSON serialisable: {type(v).__name__}")
+
+
+def run_trial(exp: Experiment, trial: int, run_path: Path) -> TrialResult:
+    """Run trial ``trial`` of ``exp`` into ``run_path/trials/<id>``; a trial that raises is ``error``."""
+    seed = trial_seed(exp.seed, trial)
+    tdir = trial_dir(run_path, trial)
+    if tdir.exists():  # leftovers of an interrupted attempt
+        shutil.rmtree(tdir)
+    tdir.mkdir(parents=True)
+    try:
+        if exp.task == "hold":
+            from sdlrun.tasks.hold import run_hold_trial
+
+            result = run_hold_trial(exp, trial, seed, tdir, plots=exp.output.plots)
+        else:
+            from sdlrun.tasks.grasp import run_grasp_trial
+
+            result = run_grasp_trial(exp, trial, seed, tdir, plots=exp.output.plots)
+    except Exception as e:  # a trial that raises is a recorded outcome; the run goes on
+        result = TrialResult(trial, seed, "error", f"{type(e).__name__}: {e}")
+    return _write(result, tdir)
+
+
+@lru_cache(maxsize=4)
+def _experiment(exp_json: str) -> Experiment:
+    return Experiment.model_validate_json(exp_json)
+
+
+def run_trial_json(exp_json: str, run_path: str, trial: int) -> TrialResult:
+    """:func:`run_trial` from the experiment's JSON (what executors ship to workers; parsed once per worker)."""
+    return run_trial(_experiment(exp_json), trial, Path(run_path))
+
+
+def error_result(trial: int, seed: int, reason: str, run_path: Path) -> TrialResult:
+    """Record a trial that could not run (its worker died) as outcome ``error``."""
+    tdir = trial_dir(run_path, trial)
+    tdir.mkdir(parents=True, exist_ok=True)
+    return _write(TrialResult(trial, seed, "error", reason), tdir)
+
+
+def load_result(run_path: Path, trial: int) -> TrialResult | None:
+    """The trial's recorded result, or None when it is missing or unreadable (incomplete trial)."""
+    f = trial_dir(run_path, trial) / RESULT_FILE
+    try:
+        d = json.loads(f.read_text())
+    except (OSError, ValueError):
+        return None
+    timing = d.pop("timing", {})
+    keys = ("trial", "seed", "outcome", "reason")
+    if not all(k in d for k in keys):
+        return None
+    base = [d.pop(k) for k in keys]
+    metrics = {k: (math.nan if v is None else v) for k, v in d.items()}
+    return TrialResult(int(base[0]), int(base[1]), str(base[2]), str(base[3]), metrics, timing)
