@@ -118,7 +118,8 @@ class CameraConfig(_Model):
     far_m: PosFloat = 3.0
     depth_noise_std_m: NonNegFloat = 0.0
     pixel_noise_std: NonNegFloat = 0.0
-    renderer: Literal["auto", "egl", "tiny"] = "auto"
+    renderer: Literal["tiny"] = Field("tiny", description="TinyRenderer (CPU); the EGL plugin loads here but "
+                                      "garbles the cover texture and is slower (docs/vision.md)")
 
     @model_validator(mode="after")
     def _near_far(self) -> CameraConfig:

@@ -166,5 +166,5 @@ def run_vision_eval(exp: Experiment, out: Path, frames: int) -> tuple[Path, pd.D
     write_csv_atomic(run.path / "frames.csv", table)
     summary = summarise(table)
     write_csv_atomic(run.path / "summary.csv", summary)
-    run.write_manifest(complete=True, extra={"frames": frames})
+    run.write_manifest(complete=True, extra={"frames": frames, "renderer": "TinyRenderer (CPU)"})
     return run.path, summary
