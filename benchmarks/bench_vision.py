@@ -87,15 +87,19 @@ def main() -> None:
     tpl = Template(cover_template(o.texture, o.size_m[1], o.size_m[2]))
     variants = {
         "tutorial baseline": TutorialBaseline(tpl),
-        "sdlrun sift, scale 1.0": Detector.from_config(tpl, v.model_copy(update={"image_scale": 1.0})),
-        "sdlrun sift, scale 0.5": Detector.from_config(tpl, v.model_copy(update={"image_scale": 0.5})),
-        "sdlrun sift, scale 0.4": Detector.from_config(tpl, v.model_copy(update={"image_scale": 0.4})),
+        "sdlrun sift, scale 1.0": Detector.from_config(tpl, v.model_copy(update={"image_scale": 1.0,
+                                                                                 "fallback_scale": None})),
+        "sdlrun sift, scale 0.5": Detector.from_config(tpl, v.model_copy(update={"image_scale": 0.5,
+                                                                                 "fallback_scale": None})),
+        "sdlrun sift, scale 0.4": Detector.from_config(tpl, v.model_copy(update={"image_scale": 0.4,
+                                                                                 "fallback_scale": None})),
         "sdlrun sift, scale 0.4, fallback 1.0": Detector.from_config(tpl, v.model_copy(update={
             "image_scale": 0.4, "fallback_scale": 1.0})),
-        "sdlrun sift, scale 0.4, fallback 0.7": Detector.from_config(tpl, v.model_copy(update={
+        "sdlrun sift, scale 0.4, fallback 0.7 (default)": Detector.from_config(tpl, v.model_copy(update={
             "image_scale": 0.4, "fallback_scale": 0.7})),
         "sdlrun orb, scale 1.0": Detector.from_config(tpl, v.model_copy(update={"detector": "orb",
-                                                                                "image_scale": 1.0})),
+                                                                                "image_scale": 1.0,
+                                                                                "fallback_scale": None})),
     }
     print(f"{len(frames)} frames ({sum(f.present for f in frames)} positive, "
           f"{sum(f.occluded for f in frames)} occluded); render median "

@@ -40,31 +40,42 @@ def _serial(exp_json: str, run_path: Path, trials: list[int]) -> Iterator[TrialR
         yield run_trial_json(exp_json, str(run_path), t)
 
 
-def _local(exp_json: str, run_path: Path, trials: list[int], workers: int, retries: int) -> Iterator[TrialResult]:
+def _isolated(ctx, exp_json: str, run_path: Path, trial: int, retries: int, task=run_trial_json) -> TrialResult:
+    """One trial alone in a fresh one-worker pool, retried when its worker dies."""
+    for _ in range(retries + 1):
+        pool = ProcessPoolExecutor(max_workers=1, mp_context=ctx)
+        try:
+            return pool.submit(task, exp_json, str(run_path), trial).result()
+        except BrokenProcessPool:
+            continue
+        finally:
+            pool.shutdown(wait=False, cancel_futures=True)
+    return error_result(trial, trial_seed_of(exp_json, trial), f"worker process died ({retries + 1} attempts)",
+                        run_path)
+
+
+def _local(exp_json: str, run_path: Path, trials: list[int], workers: int, retries: int,
+           task=run_trial_json) -> Iterator[TrialResult]:
+    """A pool of ``workers``; if a worker dies, every unfinished trial is rerun alone (so the trial that
+    kills its worker is identified and the others are not charged for it). ``task`` is the importable
+    trial function (tests substitute one)."""
     ctx = mp.get_context("spawn")
-    todo = list(trials)
-    tries = dict.fromkeys(trials, 0)
-    while todo:
-        pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
-        futures = {pool.submit(run_trial_json, exp_json, str(run_path), t): t for t in todo}
-        todo = []
-        broken = False
-        pending = set(futures)
-        while pending:
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for f in done:
-                t = futures[f]
-                try:
-                    yield f.result()
-                except BrokenProcessPool:
-                    broken = True
-                    tries[t] += 1
-                    if tries[t] > retries:
-                        yield error_result(t, trial_seed_of(exp_json, t), "worker process died", run_path)
-                    else:
-                        todo.append(t)
-        pool.shutdown(wait=not broken, cancel_futures=True)
-        todo.sort()
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+    futures = {pool.submit(task, exp_json, str(run_path), t): t for t in trials}
+    unfinished: list[int] = []
+    pending = set(futures)
+    broken = False
+    while pending:
+        done, pending = wait(pending, return_when=FIRST_COMPLETED)
+        for f in done:
+            try:
+                yield f.result()
+            except BrokenProcessPool:
+                broken = True
+                unfinished.append(futures[f])
+    pool.shutdown(wait=not broken, cancel_futures=True)
+    for t in sorted(unfinished):
+        yield _isolated(ctx, exp_json, run_path, t, retries, task)
 
 
 def trial_seed_of(exp_json: str, trial: int) -> int:

@@ -128,3 +128,23 @@ def test_grasp_trials_serial_and_parallel_identical(runner, tmp_path):
         assert res.exit_code == 0, res.output
     _same_bytes(tmp_path / "serial", tmp_path / "w2")
     assert (tmp_path / "serial" / "planner.log").is_file()
+
+
+def crash_on_trial_1(exp_json: str, run_path: str, trial: int):
+    """A stand-in trial function for the executor test: trial 1 kills its worker process."""
+    from sdlrun.trial import TrialResult
+
+    if trial == 1:
+        os._exit(3)
+    return TrialResult(trial, 0, "ok", "fake trial")
+
+
+def test_a_crashing_worker_is_retried_then_recorded_and_others_survive(tmp_path):
+    from sdlrun.executors import _local
+
+    results = {r.trial: r for r in _local('{"seed": 3}', tmp_path, [0, 1, 2, 3], workers=2, retries=1,
+                                          task=crash_on_trial_1)}
+    assert sorted(results) == [0, 1, 2, 3]
+    assert results[1].outcome == "error" and results[1].reason == "worker process died (2 attempts)"
+    assert all(results[t].outcome == "ok" for t in (0, 2, 3))
+    assert '"outcome": "error"' in (tmp_path / "trials" / "0001" / "result.json").read_text()
