@@ -101,3 +101,29 @@ def test_bad_pairs_file_names_line_and_column(runner, pairs_dir, tmp_path):
     assert f"{bad / 'pairs.csv'}:3: template: file not found: {bad / 'nope.png'}" in res.output
     assert f"{bad / 'pairs.csv'}:3: H: empty" in res.output
     assert not out.exists()
+
+
+def test_real_photo_pair_with_measured_ground_truth(runner, tmp_path):
+    """Middlebury 'Motorcycle' (scikit-image's stereo_motorcycle): a real rectified photo pair whose
+    structured-light disparity gives ground-truth correspondences, (x, y) -> (x - d, y). The template
+    is the textured back wall (planar in part: disparity 8-14 px across it); H is the least-squares
+    homography of its correspondences, so the transfer error is the fair measure."""
+    left, right, disp = skdata.stereo_motorcycle()
+    d = tmp_path / "moto"
+    d.mkdir()
+    crop = left[0:105, 0:330]
+    cv2.imwrite(str(d / "template.png"), cv2.cvtColor(crop, cv2.COLOR_RGB2BGR))
+    cv2.imwrite(str(d / "scene.png"), cv2.cvtColor(right, cv2.COLOR_RGB2BGR))
+    ys, xs = np.mgrid[5:100:10, 5:325:10]
+    dv = disp[ys, xs]
+    ok = np.isfinite(dv) & (dv > 0) & (dv < 1e3)
+    pt = np.column_stack([xs[ok], ys[ok]]).astype(float)
+    ps = np.column_stack([xs[ok] - dv[ok], ys[ok]]).astype(float)
+    H, _ = cv2.findHomography(pt, ps, 0)
+    np.savetxt(d / "H.txt", H)
+    np.savetxt(d / "points.txt", np.column_stack([pt, ps]))
+    pd.DataFrame([{"template": "template.png", "scene": "scene.png", "H": "H.txt", "points": "points.txt"}]).to_csv(
+        d / "pairs.csv", index=False)
+    r = _run(runner, d, tmp_path / "out", "vision.image_scale=1.0")
+    assert r.loc[0, "detected"], r.loc[0, "reason"]
+    assert r.loc[0, "transfer_error_px"] < 1.5 and r.loc[0, "corner_error_px"] < 3.0
