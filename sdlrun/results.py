@@ -59,6 +59,21 @@ def write_csv_atomic(path: Path, frame) -> Path:
     return write_atomic(path, buf.getvalue())
 
 
+def write_array_csv_atomic(path: Path, columns: tuple[str, ...] | list[str], array) -> Path:
+    """A float array as CSV, byte-identical to :func:`write_csv_atomic` of the same frame (``%.9g``,
+    NaN as an empty field) but ~4× faster: one ``%`` format per row instead of pandas' per-value path
+    (a trial log is ~40 columns × thousands of rows)."""
+    import numpy as np
+
+    a = np.asarray(array, dtype=float).reshape(-1, len(columns))
+    fmt = ",".join(["%.9g"] * len(columns))
+    rows = [fmt % tuple(r) for r in a.tolist()]
+    if np.isnan(a).any():
+        rows = [",".join("" if v == "nan" else v for v in r.split(",")) if "nan" in r else r for r in rows]
+    body = "\n".join(rows)
+    return write_atomic(path, ",".join(columns) + "\n" + (body + "\n" if rows else ""))
+
+
 def experiment_yaml(exp: Experiment) -> str:
     return yaml.safe_dump(exp.model_dump(mode="json"), sort_keys=False)
 

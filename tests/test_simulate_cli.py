@@ -86,3 +86,21 @@ def test_trial_exception_is_recorded_and_run_goes_on(tmp_path, runner, monkeypat
     m = pd.read_csv(tmp_path / "r" / "metrics.csv")
     assert list(m["outcome"]) == ["error", "error"] and calls == [0, 1]
     assert m.loc[0, "reason"] == "RuntimeError: simulated crash"
+
+
+def test_fast_log_writer_matches_pandas_bytes(tmp_path):
+    import numpy as np
+    import pandas as pd
+
+    from sdlrun.results import write_array_csv_atomic, write_csv_atomic
+
+    rng = np.random.default_rng(1)
+    a = rng.normal(size=(50, 4)) * [1e-6, 1.0, 1e4, 3.0]
+    a[3, 2], a[7, 0] = np.nan, 2.0
+    cols = ["t_s", "x_m", "big", "phase"]
+    write_array_csv_atomic(tmp_path / "fast.csv", cols, a)
+    write_csv_atomic(tmp_path / "pandas.csv", pd.DataFrame(a, columns=cols))
+    assert (tmp_path / "fast.csv").read_bytes() == (tmp_path / "pandas.csv").read_bytes()
+    write_array_csv_atomic(tmp_path / "empty.csv", cols, np.zeros((0, 4)))
+    write_csv_atomic(tmp_path / "empty_pd.csv", pd.DataFrame(np.zeros((0, 4)), columns=cols))
+    assert (tmp_path / "empty.csv").read_bytes() == (tmp_path / "empty_pd.csv").read_bytes()

@@ -6,7 +6,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import pandas as pd
 
 from sdlrun.config import Experiment
 from sdlrun.control.log import COLUMNS
@@ -59,8 +58,11 @@ def trial_seed(run_seed: int, trial_id: int) -> int:
     return int(np.random.SeedSequence([run_seed, trial_id]).generate_state(1)[0])
 
 
-def log_frame(log: np.ndarray) -> pd.DataFrame:
-    return pd.DataFrame(log, columns=list(COLUMNS))
+def write_log(path, log: np.ndarray):
+    """Write a control log as timeseries.csv (columns :data:`COLUMNS`)."""
+    from sdlrun.results import write_array_csv_atomic
+
+    return write_array_csv_atomic(path, COLUMNS, log)
 
 
 @dataclass

@@ -32,7 +32,7 @@ from sdlrun.core.trajectory import HoldPose
 from sdlrun.results import write_csv_atomic
 from sdlrun.sim.kinematics import ArmModel
 from sdlrun.sim.world import World
-from sdlrun.tasks.common import control_settings, log_frame, trial_seed, world_spec
+from sdlrun.tasks.common import control_settings, trial_seed, world_spec, write_log
 
 EFFORT_COLUMNS = ("mode", "outcome", "reached", "distance_m", "duration_s", "effort_Ns", "peak_force_N")
 
@@ -94,7 +94,7 @@ def run_effort_study(exp: Experiment, out_dir: Path) -> dict:
     for admittance in (True, False):
         row, log = pull(exp, admittance, seed)
         rows.append(row)
-        write_csv_atomic(out_dir / "effort" / f"{row['mode']}_timeseries.csv", log_frame(log))
+        write_log(out_dir / "effort" / f"{row['mode']}_timeseries.csv", log)
     df = pd.DataFrame(rows, columns=list(EFFORT_COLUMNS))
     write_csv_atomic(out_dir / "effort.csv", df)
     e_adm, e_stiff = rows[0]["effort_Ns"], rows[1]["effort_Ns"]

@@ -17,7 +17,7 @@ from sdlrun.control.log import N_COLUMNS
 from sdlrun.core.metrics import MetricSettings, interaction_metrics
 from sdlrun.core.model import predict_deviation
 from sdlrun.results import write_atomic, write_csv_atomic
-from sdlrun.tasks.common import log_frame
+from sdlrun.tasks.common import write_log
 
 NAN = float("nan")
 #: phases in which a person may push (the admittance is live): transit, recover, approach
@@ -49,7 +49,7 @@ def write_grasp_outputs(tr, trial_dir: Path, outcome: str, plots: bool,
                         metric_settings: MetricSettings) -> dict:
     """Write the trial's files; return its metrics row (``trial``/``seed``/``outcome`` added by the caller)."""
     log = np.concatenate(tr.logs) if tr.logs else np.zeros((0, N_COLUMNS))
-    write_csv_atomic(trial_dir / "timeseries.csv", log_frame(log))
+    write_log(trial_dir / "timeseries.csv", log)
     rows = [{"plan": i, "waypoint": k, **{f"q{j + 1}_rad": float(q[j]) for j in range(6)}}
             for i, p in enumerate(tr.plans) for k, q in enumerate(p.waypoints)]
     write_csv_atomic(trial_dir / "plan.csv", pd.DataFrame(rows, columns=["plan", "waypoint"] +

@@ -18,10 +18,9 @@ from sdlrun.core.forces import ForceProfile
 from sdlrun.core.metrics import interaction_metrics
 from sdlrun.core.model import predict_deviation
 from sdlrun.core.trajectory import MinJerkLine
-from sdlrun.results import write_csv_atomic
 from sdlrun.sim.kinematics import ArmModel
 from sdlrun.sim.world import World
-from sdlrun.tasks.common import TrialResult, control_settings, log_frame, world_spec
+from sdlrun.tasks.common import TrialResult, control_settings, world_spec, write_log
 
 
 def deviation_metrics(log: np.ndarray, gains) -> tuple[dict, np.ndarray, np.ndarray]:
@@ -54,7 +53,7 @@ def run_hold_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plot
         t_build = time.perf_counter() - t0
         res = executor.run(reference, ForceProfile.from_config(exp.forces), exp.sim.max_duration_s)
     t_exec = time.perf_counter() - t0 - t_build
-    write_csv_atomic(trial_dir / "timeseries.csv", log_frame(res.log))
+    write_log(trial_dir / "timeseries.csv", res.log)
     metrics, dev, model = deviation_metrics(res.log, settings.gains)
     L = res.log
     metrics.update(interaction_metrics(L[:, 0], L[:, 1:4], L[:, 4:7], L[:, 10:13], L[:, 13:16], settings.gains,

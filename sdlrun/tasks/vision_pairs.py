@@ -24,8 +24,8 @@ import numpy as np
 import pandas as pd
 
 from sdlrun.config import Experiment
-from sdlrun.errors import InputProblems
 from sdlrun.core.planar_pose import apply_h
+from sdlrun.errors import InputProblems
 from sdlrun.results import RunDir, write_csv_atomic
 from sdlrun.vision.features import Template
 from sdlrun.vision.pipeline import Detector
