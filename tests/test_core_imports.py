@@ -5,6 +5,7 @@ import sys
 def test_core_imports_no_heavy_modules():
     code = (
         "import sys, sdlrun.core.admittance, sdlrun.core.model, sdlrun.core.frames, sdlrun.core.forces\n"
+        "import sdlrun.core.metrics, sdlrun.core.signals, sdlrun.core.stats\n"
         "bad = [m for m in ('cv2', 'pybullet', 'ompl', 'pinocchio', 'pandas', 'matplotlib') if m in sys.modules]\n"
         "print(','.join(bad))"
     )
