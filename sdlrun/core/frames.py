@@ -7,6 +7,8 @@ convert at that boundary with :func:`quat_wxyz_from_xyzw` / :func:`quat_xyzw_fro
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -69,10 +71,15 @@ def quat_to_matrix(q_wxyz) -> np.ndarray:
 
 
 def rotation_log(R: np.ndarray) -> np.ndarray:
-    """Axis-angle vector ω θ with exp([ωθ]×) = R (rad), θ in [0, π]."""
-    cos = np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)
-    theta = np.arccos(cos)
-    v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    """Axis-angle vector ω θ with exp([ωθ]×) = R (rad), θ in [0, π].
+
+    θ = arccos((tr R − 1)/2), ω θ = θ / (2 sin θ) · vee(R − Rᵀ); near θ = π the axis comes from the
+    diagonal. Scalar math (``math``) on the hot path: this runs inside every IK iteration.
+    """
+    r = R.tolist() if isinstance(R, np.ndarray) else R
+    cos = min(1.0, max(-1.0, ((r[0][0] + r[1][1]) + r[2][2] - 1.0) / 2.0))
+    theta = math.acos(cos)
+    v = np.array([r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]])
     if theta < 1e-9:
         return 0.5 * v
     if np.pi - theta < 1e-6:
@@ -82,7 +89,7 @@ def rotation_log(R: np.ndarray) -> np.ndarray:
         axis = np.array([R[i, 0] + R[0, i], R[i, 1] + R[1, i], R[i, 2] + R[2, i]])
         axis[i] = 2.0 * d[i] ** 2 if axis[i] == 0 else axis[i]
         return theta * axis / np.linalg.norm(axis)
-    return theta / (2.0 * np.sin(theta)) * v
+    return theta / (2.0 * math.sin(theta)) * v
 
 
 def orientation_error(R_des: np.ndarray, R_act: np.ndarray) -> np.ndarray:

@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg.lapack import dgesv
 
 from sdlrun.core.frames import rotation_log
 from sdlrun.sim.kinematics import ArmModel
@@ -55,7 +56,10 @@ def _solve_from(arm: ArmModel, frame: str, p_d: np.ndarray, R_d: np.ndarray, q0:
         if ep <= s.tolerance_m and er <= s.tolerance_rad:
             return q, ep, er, it
         J = arm.jacobian(q, frame)
-        dq = J.T @ np.linalg.solve(J @ J.T + lam2 * eye, e)
+        _, _, x, info = dgesv(J @ J.T + lam2 * eye, e)  # LAPACK gesv, as np.linalg.solve, without its overhead
+        if info != 0:
+            return q, ep, er, it
+        dq = J.T @ x
         n = float(np.linalg.norm(dq))
         if n > s.max_step_rad:
             dq *= s.max_step_rad / n
