@@ -122,3 +122,15 @@ def test_report_incomplete_run_refused(runner, smoke_runs, tmp_path):
     res = runner.invoke(app, ["report", str(d)])
     assert res.exit_code == 2 and "complete is false" in res.output
     assert not (d / "report").exists()
+
+
+def test_report_says_why_when_no_trial_reached_the_interaction(runner, tmp_path):
+    out = tmp_path / "nodet"
+    res = runner.invoke(app, ["simulate", "configs/smoke/grasp.yaml", "--out", str(out), "--quiet",
+                              "--set", "vision.min_inliers=100000", "--set", "output.plots=false"])
+    assert res.exit_code == 0, res.output
+    res = runner.invoke(app, ["report", str(out), "--out", str(tmp_path / "rep")])
+    assert res.exit_code == 0, res.output
+    s = pd.read_csv(tmp_path / "rep" / "summary.csv").set_index("name")
+    assert s.loc["max_deviation_cm", "note"] == "n/a: no trial logged an interaction (outcomes: no_detection ×1)"
+    assert s.loc["grasp_success_pct", "mean"] == 0.0 and s.loc["grasp_success_pct", "n"] == 1

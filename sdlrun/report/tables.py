@@ -178,7 +178,13 @@ def table2(sims: list[SimRun], ref: dict) -> list[Row]:
     rows = _rows(ref, "table2")
     models = [model_for_run(r) for r in sims]
     pulsed = [r for r, m in zip(sims, models, strict=True) if m]
-    reason = "no simulate run given" if not sims else "no force pulse in these runs"
+    if not sims:
+        reason = "no simulate run given"
+    elif not pulsed:
+        reason = "no force pulse in these runs"
+    else:
+        counts = pd.concat([r.metrics["outcome"] for r in pulsed]).value_counts().sort_index()
+        reason = "no trial logged an interaction (outcomes: " + ", ".join(f"{k} ×{v}" for k, v in counts.items()) + ")"
     for key, row in rows.items():
         if key == "effort_reduction_pct":
             vals, note = _effort(sims)
