@@ -8,8 +8,8 @@ across the trials it runs.
 
 * ``serial``: in this process.
 * ``local`` (``--workers N``): a ``spawn`` process pool. A worker that dies (segfault, OOM kill)
-  breaks the pool; it is rebuilt and the unfinished trials resubmitted, each at most
-  ``retries`` times, after which the trial is recorded as ``error`` ("worker process died").
+  breaks the pool; every unfinished trial then runs alone in a fresh one-worker pool, retried up to
+  ``retries`` times, after which it is recorded as ``error`` ("worker process died").
 * ``ray`` (``--executor ray [--address ADDR]``): Ray core tasks with ``max_retries`` for system
   failures; ``ray.init()`` without an address starts a local cluster (temp files under the system
   temp dir), with one it joins that cluster. Needs the ``sdlrun[ray]`` extra and a filesystem the
@@ -18,6 +18,7 @@ across the trials it runs.
 
 from __future__ import annotations
 
+import json
 import multiprocessing as mp
 import os
 import secrets
@@ -79,8 +80,6 @@ def _local(exp_json: str, run_path: Path, trials: list[int], workers: int, retri
 
 
 def trial_seed_of(exp_json: str, trial: int) -> int:
-    import json
-
     return trial_seed(int(json.loads(exp_json)["seed"]), trial)
 
 

@@ -15,13 +15,18 @@ from sdlrun.results import write_atomic
 _AX = "xyz"
 
 
-def _save(fig, path: Path) -> Path:
+def png_bytes(fig, dpi: int = 110) -> bytes:
+    """The figure as PNG bytes (no timestamped metadata, so reruns give the same bytes); closes it."""
     import io
 
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
+    fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
     plt.close(fig)
-    return write_atomic(path, buf.getvalue())
+    return buf.getvalue()
+
+
+def _save(fig, path: Path) -> Path:
+    return write_atomic(path, png_bytes(fig))
 
 
 def _finish(fig, ax, ylabel: str, title: str, path: Path) -> Path:

@@ -122,11 +122,6 @@ class RunDir:
         write_atomic(self.path / "config.resolved.yaml", experiment_yaml(exp))
         self.write_manifest(complete=False)
 
-    def trial_dir(self, trial_id: int) -> Path:
-        d = self.path / "trials" / f"{trial_id:04d}"
-        d.mkdir(parents=True, exist_ok=True)
-        return d
-
     def manifest(self, complete: bool, extra: dict[str, Any] | None = None) -> dict[str, Any]:
         m = {
             "command": self.command,

@@ -119,8 +119,10 @@ def test_identification_and_rmse_on_exact_regressors():
     f = 4.0 * a + 30.0 * v + 80.0 * x
     assert identify_second_order(f, x, v, a) == pytest.approx((4.0, 30.0, 80.0))
     assert math.isnan(identify_second_order(f, x, v, np.zeros(500))[0])
-    X = np.stack([x, v, a], 1)
-    assert force_tracking_rmse_N(np.zeros((500, 3)), X * 0, X * 0, X * 0, 1, 1, 1) == 0.0
+    X, V, A = (np.stack([c, c, c], 1) for c in (x, v, a))
+    F = np.stack([f, f, f], 1)
+    assert force_tracking_rmse_N(F, X, V, A, 4.0, 30.0, 80.0) == pytest.approx(0.0, abs=1e-9)
+    assert force_tracking_rmse_N(F + [0.3, 0.0, -0.4], X, V, A, 4.0, 30.0, 80.0) == pytest.approx(0.5)
 
 
 def test_log_decrement_and_overshoot_helpers():

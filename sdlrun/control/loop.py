@@ -186,7 +186,7 @@ class AdmittanceExecutor:
             else:
                 f_meas = self.sensor.update(r.ft_raw[:3], kin.R_base_sensor, a_c)
                 if forces is not None:
-                    f_ext = forces.at(t_abs)
+                    f_ext = forces.at(t_abs, kin.p_base_tcp, kin.J_tcp[:3] @ qd)
             if admittance:
                 st = self.adm.step(f_meas)
                 dx, dxd = st[:3], st[3:]

@@ -54,13 +54,19 @@ class ForceProfile:
         return cls([Pulse(np.asarray(p.direction, float), p.magnitude_N, p.start_s, p.duration_s, p.shape, p.ramp_s)
                     for p in pulses])
 
-    def at(self, t_s: float) -> np.ndarray:
+    def at(self, t_s: float, p_m: np.ndarray | None = None, v_m_s: np.ndarray | None = None) -> np.ndarray:
+        """Force at t_s. ``p_m``/``v_m_s`` (the TCP's position and velocity, base frame, as the control
+        loop passes them to every force source) are unused by a time profile."""
         f = self._zero
         for p in self.pulses:
             m = p.magnitude_at(t_s)
             if m != 0.0:
                 f = f + m * p.direction
         return f
+
+    def sample(self, t_s: np.ndarray) -> np.ndarray:
+        """The force at each time (N, shape (n, 3))."""
+        return np.array([self.at(float(t)) for t in np.asarray(t_s, float)]).reshape(-1, 3)
 
     def active(self, t_s: float) -> bool:
         return any(p.start_s <= t_s < p.end_s for p in self.pulses)

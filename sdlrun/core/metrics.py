@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sdlrun.core.model import predict_deviation, response_to_force, settling_time_after
+from sdlrun.core.model import predict_response, settling_time_after
 from sdlrun.core.signals import savgol_derivatives
 
 __all__ = ["MetricSettings", "damping_ratio_from_gains", "deviation_overshoot_pct", "energy_dissipated_J",
@@ -229,7 +229,7 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     out["deviation_overshoot_pct"] = deviation_overshoot_pct(xu[W], t[W], release)
     out["energy_dissipated_J"] = energy_dissipated_J(t[W], dv[W], B)
     out["force_work_J"] = force_work_J(t[W], Fa[W], v_x[W])
-    v_model = np.stack([response_to_force(M[i], B[i], K[i], t, Fa[:, i])[1] for i in range(3)], axis=1)
+    v_model = predict_response(M, B, K, t, Fa)[1]
     out["peak_speed_m_s"] = float(np.max(np.abs(vu[W])))
     out["model_peak_speed_m_s"] = float(np.max(np.abs((v_model @ u)[W])))
     out["velocity_overshoot_pct"] = velocity_overshoot_pct(out["peak_speed_m_s"], out["model_peak_speed_m_s"])
@@ -246,9 +246,8 @@ def model_prediction(gains, t_s, F_N, settings: MetricSettings = MetricSettings(
     win = pulse_window(t, F, settings.force_threshold_N)
     if win is None:
         return {}
-    dev = predict_deviation(gains.M, gains.B, gains.K, t, F)
     M, B, K = (np.asarray(v, float) for v in (gains.M, gains.B, gains.K))
-    v = np.stack([response_to_force(M[i], B[i], K[i], t, F[:, i])[1] for i in range(3)], axis=1)
+    dev, v = predict_response(M, B, K, t, F)
     u = force_axis(F)
     norm = np.linalg.norm(dev, axis=1)
     dt = float(np.median(np.diff(t)))

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
-__all__ = ["predict_deviation", "response_to_force", "settling_time_after", "static_deflection_m", "step_response"]
+__all__ = ["predict_deviation", "predict_response", "response_to_force", "settling_time_after", "static_deflection_m", "step_response"]
 
 
 def static_deflection_m(F_N: float, K_N_m: float) -> float:
@@ -69,12 +69,18 @@ def response_to_force(M: float, B: float, K: float, t_s: np.ndarray, F_N: np.nda
     return x, v
 
 
-def predict_deviation(M, B, K, t_s: np.ndarray, F_N: np.ndarray) -> np.ndarray:
-    """Closed-form deviation (m, shape (n, 3)) of the diagonal target model driven by a logged force
-    (shape (n, 3)), axis by axis with :func:`response_to_force`."""
+def predict_response(M, B, K, t_s: np.ndarray, F_N: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Closed-form deviation (m) and its rate (m/s), each (n, 3), of the diagonal target model driven
+    by a logged force (shape (n, 3)), axis by axis with :func:`response_to_force`."""
     M3, B3, K3 = (np.broadcast_to(np.asarray(v, float), (3,)) for v in (M, B, K))
     F = np.asarray(F_N, float).reshape(-1, 3)
-    return np.stack([response_to_force(M3[i], B3[i], K3[i], t_s, F[:, i])[0] for i in range(3)], axis=1)
+    xv = [response_to_force(M3[i], B3[i], K3[i], t_s, F[:, i]) for i in range(3)]
+    return np.stack([x for x, _ in xv], axis=1), np.stack([v for _, v in xv], axis=1)
+
+
+def predict_deviation(M, B, K, t_s: np.ndarray, F_N: np.ndarray) -> np.ndarray:
+    """Closed-form deviation (m, shape (n, 3)): the first half of :func:`predict_response`."""
+    return predict_response(M, B, K, t_s, F_N)[0]
 
 
 def settling_time_after(t_s: np.ndarray, x: np.ndarray, t_release_s: float, band_fraction: float,

@@ -3,8 +3,6 @@ closed-form model; 3-D tool paths; vision error vs viewpoint. matplotlib (Agg)."
 
 from __future__ import annotations
 
-import io
-
 import matplotlib
 
 matplotlib.use("Agg")
@@ -14,17 +12,15 @@ import numpy as np
 from sdlrun.core.forces import ForceProfile
 from sdlrun.core.metrics import force_axis
 from sdlrun.core.model import predict_deviation
+from sdlrun.plots import png_bytes
 from sdlrun.report.runs import SimRun, VisionRun
 
 __all__ = ["interaction_figure", "path3d_figure", "vision_figure"]
 
 
 def _png(fig) -> bytes:
-    buf = io.BytesIO()
     fig.tight_layout()
-    fig.savefig(buf, format="png", dpi=100, metadata={"Software": None})
-    plt.close(fig)
-    return buf.getvalue()
+    return png_bytes(fig, dpi=100)
 
 
 def _band(ax, t, curves, label, color):
@@ -38,7 +34,7 @@ def _band(ax, t, curves, label, color):
 def interaction_figure(run: SimRun) -> bytes | None:
     """(a) applied and measured force along the force axis, (b) deviation x − x_d along it, with the
     ideal model (configured gains and pulses), each as mean ± std over trials on a common clock."""
-    logs = run.timeseries()
+    logs = run.timeseries
     if not logs or not run.exp.forces:
         return None
     rate = run.exp.controller.rate_hz
@@ -51,8 +47,7 @@ def interaction_figure(run: SimRun) -> bytes | None:
     def along(a, cols):
         return np.interp(t, a[:, 0], a[:, cols] @ u)
 
-    prof = ForceProfile.from_config(run.exp.forces)
-    F_cfg = np.array([prof.at(float(x)) for x in t])
+    F_cfg = ForceProfile.from_config(run.exp.forces).sample(t)
     g = run.exp.controller.admittance.gains()
     model = predict_deviation(g.M, g.B, g.K, t, F_cfg) @ u
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.5, 6), sharex=True)
@@ -73,7 +68,7 @@ def interaction_figure(run: SimRun) -> bytes | None:
 
 def path3d_figure(run: SimRun) -> bytes | None:
     """Actual (solid) and nominal (dashed) TCP paths of every trial, base frame."""
-    logs = run.timeseries()
+    logs = run.timeseries
     if not logs or run.exp.task != "grasp":
         return None
     fig = plt.figure(figsize=(6.5, 5.5))

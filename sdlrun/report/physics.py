@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 
 from sdlrun.report.runs import SimRun
-from sdlrun.report.tables import fmt, model_for_run
+from sdlrun.report.tables import fmt
 
 __all__ = ["paper_vs_physics"]
 
@@ -41,7 +41,7 @@ def paper_vs_physics(sims: list[SimRun], ref: dict) -> list[str]:
         if key in seen or not run.exp.forces:
             continue
         seen.add(key)
-        m = model_for_run(run)
+        m = run.model
         if not m:
             continue
         lines = [f"**{run.exp.name}** ({_gains_text(run.exp)}; {_pulse_text(run.exp)}):"]

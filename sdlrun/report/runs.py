@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -15,8 +16,11 @@ import pandas as pd
 
 from sdlrun.config import Experiment
 from sdlrun.control.log import COLUMNS
+from sdlrun.core.forces import ForceProfile
+from sdlrun.core.metrics import model_prediction
 from sdlrun.errors import InputProblems
 from sdlrun.loader import ConfigError, load_experiment
+from sdlrun.trial import trial_dir
 
 __all__ = ["ReportInputError", "SimRun", "SweepRun", "VisionRun", "load_runs"]
 
@@ -35,16 +39,28 @@ class SimRun:
     timing: pd.DataFrame | None
     effort: pd.DataFrame | None
 
+    @cached_property
     def timeseries(self) -> list[np.ndarray]:
-        """Each trial's timeseries.csv as an (n, len(COLUMNS)) array, in trial order (missing skipped)."""
+        """Each trial's timeseries.csv as an (n, len(COLUMNS)) array, in trial order (missing skipped);
+        read once per report."""
         out = []
         for t in self.metrics["trial"]:
-            f = self.path / "trials" / f"{int(t):04d}" / "timeseries.csv"
+            f = trial_dir(self.path, int(t)) / "timeseries.csv"
             if f.is_file():
                 a = pd.read_csv(f)[list(COLUMNS)].to_numpy(float)
                 if len(a):
                     out.append(a)
         return out
+
+    @cached_property
+    def model(self) -> dict:
+        """Closed-form (ideal target model, x_d fixed) figures for the run's gains and force profile,
+        sampled at the control rate over ``sim.max_duration_s`` ({} without a pulse)."""
+        exp = self.exp
+        T = 1.0 / exp.controller.rate_hz
+        t = np.arange(0.0, exp.sim.max_duration_s + T / 2, T)
+        F = ForceProfile.from_config(exp.forces).sample(t)
+        return model_prediction(exp.controller.admittance.gains(), t, F, exp.metrics.settings())
 
 
 @dataclass

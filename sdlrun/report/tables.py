@@ -15,12 +15,10 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from sdlrun.core.forces import ForceProfile
-from sdlrun.core.metrics import model_prediction
 from sdlrun.core.stats import describe, wilson_interval
 from sdlrun.report.runs import SimRun, VisionRun
 
-__all__ = ["Row", "default_reference_path", "load_reference", "model_for_run", "table1", "table2"]
+__all__ = ["Row", "default_reference_path", "load_reference", "table1", "table2"]
 
 NAN = math.nan
 
@@ -81,16 +79,6 @@ def _column(runs: list[SimRun], col: str) -> list[float]:
         if col in r.metrics.columns:
             vals.extend(pd.to_numeric(r.metrics[col], errors="coerce").tolist())
     return vals
-
-
-def model_for_run(run: SimRun) -> dict:
-    """Closed-form (ideal target model, x_d fixed) figures for the run's gains and force profile."""
-    exp = run.exp
-    T = 1.0 / exp.controller.rate_hz
-    t = np.arange(0.0, exp.sim.max_duration_s + T / 2, T)
-    prof = ForceProfile.from_config(exp.forces)
-    F = np.array([prof.at(float(x)) for x in t]) if len(t) else np.zeros((0, 3))
-    return model_prediction(exp.controller.admittance.gains(), t, F, exp.metrics.settings())
 
 
 def _model_value(models: list[dict], key: str) -> tuple[float, str]:
@@ -176,7 +164,7 @@ def _effort(sims: list[SimRun]) -> tuple[list[float], str]:
 
 def table2(sims: list[SimRun], ref: dict) -> list[Row]:
     rows = _rows(ref, "table2")
-    models = [model_for_run(r) for r in sims]
+    models = [r.model for r in sims]
     pulsed = [r for r, m in zip(sims, models, strict=True) if m]
     if not sims:
         reason = "no simulate run given"

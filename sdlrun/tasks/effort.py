@@ -38,20 +38,15 @@ EFFORT_COLUMNS = ("mode", "outcome", "reached", "distance_m", "duration_s", "eff
 
 
 class OperatorHand:
-    """The hand's force on the tool (N, base frame) as a function of time and the arm's state."""
+    """The hand's force on the tool (N, base frame) from time and the TCP state the loop passes in."""
 
-    def __init__(self, world: World, arm: ArmModel, x0_m: np.ndarray, direction: np.ndarray, cfg,
-                 t_start_s: float):
-        self.world, self.arm = world, arm
+    def __init__(self, x0_m: np.ndarray, direction: np.ndarray, cfg, t_start_s: float):
         self.x0, self.u, self.cfg, self.t0 = np.asarray(x0_m, float), np.asarray(direction, float), cfg, t_start_s
 
-    def at(self, t_s: float) -> np.ndarray:
+    def at(self, t_s: float, p_m: np.ndarray, v_m_s: np.ndarray) -> np.ndarray:
         c = self.cfg
-        r = self.world.read_arm()
-        kin = self.arm.state(r.q, r.qd)
-        v = kin.J_tcp[:3] @ r.qd
         anchor = self.x0 + c.hand_speed_m_s * max(0.0, t_s - self.t0) * self.u
-        f = c.hand_stiffness_N_m * (anchor - kin.p_base_tcp) - c.hand_damping_Ns_m * (v - c.hand_speed_m_s * self.u)
+        f = c.hand_stiffness_N_m * (anchor - p_m) - c.hand_damping_Ns_m * (v_m_s - c.hand_speed_m_s * self.u)
         n = float(np.linalg.norm(f))
         return f * (c.force_limit_N / n) if n > c.force_limit_N else f
 
@@ -74,7 +69,7 @@ def pull(exp: Experiment, admittance: bool, seed: int) -> tuple[dict, np.ndarray
             row.update(mode="admittance" if admittance else "stiff", outcome=pre.outcome, reached=False)
             return row, pre.log
         x0 = arm.fk(world.read_arm().q)[0]
-        hand = OperatorHand(world, arm, x0, np.asarray(c.direction, float), c, ex.t_s)
+        hand = OperatorHand(x0, np.asarray(c.direction, float), c, ex.t_s)
         res = ex.run_segment(reference, hand, c.time_limit_s, admittance=admittance, monitor=hand.reached)
     log = res.log
     T = 1.0 / exp.controller.rate_hz
