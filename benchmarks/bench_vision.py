@@ -6,6 +6,8 @@ a FLANN matcher built afresh for every frame, ratio 0.7, findHomography(RANSAC, 
 then computed by sdlrun's plane fit so that accuracy is comparable.
 
 Run:  .venv/bin/python benchmarks/bench_vision.py [--frames 60] [--config configs/smoke/vision.yaml]
+      .venv/bin/python benchmarks/bench_vision.py --pairs DIR   # image pairs (pairs.csv): the tutorial's
+      homography vs sdlrun's pair mode (SIFT, ASIFT), pairs within 5 px (transfer error, else corner)
 """
 
 from __future__ import annotations
@@ -72,6 +74,57 @@ class TutorialBaseline:
         return Detection(True, "ok", T, timings_ms=timings)
 
 
+def _tutorial_H(tpl_gray: np.ndarray, gray: np.ndarray) -> np.ndarray | None:
+    """The tutorial's homography: full-resolution SIFT, FLANN, ratio 0.7, RANSAC 5 px, ≥ 10 matches."""
+    sift = cv2.SIFT_create()
+    kp_t, des_t = sift.detectAndCompute(tpl_gray, None)
+    kp, des = sift.detectAndCompute(gray, None)
+    if des is None or des_t is None or len(des) < 2:
+        return None
+    flann = cv2.FlannBasedMatcher({"algorithm": 1, "trees": 5}, {"checks": 50})
+    good = [m for m, n in (p for p in flann.knnMatch(des_t, des, k=2) if len(p) == 2) if m.distance < 0.7 * n.distance]
+    if len(good) < 10:
+        return None
+    H, _ = cv2.findHomography(np.float32([kp_t[m.queryIdx].pt for m in good]),
+                              np.float32([kp[m.trainIdx].pt for m in good]), cv2.RANSAC, 5.0)
+    return H
+
+
+def pairs_main(pairs_dir: Path, config: Path) -> None:
+    from sdlrun.core.planar_pose import apply_h
+    from sdlrun.tasks.vision_pairs import pair_scale, read_pairs
+
+    exp = load_experiment(config)
+    pairs = read_pairs(pairs_dir, allow_absolute=True)
+    base = detector_settings(exp)
+    dets = {"sdlrun sift (pair mode)": base, "sdlrun asift (pair mode)": replace(base, detector="asift")}
+
+    def err(H, p, tpl) -> float:
+        if H is None:
+            return float("inf")
+        if p.points is not None:
+            return float(np.linalg.norm(apply_h(H, p.points[:, :2]) - p.points[:, 2:], axis=1).mean())
+        c = tpl.corners_px
+        return float(np.linalg.norm(apply_h(H, c) - apply_h(p.H, c), axis=1).mean())
+
+    results: dict[str, list[float]] = {"tutorial baseline": [], "sdlrun sift (as for objects: 0.4, gates)": [],
+                                       **{k: [] for k in dets}}
+    for p in pairs:
+        tpl = Template(cv2.imread(str(p.template), cv2.IMREAD_GRAYSCALE))
+        scene = cv2.imread(str(p.scene), cv2.IMREAD_GRAYSCALE)
+        results["tutorial baseline"].append(err(_tutorial_H(tpl.gray, scene), p, tpl))
+        hres, _ = Detector(tpl, base).homography(scene)  # the object detector's settings and gates
+        results["sdlrun sift (as for objects: 0.4, gates)"].append(err(hres.H if hres.ok else None, p, tpl))
+        for name, s in dets.items():
+            hres, _ = Detector(tpl, s).homography(scene, scales=(pair_scale(scene),), object_in_view=False)
+            results[name].append(err(hres.H if hres.estimated else None, p, tpl))
+    print(f"{len(pairs)} pairs from {pairs_dir}")
+    for name, e in results.items():
+        finite = [x for x in e if np.isfinite(x)]
+        print(f"{name:<26}: within 5 px {sum(x <= 5.0 for x in e)}/{len(e)}, median error "
+              f"{np.median(finite) if finite else float('nan'):.2f} px over {len(finite)} estimated")
+
+
 def pct(v, q):
     return float(np.percentile(v, q)) if len(v) else float("nan")
 
@@ -81,8 +134,12 @@ def main() -> None:
     ap.add_argument("--frames", type=int, default=60)
     ap.add_argument("--config", default=str(ROOT / "configs" / "smoke" / "vision.yaml"))
     ap.add_argument("--repeats", type=int, default=3, help="timing repeats per frame (median kept)")
+    ap.add_argument("--pairs", type=Path, default=None, help="a pairs directory (pairs.csv): pair mode instead")
     args = ap.parse_args()
     cv2.setNumThreads(1)
+    if args.pairs is not None:
+        pairs_main(args.pairs, Path(args.config))
+        return
     exp = load_experiment(Path(args.config))
     o = exp.object
     base = detector_settings(exp)
@@ -117,6 +174,9 @@ def main() -> None:
         pos = sum(r["object_present"] for r in rows)
         errs = [r["pos_error_cm"] for r in rows if r["correct"]]
         rots = [r["rot_error_deg"] for r in rows if r["correct"]]
+        all_pos = [r["pos_error_cm"] for r in rows if r["detected"] and r["object_present"]]
+        all_rot = [r["rot_error_deg"] for r in rows if r["detected"] and r["object_present"]]
+        occ = [r for r in rows if r["occluded"]]
         med = statistics.median(totals)
         base_med = base_med or med
         print(f"\n{name}: latency median {med:.1f} ms, p95 {pct(totals, 95):.1f} ms ({1000 / med:.0f} FPS), "
@@ -125,6 +185,8 @@ def main() -> None:
         print(f"  precision {correct / max(det_n, 1):.3f}, recall {correct / max(pos, 1):.3f}, "
               f"pos error mean {np.mean(errs):.3f} cm (p95 {pct(errs, 95):.3f}), "
               f"rot error mean {np.mean(rots):.2f} deg")
+        print(f"  over all detections: pos p95 {pct(all_pos, 95):.3f} cm, rot p95 {pct(all_rot, 95):.2f} deg; "
+              f"occluded recall {sum(r['correct'] for r in occ)}/{len(occ)}")
 
 
 if __name__ == "__main__":

@@ -332,6 +332,19 @@ def evaluate_vision(
             "--allow-absolute-paths", metavar=FLAG, help="With --pairs: let pairs.csv name files outside its directory."
         ),
     ] = False,
+    recorded: Annotated[
+        Path | None,
+        typer.Option(
+            "--recorded",
+            metavar="DIR",
+            help="Recorded RGB-D frames (camera_info.yaml, frames.csv, "
+            "colour, depth; docs/vision.md) instead of rendered ones.",
+        ),
+    ] = None,
+    save_frames: Annotated[
+        Path | None,
+        typer.Option("--save-frames", metavar="DIR", help="Also write the rendered frames in the --recorded format."),
+    ] = None,
 ) -> None:
     """Render seeded RGB-D frames (positives and negatives), run detection and pose, score against truth.
 
@@ -349,6 +362,21 @@ def evaluate_vision(
         _fail_config(e)
     from sdlrun.results import default_run_dir
 
+    if sum(x is not None for x in (pairs, recorded)) > 1 or (save_frames is not None and (pairs or recorded)):
+        typer.echo(
+            "--pairs, --recorded and --save-frames exclude one another (--save-frames writes rendered frames)", err=True
+        )
+        raise typer.Exit(EXIT_BAD_CONFIG)
+    if recorded is not None:
+        from sdlrun.tasks.vision_recorded import run_recorded_eval
+
+        try:
+            path, summary = run_recorded_eval(exp, recorded, out or default_run_dir(exp))
+        except InputProblems as e:
+            _fail_config(e)
+        typer.echo(summary.T.to_string(header=False, float_format=lambda v: f"{v:.3f}"))
+        typer.echo(f"results: {path}")
+        return
     if pairs is not None:
         from sdlrun.tasks.vision_pairs import PairsInputError, run_pairs_eval
 
@@ -362,7 +390,7 @@ def evaluate_vision(
     from sdlrun.tasks.vision_eval import run_vision_eval
 
     try:
-        path, summary = run_vision_eval(exp, out or default_run_dir(exp), exp.vision.frames)
+        path, summary = run_vision_eval(exp, out or default_run_dir(exp), exp.vision.frames, save_frames)
     except InputProblems as e:  # the run directory
         _fail_config(e)
     typer.echo(summary.T.to_string(header=False, float_format=lambda v: f"{v:.3f}"))

@@ -77,7 +77,21 @@ def test_sift_and_orb_recover_known_homographies(runner, pairs_dir, tmp_path):
     orb = _run(runner, pairs_dir, tmp_path / "orb", "vision.detector=orb", "vision.image_scale=1.0")
     assert orb.loc[0, "detected"] and orb.loc[0, "corner_error_px"] < 3.0, orb
     s = pd.read_csv(tmp_path / "sift" / "pairs_summary.csv")
-    assert s.loc[0, "pairs"] == 2 and s.loc[0, "detected"] == 2
+    assert s.loc[0, "pairs"] == 2 and s.loc[0, "estimated"] == 2 and s.loc[0, "recovered_5px"] == 2
+    assert list(sift.scale.round(6)) == [1.0, round(1000 / 1700, 6)]  # long side to 1000 px, never enlarged
+
+
+def test_a_pair_with_partial_overlap_is_scored_not_rejected_by_object_gates(runner, tmp_path):
+    """Half of the template lies outside the scene: an object detector would refuse it ("far outside"),
+    an image pair is still a pair; its estimated homography is scored."""
+    d = tmp_path / "partial"
+    d.mkdir()
+    tpl = skdata.astronaut()
+    H = np.array([[1.6, 0.05, -420.0], [0.02, 1.6, -300.0], [0.0, 0.0002, 1.0]])  # zoom in, shifted out of view
+    pd.DataFrame([write_pair(d, "partial", tpl, H, (640, 480))]).to_csv(d / "pairs.csv", index=False)
+    r = _run(runner, d, tmp_path / "out")
+    assert r.loc[0, "estimated"] and r.loc[0, "gates"] == "ok", r.loc[0, "reason"]
+    assert r.loc[0, "transfer_error_px"] < 2.0 and r.loc[0, "corner_error_px"] < 5.0
 
 
 def test_steep_view_needs_asift(runner, steep_dir, tmp_path):

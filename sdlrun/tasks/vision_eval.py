@@ -99,27 +99,37 @@ def _add_bar(cid, T_cov, size_m, rng, width_range, q_book) -> int:
     return pb.createMultiBody(0, -1, vis, pos.tolist(), q_book, physicsClientId=cid)
 
 
-def score(det: Detection, sf: SampledFrame, v) -> dict:
-    """The frames.csv row of one detection against the simulator's truth."""
+def score_detection(det: Detection, frame: int, present: bool, truth: np.ndarray | None, v) -> dict:
+    """The frames.csv row of one detection against the truth (camera frame; None: not known, so
+    detection and timing only). A detection is *correct* when the cover is present and the pose is
+    within vision.correct_position_cm and vision.correct_rotation_deg."""
     pos_err = rot_err = float("nan")
-    truth = sf.T_cam_cover
-    if det.found and sf.present:
+    if det.found and present and truth is not None:
         pos_err = 100 * float(np.linalg.norm(det.T_cam_obj[:3, 3] - truth[:3, 3]))
         rot_err = math.degrees(geodesic_angle_rad(det.T_cam_obj[:3, :3], truth[:3, :3]))
-    correct = bool(det.found and sf.present and pos_err <= v.correct_position_cm and rot_err <= v.correct_rotation_deg)
+    correct = bool(det.found and present and pos_err <= v.correct_position_cm and rot_err <= v.correct_rotation_deg)
     t = det.timings_ms
-    return {"frame": sf.frame, "object_present": sf.present, "detected": det.found, "correct": correct,
+    return {"frame": frame, "object_present": present, "detected": det.found, "correct": correct,
             "pos_error_cm": pos_err, "rot_error_deg": rot_err, "latency_ms": t.get("total", float("nan")),
-            "inliers": det.inliers, "reason": det.reason, "distance_m": sf.distance_m,
+            "inliers": det.inliers, "reason": det.reason}
+
+
+def _timings(det: Detection) -> dict:
+    return {f"{k}_ms": det.timings_ms.get(k, float("nan")) for k in ("features", "matching", "homography", "pose")}
+
+
+def score(det: Detection, sf: SampledFrame, v) -> dict:
+    """The frames.csv row of one rendered frame's detection against the simulator's truth."""
+    return {**score_detection(det, sf.frame, sf.present, sf.T_cam_cover, v), "distance_m": sf.distance_m,
             "off_normal_deg": sf.off_normal_deg, "occluded": sf.occluded, "light_ambient": sf.light.ambient,
-            **{f"{k}_ms": t.get(k, float("nan")) for k in ("features", "matching", "homography", "pose")}}
+            **_timings(det)}
 
 
 #: at most this many overlays of failed or occluded frames (beside the first vision.overlays frames)
 MAX_PROBLEM_OVERLAYS = 40
 
 
-def evaluate_frames(exp: Experiment, frames: int, overlay_dir: Path | None = None) -> pd.DataFrame:
+def evaluate_frames(exp: Experiment, frames: int, overlay_dir: Path | None = None, keep=None) -> pd.DataFrame:
     """One row per rendered frame. Overlay PNGs (cropped to the cover, truth beside detection) go to
     the first ``vision.overlays`` frames and to every failed (missed, false or incorrect) or occluded
     frame, up to MAX_PROBLEM_OVERLAYS of those."""
@@ -131,6 +141,8 @@ def evaluate_frames(exp: Experiment, frames: int, overlay_dir: Path | None = Non
         det = detector(fr.rgb, fr.depth_m, fr.K)
         row = score(det, sf, v)
         rows.append(row)
+        if keep is not None:  # --save-frames: the frame as a recorded one (sdlrun/vision/recorded.py)
+            keep.append((sf.frame, fr.rgb, fr.depth_m, sf.present, sf.T_cam_cover if sf.present else None))
         failed = (sf.present and not row["correct"]) or (not sf.present and det.found)
         problem = (failed or sf.occluded) and problems < MAX_PROBLEM_OVERLAYS
         if overlay_dir is not None and (sf.frame < v.overlays or problem):
@@ -150,9 +162,22 @@ def summarise(frames: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame([frames_summary(frames)])
 
 
-def run_vision_eval(exp: Experiment, out: Path, frames: int) -> tuple[Path, pd.DataFrame]:
+def run_vision_eval(exp: Experiment, out: Path, frames: int, save_frames: Path | None = None
+                    ) -> tuple[Path, pd.DataFrame]:
+    """Rendered frames → frames.csv, summary.csv, overlays; with ``save_frames`` the frames too, in
+    the recorded-frames format (``--recorded`` reads them back)."""
+    if save_frames is not None:
+        from sdlrun.results import prepare_output_dir
+
+        prepare_output_dir(save_frames)
     run = RunDir(out, exp)
-    table = evaluate_frames(exp, frames, run.path / "overlays")
+    keep: list | None = [] if save_frames is not None else None
+    table = evaluate_frames(exp, frames, run.path / "overlays", keep)
+    if keep is not None:
+        from sdlrun.vision.recorded import write_recorded
+
+        spec = camera_spec(exp)
+        write_recorded(save_frames, spec.K, spec.width, spec.height, keep)
     write_csv_atomic(run.path / "frames.csv", table)
     summary = summarise(table)
     write_csv_atomic(run.path / "summary.csv", summary)

@@ -36,8 +36,15 @@ from sdlrun.vision.pipeline import Detector
 
 __all__ = ["PAIR_COLUMNS", "PairsInputError", "read_pairs", "run_pairs_eval"]
 
-PAIR_COLUMNS = ("pair", "template", "scene", "detected", "reason", "corner_error_px", "transfer_error_px",
-                "inliers", "latency_ms")
+PAIR_COLUMNS = ("pair", "template", "scene", "estimated", "gates", "detected", "reason", "corner_error_px",
+                "transfer_error_px", "inliers", "scale", "latency_ms")
+#: pairs are searched at the scale that brings the scene's long side to this (px), at most 1
+PAIR_LONG_SIDE_PX = 1000
+
+
+def pair_scale(gray: np.ndarray) -> float:
+    """The feature-search scale for a scene of any size: long side → PAIR_LONG_SIDE_PX (≤ 1)."""
+    return min(1.0, PAIR_LONG_SIDE_PX / max(gray.shape[:2]))
 
 
 class PairsInputError(InputProblems):
@@ -197,32 +204,43 @@ def evaluate_pairs(exp: Experiment, pairs: list[Pair], root: Path) -> pd.DataFra
         det = detectors[p.template]
         scene = cv2.imread(str(p.scene), cv2.IMREAD_GRAYSCALE)
         corner = transfer = float("nan")
+        scale = pair_scale(scene)
         try:
-            hres, t = det.homography(scene)
+            hres, t = det.homography(scene, scales=(scale,), object_in_view=False)
         except cv2.error as e:  # recorded, and the other pairs go on
             msg = str(e).strip().splitlines()[-1][:200] if str(e).strip() else "cv2.error"
             rows.append({"pair": i, "template": os.path.relpath(p.template, root.resolve()),
-                         "scene": os.path.relpath(p.scene, root.resolve()), "detected": False,
-                         "reason": f"opencv error: {msg}", "corner_error_px": corner, "transfer_error_px": transfer,
-                         "inliers": 0, "latency_ms": float("nan")})
+                         "scene": os.path.relpath(p.scene, root.resolve()), "estimated": False,
+                         "gates": f"opencv error: {msg}", "detected": False, "reason": f"opencv error: {msg}",
+                         "corner_error_px": corner, "transfer_error_px": transfer, "inliers": 0, "scale": scale,
+                         "latency_ms": float("nan")})
             continue
-        if hres.ok:
+        if hres.estimated:  # the estimator is scored whatever the gates said
             c = det.template.corners_px
             corner = float(np.linalg.norm(apply_h(hres.H, c) - apply_h(p.H, c), axis=1).mean())
             if p.points is not None:
                 transfer = float(np.linalg.norm(apply_h(hres.H, p.points[:, :2]) - p.points[:, 2:], axis=1).mean())
         rows.append({"pair": i, "template": os.path.relpath(p.template, root.resolve()),
-                     "scene": os.path.relpath(p.scene, root.resolve()),
-                     "detected": hres.ok, "reason": hres.reason, "corner_error_px": corner,
-                     "transfer_error_px": transfer, "inliers": hres.inliers, "latency_ms": sum(t.values())})
+                     "scene": os.path.relpath(p.scene, root.resolve()), "estimated": hres.estimated,
+                     "gates": hres.reason if hres.estimated else "n/a", "detected": hres.ok, "reason": hres.reason,
+                     "corner_error_px": corner, "transfer_error_px": transfer, "inliers": hres.inliers,
+                     "scale": scale, "latency_ms": sum(t.values())})
     return pd.DataFrame(rows, columns=list(PAIR_COLUMNS))
 
 
+#: a pair counts as recovered when its error (transfer where points are given, else corner) is within this
+RECOVERED_PX = 5.0
+
+
 def summarise_pairs(df: pd.DataFrame) -> pd.DataFrame:
-    d = df[df.detected]
-    return pd.DataFrame([{"pairs": len(df), "detected": len(d),
-                          "corner_error_px_median": d.corner_error_px.median(),
-                          "transfer_error_px_median": d.transfer_error_px.median(),
+    """pairs, estimated, passing the gates, recovered (error ≤ RECOVERED_PX), median errors over the
+    estimated pairs, median latency."""
+    e = df[df.estimated.astype(bool)]
+    err = e.transfer_error_px.where(e.transfer_error_px.notna(), e.corner_error_px)
+    return pd.DataFrame([{"pairs": len(df), "estimated": len(e), "passed_gates": int(df.detected.astype(bool).sum()),
+                          "recovered_5px": int((err <= RECOVERED_PX).sum()),
+                          "corner_error_px_median": e.corner_error_px.median(),
+                          "transfer_error_px_median": e.transfer_error_px.median(),
                           "latency_ms_median": df.latency_ms.median()}])
 
 

@@ -6,8 +6,10 @@ inliers ≥ min_inliers; the template corners project in front (w = h₃ᵀ[x, y
 the template's orientation: the Jacobian of eq2 has det J(p) = det(H) / w(p)³ > 0 at the corners,
 which for an affine H is the upper-left 2×2 determinant (that test alone rejects valid steep
 perspective views, where the upper 2×2 of a correct H can be negative); the quad is convex; its
-area is plausible (≥ min_area_frac of the image, ≤ 4× it);
-every corner angle lies in [20°, 160°]; corners lie near the image (within half a frame outside).
+every corner angle lies in [20°, 160°]; and, for object detection (``object_in_view``), the area is
+plausible (≥ min_area_frac of the image, ≤ 4× it) and the corners lie near the image (within half a
+frame outside). Image-pair evaluation drops those two: a template that only partly overlaps the
+scene is a valid pair (sdlrun evaluate-vision --pairs).
 """
 
 from __future__ import annotations
@@ -29,6 +31,11 @@ class HomographyResult:
     inliers: int = 0
     matches: int = 0
 
+    @property
+    def estimated(self) -> bool:
+        """RANSAC gave an H with at least min_inliers inliers (whatever the gates said)."""
+        return self.H is not None and not self.reason.startswith(("too few", "RANSAC found no"))
+
 
 def _corner_angles_deg(quad: np.ndarray) -> np.ndarray:
     out = []
@@ -40,8 +47,9 @@ def _corner_angles_deg(quad: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
-def gate(H: np.ndarray, corners_px: np.ndarray, image_wh: tuple[int, int], min_area_frac: float = 0.002) -> str | None:
-    """None when H passes every gate, else the reason."""
+def gate(H: np.ndarray, corners_px: np.ndarray, image_wh: tuple[int, int], min_area_frac: float = 0.002,
+         object_in_view: bool = True) -> str | None:
+    """None when H passes every gate (module docstring), else the reason."""
     if not np.all(np.isfinite(H)) or abs(H[2, 2]) < 1e-12:
         return "degenerate homography"
     w_c = np.hstack([corners_px, np.ones((4, 1))]) @ H[2]
@@ -53,12 +61,14 @@ def gate(H: np.ndarray, corners_px: np.ndarray, image_wh: tuple[int, int], min_a
     if not cv2.isContourConvex(quad.astype(np.float32).reshape(-1, 1, 2)):
         return "projected quad is not convex"
     w, h = image_wh
-    area = abs(cv2.contourArea(quad.astype(np.float32)))
-    if area < min_area_frac * w * h or area > 4.0 * w * h:
-        return f"implausible projected area {area:.0f} px^2"
     ang = _corner_angles_deg(quad)
     if ang.min() < 20 or ang.max() > 160:
         return f"implausible corner angles ({ang.min():.0f}..{ang.max():.0f} deg)"
+    if not object_in_view:
+        return None
+    area = abs(cv2.contourArea(quad.astype(np.float32)))
+    if area < min_area_frac * w * h or area > 4.0 * w * h:
+        return f"implausible projected area {area:.0f} px^2"
     if np.any(quad[:, 0] < -w / 2) or np.any(quad[:, 0] > 1.5 * w) or np.any(quad[:, 1] < -h / 2) or np.any(
             quad[:, 1] > 1.5 * h):
         return "projected corners far outside the image"
@@ -66,7 +76,7 @@ def gate(H: np.ndarray, corners_px: np.ndarray, image_wh: tuple[int, int], min_a
 
 
 def estimate(src_px: np.ndarray, dst_px: np.ndarray, corners_px: np.ndarray, image_wh: tuple[int, int],
-             reproj_px: float = 4.0, min_inliers: int = 15) -> HomographyResult:
+             reproj_px: float = 4.0, min_inliers: int = 15, object_in_view: bool = True) -> HomographyResult:
     n = len(src_px)
     if n < max(4, min_inliers):
         return HomographyResult(False, f"too few matches ({n} < {max(4, min_inliers)})", matches=n)
@@ -77,7 +87,7 @@ def estimate(src_px: np.ndarray, dst_px: np.ndarray, corners_px: np.ndarray, ima
     inl = int(mask.sum())
     if inl < min_inliers:
         return HomographyResult(False, f"too few inliers ({inl} < {min_inliers})", H, inliers=inl, matches=n)
-    why = gate(H, corners_px, image_wh)
+    why = gate(H, corners_px, image_wh, object_in_view=object_in_view)
     if why:
         return HomographyResult(False, why, H, inliers=inl, matches=n)
     return HomographyResult(True, "ok", H, apply_h(H, corners_px), inl, n)

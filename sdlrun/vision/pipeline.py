@@ -68,7 +68,8 @@ class Detector:
         self.scales = (s.image_scale,) if s.fallback_scale is None or s.fallback_scale <= s.image_scale \
             else (s.image_scale, s.fallback_scale)
 
-    def homography(self, gray: np.ndarray) -> tuple[HomographyResult, dict[str, float]]:
+    def homography(self, gray: np.ndarray, scales: tuple[float, ...] | None = None, object_in_view: bool = True
+                   ) -> tuple[HomographyResult, dict[str, float]]:
         """Stages 1–3 on a grayscale image: (result, per-stage wall-clock ms).
 
         With ``image_scale`` s < 1 the features come from the image resized by s (area filter) and
@@ -76,6 +77,8 @@ class Detector:
         OpenCV's SIFT doubles its input for the first octave, so the cost falls roughly as s². When
         the scaled search fails its gates and ``fallback_scale`` is set, it is repeated once at that
         scale (a two-level pyramid: cheap first, fine only when needed); stage times add up.
+        ``scales`` replaces the configured ones; ``object_in_view=False`` drops the object-in-view
+        gates (image-pair evaluation, :mod:`sdlrun.vision.homography`).
         """
         # OpenCV's RNG (FLANN kd-tree construction, RANSAC sampling) is per-thread process state:
         # reseed it so that a detection depends on its frame only, not on earlier detections in this
@@ -83,7 +86,7 @@ class Detector:
         cv2.setRNGSeed(OPENCV_RNG_SEED)
         t = {"features": 0.0, "matching": 0.0, "homography": 0.0}
         hres = HomographyResult(False, "not run")
-        for s in self.scales:
+        for s in scales or self.scales:
             t0 = time.perf_counter()
             if s < 1.0:
                 small = cv2.resize(gray, None, fx=s, fy=s, interpolation=cv2.INTER_AREA)
@@ -95,7 +98,7 @@ class Detector:
             src, dst = self.matcher.match(self.template_features, feats)
             t2 = time.perf_counter()
             hres = estimate(src, dst, self.template.corners_px, (gray.shape[1], gray.shape[0]), self.reproj,
-                            self.min_inliers)
+                            self.min_inliers, object_in_view)
             t3 = time.perf_counter()
             t["features"] += 1e3 * (t1 - t0)
             t["matching"] += 1e3 * (t2 - t1)

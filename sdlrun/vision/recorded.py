@@ -1,0 +1,220 @@
+"""Recorded RGB-D frames on disk: the format ``evaluate-vision --recorded DIR`` reads and
+``--save-frames DIR`` writes (so the two round-trip).
+
+Layout::
+
+    DIR/camera_info.yaml   intrinsics, ROS CameraInfo-compatible (see below)
+    DIR/frames.csv         frame, color, depth[, present][, x_m, y_m, z_m, qw, qx, qy, qz]
+    DIR/<color>            colour image (PNG or JPEG), any path relative to DIR
+    DIR/<depth>            aligned depth: 16-bit PNG (units × depth_scale = metres) or .npy (metres)
+
+``camera_info.yaml`` is the ``camera_calibration`` file ROS writes (``image_width``,
+``image_height``, ``camera_matrix: {rows: 3, cols: 3, data: [9]}``, ``distortion_model``,
+``distortion_coefficients: {data: [...]}``) or the fields of a ``sensor_msgs/CameraInfo`` message
+(``width``, ``height``, ``K`` [9], ``D``); plus ``depth_scale`` (metres per 16-bit depth unit,
+default 0.001, i.e. millimetres as a RealSense writes them). With non-zero distortion the colour
+image is undistorted (bilinear) and the depth (nearest, so no depth is invented at edges).
+
+``frames.csv``: ``present`` (1/0, default 1) says whether the cover is in view; the ground-truth
+cover pose in the camera frame (``x_m, y_m, z_m`` and a unit quaternion ``qw, qx, qy, qz``; cover
+frame: origin at its centre, i across, j up, k out of the cover) is optional: without it a frame is
+scored for detection and timing only. Depth 0 (PNG) or NaN (npy) is no depth.
+
+Recording one from a RealSense (``pyrealsense2``, optional; this reader does not need it): align
+depth to colour (``rs.align(rs.stream.color)``), save ``color/NNNNNN.png`` and the raw
+``depth/NNNNNN.png`` (uint16), and write the colour stream's intrinsics (fx, fy, ppx, ppy, coeffs)
+and ``depth_scale = depth_sensor.get_depth_scale()`` to ``camera_info.yaml``.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from sdlrun.core.planar_pose import quaternion_wxyz
+from sdlrun.errors import InputProblems
+from sdlrun.results import write_atomic
+from sdlrun.yaml_input import YamlInputError, compose_and_load, read_text_file
+
+__all__ = ["RecordedFrame", "RecordedInputError", "read_recorded", "write_recorded"]
+
+GT_COLUMNS = ("x_m", "y_m", "z_m", "qw", "qx", "qy", "qz")
+MAX_FRAMES = 100_000
+
+
+class RecordedInputError(InputProblems):
+    """A recorded-frames directory that cannot be read (one line per problem, naming the file)."""
+
+
+@dataclass
+class RecordedFrame:
+    frame: int
+    rgb: np.ndarray  # (H, W, 3) uint8
+    depth_m: np.ndarray  # (H, W) float, NaN: no depth
+    K: np.ndarray  # (3, 3)
+    present: bool
+    T_cam_cover: np.ndarray | None  # (4, 4) ground truth, or None
+
+
+def _intrinsics(f: Path) -> tuple[np.ndarray, np.ndarray, int, int, float]:
+    """(K, D, width, height, depth_scale) from a CameraInfo-style YAML; ValueError when malformed."""
+    try:
+        _, d = compose_and_load(read_text_file(f))
+    except YamlInputError as e:
+        raise ValueError(f"line {e.line}: {e.message}" if e.line else e.message) from None
+    if not isinstance(d, dict):
+        raise ValueError("expected a mapping (camera_matrix / K, image_width / width, ...)")
+    k = d.get("camera_matrix", {}).get("data") if isinstance(d.get("camera_matrix"), dict) else d.get("K")
+    dist = d.get("distortion_coefficients", {}).get("data") if isinstance(d.get("distortion_coefficients"), dict) \
+        else d.get("D", [])
+    w, h = d.get("image_width", d.get("width")), d.get("image_height", d.get("height"))
+    try:
+        K = np.asarray(k, float).reshape(3, 3)
+        D = np.asarray(dist or [], float).ravel()
+        w, h = int(w), int(h)
+        scale = float(d.get("depth_scale", 0.001))
+    except (TypeError, ValueError):
+        raise ValueError("camera_matrix/K must be 9 numbers, image_width/height integers, depth_scale a "
+                         "number") from None
+    if not (np.all(np.isfinite(K)) and K[0, 0] > 0 and K[1, 1] > 0 and abs(K[2, 2] - 1) < 1e-9 and w > 0 and h > 0
+            and math.isfinite(scale) and scale > 0 and np.all(np.isfinite(D)) and D.size <= 14):
+        raise ValueError("intrinsics out of range (fx, fy > 0; K[2] = [0, 0, 1]; width, height > 0; "
+                         "depth_scale > 0; at most 14 distortion coefficients)")
+    return K, D, w, h, scale
+
+
+def _pose(row: dict, where: str) -> np.ndarray | None:
+    vals = [(row.get(c) or "").strip() for c in GT_COLUMNS]
+    if not any(vals):
+        return None
+    try:
+        x, y, z, qw, qx, qy, qz = (float(v) for v in vals)
+    except ValueError:
+        raise ValueError(f"{where}: ground truth needs all of {', '.join(GT_COLUMNS)} as numbers") from None
+    q = np.array([qw, qx, qy, qz])
+    n = float(np.linalg.norm(q))
+    if not (np.all(np.isfinite(q)) and abs(n - 1.0) < 1e-3 and all(map(math.isfinite, (x, y, z)))):
+        raise ValueError(f"{where}: the quaternion must be unit length and every value finite")
+    w, a, b, c = q / n
+    R = np.array([[1 - 2 * (b * b + c * c), 2 * (a * b - c * w), 2 * (a * c + b * w)],
+                  [2 * (a * b + c * w), 1 - 2 * (a * a + c * c), 2 * (b * c - a * w)],
+                  [2 * (a * c - b * w), 2 * (b * c + a * w), 1 - 2 * (a * a + b * b)]])
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, (x, y, z)
+    return T
+
+
+def _depth(path: Path, scale: float) -> np.ndarray:
+    if path.suffix == ".npy":
+        d = np.load(path, allow_pickle=False)
+        if d.ndim != 2 or not np.issubdtype(d.dtype, np.floating):
+            raise ValueError("a .npy depth must be a 2-D float array in metres")
+        return d.astype(float)
+    d = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if d is None or d.ndim != 2 or d.dtype != np.uint16:
+        raise ValueError("a PNG depth must be a single-channel 16-bit image")
+    out = d.astype(float) * scale
+    out[d == 0] = np.nan
+    return out
+
+
+def read_recorded(root: Path) -> list[RecordedFrame]:
+    """Every frame of ``root`` (module docstring), checked before any is used; RecordedInputError."""
+    root = Path(root)
+    info, table = root / "camera_info.yaml", root / "frames.csv"
+    for f in (info, table):
+        if not f.is_file():
+            raise RecordedInputError([f"{f}: missing (a recorded-frames directory has camera_info.yaml and "
+                                      "frames.csv)"])
+    try:
+        K, D, W, H, scale = _intrinsics(info)
+    except ValueError as e:
+        raise RecordedInputError([f"{info}: {e}"]) from None
+    try:
+        text = read_text_file(table, 10_000_000)
+    except YamlInputError as e:
+        raise RecordedInputError([f"{table}: {e.message}"]) from None
+    reader = csv.DictReader(io.StringIO(text))
+    fields = [c.strip() for c in reader.fieldnames or []]
+    reader.fieldnames = fields
+    missing = [c for c in ("frame", "color", "depth") if c not in fields]
+    if missing:
+        raise RecordedInputError([f"{table}:1: missing column(s) {', '.join(missing)}"])
+    problems, frames = [], []
+    maps = None
+    if D.size and np.any(D != 0):
+        maps = cv2.initUndistortRectifyMap(K, D, None, K, (W, H), cv2.CV_32FC1)
+    for line, row in enumerate(reader, start=2):
+        if line - 1 > MAX_FRAMES:
+            problems.append(f"{table}:{line}: more than {MAX_FRAMES} frames")
+            break
+        where = f"{table}:{line}"
+        try:
+            frame = int(row["frame"])
+            color_p, depth_p = root / row["color"].strip(), root / row["depth"].strip()
+            present = (row.get("present") or "1").strip().lower() in ("1", "true", "yes")
+            T = _pose(row, where)
+        except (ValueError, AttributeError) as e:
+            problems.append(str(e) if str(e).startswith(where) else f"{where}: {e}")
+            continue
+        bgr = cv2.imread(str(color_p), cv2.IMREAD_COLOR) if color_p.is_file() else None
+        if bgr is None:
+            problems.append(f"{where}: color: {color_p}: {'not a readable image' if color_p.is_file() else 'missing'}")
+            continue
+        if not depth_p.is_file():
+            problems.append(f"{where}: depth: {depth_p}: missing")
+            continue
+        try:
+            depth = _depth(depth_p, scale)
+        except (ValueError, OSError) as e:
+            problems.append(f"{where}: depth: {depth_p}: {e}")
+            continue
+        if bgr.shape[:2] != (H, W) or depth.shape != (H, W):
+            problems.append(f"{where}: color {bgr.shape[1]}x{bgr.shape[0]}, depth {depth.shape[1]}x{depth.shape[0]}; "
+                            f"camera_info.yaml says {W}x{H}")
+            continue
+        rgb = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+        if maps is not None:
+            rgb = cv2.remap(rgb, maps[0], maps[1], cv2.INTER_LINEAR)
+            depth = cv2.remap(depth.astype(np.float32), maps[0], maps[1], cv2.INTER_NEAREST,
+                              borderValue=float("nan")).astype(float)
+        frames.append(RecordedFrame(frame, rgb, depth, K, present, T))
+    if problems:
+        raise RecordedInputError(problems)
+    if not frames:
+        raise RecordedInputError([f"{table}: no frames"])
+    return frames
+
+
+def write_recorded(root: Path, K: np.ndarray, width: int, height: int, frames) -> Path:
+    """Write ``frames`` — (frame, rgb, depth_m, present, T_cam_cover or None) — in the format above:
+    colour PNG, depth as float32 ``.npy`` (metres: exact, so a read-back detects the same), the
+    intrinsics and the ground truth."""
+    root = Path(root)
+    cam = ("image_width: {w}\nimage_height: {h}\ncamera_name: sdlrun_render\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
+           "  data: [{k}]\ndistortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n"
+           "  data: [0, 0, 0, 0, 0]\ndepth_scale: 0.001\n").format(w=width, h=height,
+                                                                 k=", ".join(f"{v:.17g}" for v in np.ravel(K)))
+    write_atomic(root / "camera_info.yaml", cam)
+    lines = ["frame,color,depth,present," + ",".join(GT_COLUMNS)]
+    for frame, rgb, depth, present, T in frames:
+        ok, png = cv2.imencode(".png", cv2.cvtColor(np.ascontiguousarray(rgb[..., :3]), cv2.COLOR_RGB2BGR))
+        if not ok:
+            raise RuntimeError("PNG encoding failed")
+        write_atomic(root / "color" / f"{frame:06d}.png", png.tobytes())
+        buf = io.BytesIO()
+        np.save(buf, np.asarray(depth, np.float32))
+        write_atomic(root / "depth" / f"{frame:06d}.npy", buf.getvalue())
+        gt = ""
+        if T is not None:
+            q = quaternion_wxyz(T[:3, :3])
+            gt = ",".join(f"{v:.17g}" for v in (*T[:3, 3], *q))
+        lines.append(f"{frame},color/{frame:06d}.png,depth/{frame:06d}.npy,{int(present)}," + (gt or ",,,,,,"))
+    write_atomic(root / "frames.csv", "\n".join(lines) + "\n")
+    return root

@@ -1,0 +1,102 @@
+"""Recorded RGB-D frames: the --save-frames / --recorded round trip and every kind of bad input (issue 13)."""
+
+from __future__ import annotations
+
+import shutil
+
+import cv2
+import numpy as np
+import pandas as pd
+import pytest
+
+from sdlrun.cli import app
+from tests.conftest import ROOT
+
+VISION = str(ROOT / "configs" / "smoke" / "vision.yaml")
+
+
+@pytest.fixture(scope="module")
+def saved(tmp_path_factory):
+    from typer.testing import CliRunner
+
+    base = tmp_path_factory.mktemp("rec")
+    res = CliRunner().invoke(app, ["evaluate-vision", VISION, "--frames", "6", "--out", str(base / "rendered"),
+                                   "--save-frames", str(base / "frames"), "--set", "vision.overlays=0"])
+    assert res.exit_code == 0, res.output
+    return base
+
+
+def test_saved_frames_read_back_give_the_same_detections_and_errors(runner, saved, tmp_path):
+    res = runner.invoke(app, ["evaluate-vision", VISION, "--recorded", str(saved / "frames"), "--out",
+                              str(tmp_path / "rec"), "--set", "vision.overlays=0"])
+    assert res.exit_code == 0, res.output
+    a = pd.read_csv(saved / "rendered" / "frames.csv")
+    b = pd.read_csv(tmp_path / "rec" / "frames.csv")
+    assert list(a.detected) == list(b.detected) and list(a.correct) == list(b.correct)
+    assert list(a.object_present) == list(b.object_present) and list(a.inliers) == list(b.inliers)
+    np.testing.assert_allclose(a.pos_error_cm, b.pos_error_cm, atol=1e-5, equal_nan=True)  # float32 depth
+    np.testing.assert_allclose(a.rot_error_deg, b.rot_error_deg, atol=1e-4, equal_nan=True)
+
+
+def test_a_ros_camera_info_with_16_bit_millimetre_depth_is_read(runner, saved, tmp_path):
+    d = tmp_path / "ros"
+    shutil.copytree(saved / "frames", d)
+    frames = pd.read_csv(d / "frames.csv")
+    for i, row in frames.iterrows():  # depth as a RealSense writes it: uint16 millimetres
+        z = np.load(d / row.depth)
+        mm = np.where(np.isfinite(z), np.round(z * 1000), 0).astype(np.uint16)
+        cv2.imwrite(str(d / f"depth/{i:06d}.png"), mm)
+        frames.loc[i, "depth"] = f"depth/{i:06d}.png"
+    frames.to_csv(d / "frames.csv", index=False)
+    K = [float(v) for v in (d / "camera_info.yaml").read_text().split("data: [")[1].split("]")[0].split(",")]
+    (d / "camera_info.yaml").write_text(f"width: 640\nheight: 480\nK: {K}\nD: [0, 0, 0, 0, 0]\n")
+    res = runner.invoke(app, ["evaluate-vision", VISION, "--recorded", str(d), "--out", str(tmp_path / "o"),
+                              "--set", "vision.overlays=0"])
+    assert res.exit_code == 0, res.output
+    b = pd.read_csv(tmp_path / "o" / "frames.csv")
+    assert b[b.object_present].correct.all()  # 1 mm depth steps still give correct poses
+
+
+def _break(d, how):
+    f = pd.read_csv(d / "frames.csv")
+    if how == "missing depth":
+        (d / f.depth[1]).unlink()
+    elif how == "size mismatch":
+        cv2.imwrite(str(d / f.color[2]), np.zeros((240, 320, 3), np.uint8))
+    elif how == "unreadable colour":
+        (d / f.color[0]).write_bytes(b"not a png")
+    elif how == "malformed intrinsics":
+        (d / "camera_info.yaml").write_text("image_width: 640\nimage_height: 480\ncamera_matrix: {data: [1, 2]}\n")
+    elif how == "bad quaternion":
+        f.loc[0, "qw"] = 3.0
+        f.to_csv(d / "frames.csv", index=False)
+
+
+@pytest.mark.parametrize("how, needle", [("missing depth", "depth: "),
+                                         ("size mismatch", "camera_info.yaml says 640x480"),
+                                         ("unreadable colour", "not a readable image"),
+                                         ("malformed intrinsics", "camera_matrix/K must be 9 numbers"),
+                                         ("bad quaternion", "the quaternion must be unit length")])
+def test_bad_recorded_input_names_the_file_and_writes_nothing(runner, saved, tmp_path, how, needle):
+    d = tmp_path / "bad"
+    shutil.copytree(saved / "frames", d)
+    _break(d, how)
+    out = tmp_path / "out"
+    res = runner.invoke(app, ["evaluate-vision", VISION, "--recorded", str(d), "--out", str(out)])
+    assert res.exit_code == 2, res.output
+    assert needle in res.output and str(d) in res.output, res.output
+    assert res.exception is None or isinstance(res.exception, SystemExit)
+    assert not out.exists()
+
+
+def test_occluded_frames_are_recalled(runner, tmp_path):
+    """Every positive frame with a finger-like bar over 15-30 % of the cover width (seeded)."""
+    out = tmp_path / "occ"
+    res = runner.invoke(app, ["evaluate-vision", VISION, "--frames", "16", "--out", str(out), "--set",
+                              "vision.occlusion_share=1.0", "--set", "vision.negative_share=0", "--set",
+                              "vision.overlays=0"])
+    assert res.exit_code == 0, res.output
+    f = pd.read_csv(out / "frames.csv")
+    assert f.occluded.all() and len(f) == 16
+    assert f.correct.mean() >= 0.9, f[~f.correct][["frame", "reason", "pos_error_cm", "rot_error_deg"]]
+    assert f.rot_error_deg.quantile(0.95) <= 2.0 and f.pos_error_cm.quantile(0.95) <= 0.3
