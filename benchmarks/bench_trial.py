@@ -16,28 +16,14 @@ import tempfile
 import time
 from pathlib import Path
 
-import pybullet as pb
+from bench_hold import bare_rate  # the same bare-stepping baseline (script directory on sys.path)
 
 from sdlrun.loader import load_experiment
-from sdlrun.settings import world_spec
-from sdlrun.sim.world import World
 from sdlrun.tasks.common import trial_seed
 from sdlrun.tasks.grasp import run_grasp_trial
 
 ROOT = Path(__file__).resolve().parent.parent
 SPLIT = ("setup_s", "render_s", "ik_s", "plan_wall_s", "execute_s", "write_s")
-
-
-def bare_rate(exp, steps: int = 5000) -> float:
-    with World(world_spec(exp)) as w:
-        pb.setJointMotorControlArray(w.robot, w.arm_idx, pb.VELOCITY_CONTROL, targetVelocities=[0.0] * 6,
-                                     forces=[500.0] * 6, physicsClientId=w.cid)
-        for _ in range(50):
-            w.step()
-        t0 = time.perf_counter()
-        for _ in range(steps):
-            w.step()
-        return steps / (time.perf_counter() - t0)
 
 
 def main() -> None:
@@ -51,7 +37,7 @@ def main() -> None:
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(args.trials):
-            bare = bare_rate(exp)
+            bare = bare_rate(exp, 5000)
             t0 = time.perf_counter()
             r = run_grasp_trial(exp, k, trial_seed(exp.seed, k), Path(tmp) / f"t{k}", plots=exp.output.plots.draws(k))
             wall = time.perf_counter() - t0

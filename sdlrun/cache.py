@@ -13,6 +13,8 @@ import stat
 import tempfile
 from pathlib import Path
 
+from sdlrun.atomic import replace_atomic
+
 __all__ = ["CacheError", "cache_dir", "write_cached"]
 
 
@@ -50,13 +52,4 @@ def cache_dir() -> Path:
 
 def write_cached(path: Path, data: bytes) -> Path:
     """Write ``data`` to ``path`` in the cache atomically (a unique temp file, then rename)."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return replace_atomic(path, data)

@@ -240,3 +240,18 @@ def test_failure_taxonomy_counts_outcomes_and_groups_reasons_by_pattern():
     assert f.example_trial[0] == 1 and f.example_run[0] == "/runs/a"
     assert failure_table([SimpleNamespace(exp=SimpleNamespace(name="ok"), metrics=m[m.outcome == "success"],
                                           path=Path("/r"))]).empty
+
+
+def test_table2_says_how_many_interacting_trials_lack_a_settling_time(tmp_path):
+    import numpy as np
+
+    from sdlrun.reporting.runs import SimRun
+    from sdlrun.reporting.tables import table2
+
+    exp = load_experiment(ROOT / "configs/smoke/hold_step.yaml")
+    m = pd.DataFrame({"trial": [0, 1, 2], "outcome": ["success"] * 3, "max_deviation_cm": [11.9, 12.0, 11.8],
+                      "settling_time_s": [1.5, np.nan, 1.7], "recovery_time_s": [1.2, 1.3, 1.25]})
+    rows = {r.key: r for r in table2([SimRun(tmp_path, exp, m, None, None)], load_reference())}
+    assert rows["settling_time_s"].ours == "1.60 ± 0.14 (n=2 of 3; 1 not settled)"
+    assert "1 of 3 trials: outside the settling band" in rows["settling_time_s"].model_note
+    assert rows["recovery_time_s"].ours == "1.250 ± 0.050 (n=3)"

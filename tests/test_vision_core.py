@@ -13,6 +13,7 @@ from sdlrun.core.planar_pose import (
     euler_paper_eq6,
     euler_zyx,
     intrinsics,
+    plane_homography,
     pose_plane_fit,
     pose_three_point,
     quaternion_wxyz,
@@ -84,9 +85,7 @@ TPL_PX = (300, 420)
 def _scene(R, t, noise_std=0.0, seed=0):
     """Homography (template px → image px) and exact z-depth image of a plane at pose (R, t) in C."""
     K = intrinsics(W, HH, FOV)
-    sx, sy = COVER_M[0] / TPL_PX[0], COVER_M[1] / TPL_PX[1]
-    A = np.array([[sx, 0, -sx * TPL_PX[0] / 2], [0, -sy, sy * TPL_PX[1] / 2], [0, 0, 1.0]])
-    H = K @ np.column_stack([R[:, 0], R[:, 1], t]) @ A
+    H = plane_homography(K, R, t, (COVER_M[0] / TPL_PX[0], COVER_M[1] / TPL_PX[1]), TPL_PX)
     u, v = np.meshgrid(np.arange(W) + 0.0, np.arange(HH) + 0.0)
     rays = np.stack([u, v, np.ones_like(u)], -1) @ np.linalg.inv(K).T
     n = R[:, 2]
@@ -94,6 +93,18 @@ def _scene(R, t, noise_std=0.0, seed=0):
     if noise_std:
         depth = depth + np.random.default_rng(seed).normal(0, noise_std, depth.shape)
     return H / H[2, 2], depth, K
+
+
+def test_plane_homography_equals_the_pinhole_projection_of_the_lifted_template():
+    R, t = _true_pose(0.5, 35, 20)
+    K = intrinsics(W, HH, FOV)
+    s = (COVER_M[0] / TPL_PX[0], COVER_M[1] / TPL_PX[1])
+    uv = np.array([[0, 0], [TPL_PX[0], 0], [TPL_PX[0], TPL_PX[1]], [0, TPL_PX[1]], [37.0, 291.0]])
+    p_obj = np.column_stack([s[0] * (uv[:, 0] - TPL_PX[0] / 2), -s[1] * (uv[:, 1] - TPL_PX[1] / 2),
+                             np.zeros(len(uv))])
+    p_cam = p_obj @ R.T + t
+    pinhole = (p_cam / p_cam[:, 2:3]) @ K.T
+    np.testing.assert_allclose(apply_h(plane_homography(K, R, t, s, TPL_PX), uv), pinhole[:, :2], atol=1e-9)
 
 
 def _true_pose(dist, tilt_deg, yaw_deg):

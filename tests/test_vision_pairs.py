@@ -12,19 +12,18 @@ import pytest
 from skimage import data as skdata
 
 from sdlrun.cli import app
+from sdlrun.core.frames import rot_y
+from sdlrun.core.planar_pose import plane_homography
 
 CONFIG = "configs/smoke/vision.yaml"
 
 
 def tilt_H(deg: float, tpl_wh=(512, 512), out_wh=(800, 700), f=600.0, width_m=0.5, dist_m=1.0) -> np.ndarray:
     """Template px → scene px for the template as a plane turned by ``deg`` about its vertical axis."""
-    w, h = tpl_wh
-    a = math.radians(deg)
     K = np.array([[f, 0, out_wh[0] / 2], [0, f, out_wh[1] / 2], [0, 0, 1]])
-    R = np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
-    s = width_m / w
-    A = np.array([[s, 0, -w / 2 * s], [0, s, -h / 2 * s], [0, 0, 1]])
-    return K @ np.column_stack([R[:, 0], R[:, 1], [0, 0, dist_m]]) @ A
+    R_cam_obj = rot_y(math.radians(deg)) @ np.diag([1.0, -1.0, -1.0])  # cover facing the camera
+    s = width_m / tpl_wh[0]
+    return plane_homography(K, R_cam_obj, [0, 0, dist_m], (s, s), tpl_wh)
 
 
 def write_pair(d: Path, name: str, tpl: np.ndarray, H: np.ndarray, out_wh, points: bool = True) -> dict:

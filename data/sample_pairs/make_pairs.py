@@ -17,19 +17,19 @@ import cv2
 import numpy as np
 from skimage import data as skdata
 
+from sdlrun.core.frames import rot_y
+from sdlrun.core.planar_pose import plane_homography
+
 HERE = Path(__file__).resolve().parent
 SCENE_WH = (600, 400)
 
 
 def tilt_H(deg: float, tpl_wh=(256, 256), f=500.0, width_m=0.3, dist_m=0.6) -> np.ndarray:
     """Template px → scene px for the template as a plane turned by ``deg`` about its vertical axis."""
-    w, h = tpl_wh
-    a = math.radians(deg)
     K = np.array([[f, 0, SCENE_WH[0] / 2], [0, f, SCENE_WH[1] / 2], [0, 0, 1]])
-    R = np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
-    s = width_m / w
-    A = np.array([[s, 0, -w / 2 * s], [0, s, -h / 2 * s], [0, 0, 1]])
-    return K @ np.column_stack([R[:, 0], R[:, 1], [0, 0, dist_m]]) @ A
+    R_cam_obj = rot_y(math.radians(deg)) @ np.diag([1.0, -1.0, -1.0])  # cover facing the camera
+    s = width_m / tpl_wh[0]
+    return plane_homography(K, R_cam_obj, [0, 0, dist_m], (s, s), tpl_wh)
 
 
 def main() -> None:

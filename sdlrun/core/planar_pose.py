@@ -42,6 +42,22 @@ def apply_h(H: np.ndarray, pts: np.ndarray) -> np.ndarray:
     return p[:, :2] / p[:, 2:3]
 
 
+def plane_homography(K: np.ndarray, R_cam_obj: np.ndarray, p_cam_obj: np.ndarray,
+                     m_per_px: tuple[float, float], template_wh: tuple[float, float]) -> np.ndarray:
+    """Template px → image px (3×3, unnormalised) induced by a planar template at pose (R, p) in C.
+
+    The object frame is this module's: origin at the template centre P_c, i along template +u,
+    j along template −v (towards P_y), k = i × j out of the cover. With s = m_per_px (metres per
+    template pixel in u and v) and (w, h) = template_wh, a template pixel maps to the object point
+    (s_u (u − w/2), −s_v (v − h/2), 0), hence H = K [r₁ r₂ p] A with
+    A = [[s_u, 0, −s_u w/2], [0, −s_v, s_v h/2], [0, 0, 1]].
+    """
+    (su, sv), (w, h) = m_per_px, template_wh
+    A = np.array([[su, 0.0, -su * w / 2], [0.0, -sv, sv * h / 2], [0.0, 0.0, 1.0]])
+    R = np.asarray(R_cam_obj, float)
+    return np.asarray(K, float) @ np.column_stack([R[:, 0], R[:, 1], np.asarray(p_cam_obj, float)]) @ A
+
+
 def sample_depth(depth_m: np.ndarray, uv: np.ndarray, half_window: int = 2) -> np.ndarray:
     """Median of valid (finite, > 0) depths in a (2r+1)² window around each pixel; nan if none."""
     h, w = depth_m.shape

@@ -200,6 +200,7 @@ def table2(sims: list[SimRun], ref: dict) -> list[Row]:
     else:
         counts = pd.concat([r.metrics["outcome"] for r in pulsed]).value_counts().sort_index()
         reason = "no trial logged an interaction (outcomes: " + ", ".join(f"{k} ×{v}" for k, v in counts.items()) + ")"
+    interacted = int(np.isfinite(_column(pulsed, "max_deviation_cm")).sum()) if pulsed else 0
     for key, row in rows.items():
         if key == "effort_reduction_pct":
             vals, note = _effort(sims)
@@ -209,4 +210,17 @@ def table2(sims: list[SimRun], ref: dict) -> list[Row]:
             continue
         row.fill(_column(pulsed, key), "metrics.csv (per trial)", reason)
         row.model, row.model_note = _model_value(models, key)
+        missing = interacted - row.n
+        if row.n and missing > 0:
+            short, why = _MISSING.get(key, ("without a value", "the metric was undefined"))
+            row.ours = f"{fmt_pm(row.mean, row.std)} (n={row.n} of {interacted}; {missing} {short})"
+            row.model_note = "; ".join(filter(None, [row.model_note, f"{missing} of {interacted} trials: {why}"]))
     return list(rows.values())
+
+
+# Why a trial that logged an interaction can lack a metric (docs/metrics.md).
+_MISSING = {
+    "recovery_time_s": ("not recovered", "outside the recovery band at the end of the interaction window"),
+    "settling_time_s": ("not settled", "outside the settling band at the end of the interaction window "
+                        "(sensor noise, bias and drift move a compliant arm by F/K_d)"),
+}
