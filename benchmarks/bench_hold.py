@@ -14,13 +14,13 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pybullet as pb
 
 from sdlrun.control.loop import AdmittanceExecutor
 from sdlrun.core.trajectory import HoldPose
 from sdlrun.loader import load_experiment
 from sdlrun.robot.model import ArmModel
 from sdlrun.settings import control_settings, force_profile, world_spec
+from sdlrun.sim.native import pb
 from sdlrun.sim.world import World
 
 CONFIG = Path(__file__).resolve().parent.parent / "configs" / "hold_step.yaml"

@@ -5,7 +5,6 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-import pybullet as pb
 import pytest
 
 from sdlrun.core.frames import geodesic_angle_rad, inverse, rot_z, transform
@@ -13,6 +12,7 @@ from sdlrun.core.planar_pose import pose_plane_fit, pose_three_point
 from sdlrun.settings import camera_spec, defaults, detector_settings
 from sdlrun.sim.book import T_W_cover, add_book, cover_template
 from sdlrun.sim.camera import look_at, render
+from sdlrun.sim.native import pb
 from sdlrun.vision.features import Matcher, Template, detect, make_detector, to_gray
 from sdlrun.vision.homography import estimate
 
