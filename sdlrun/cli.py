@@ -94,6 +94,16 @@ def _no_display() -> str | None:
     return None
 
 
+def _echo_summary(summary) -> None:
+    """A one-row summary frame as ``name  value`` lines: counts as integers, the rest to 3 decimals."""
+    width = max(len(str(c)) for c in summary.columns)
+    for c in summary.columns:
+        v = summary[c].iloc[0]
+        text = str(int(v)) if summary[c].dtype.kind in "iu" else "n/a" if v != v else f"{v:.3f}" \
+            if summary[c].dtype.kind == "f" else str(v)
+        typer.echo(f"{c:<{width}}  {text}")
+
+
 def _config_files(paths: list[Path]) -> list[Path]:
     files: list[Path] = []
     for p in paths:
@@ -374,7 +384,7 @@ def evaluate_vision(
             path, summary = run_recorded_eval(exp, recorded, out or default_run_dir(exp))
         except InputProblems as e:
             _fail_config(e)
-        typer.echo(summary.T.to_string(header=False, float_format=lambda v: f"{v:.3f}"))
+        _echo_summary(summary)
         typer.echo(f"results: {path}")
         return
     if pairs is not None:
@@ -384,7 +394,7 @@ def evaluate_vision(
             path, summary = run_pairs_eval(exp, pairs, out or default_run_dir(exp), allow_absolute)
         except (PairsInputError, InputProblems) as e:
             _fail_config(e)
-        typer.echo(summary.T.to_string(header=False, float_format=lambda v: f"{v:.3f}"))
+        _echo_summary(summary)
         typer.echo(f"results: {path}")
         return
     from sdlrun.tasks.vision_eval import run_vision_eval
@@ -393,7 +403,7 @@ def evaluate_vision(
         path, summary = run_vision_eval(exp, out or default_run_dir(exp), exp.vision.frames, save_frames)
     except InputProblems as e:  # the run directory
         _fail_config(e)
-    typer.echo(summary.T.to_string(header=False, float_format=lambda v: f"{v:.3f}"))
+    _echo_summary(summary)
     typer.echo(f"results: {path}")
 
 

@@ -36,6 +36,12 @@ def test_saved_frames_read_back_give_the_same_detections_and_errors(runner, save
     assert list(a.object_present) == list(b.object_present) and list(a.inliers) == list(b.inliers)
     np.testing.assert_allclose(a.pos_error_cm, b.pos_error_cm, atol=1e-5, equal_nan=True)  # float32 depth
     np.testing.assert_allclose(a.rot_error_deg, b.rot_error_deg, atol=1e-4, equal_nan=True)
+    res = runner.invoke(app, ["report", str(tmp_path / "rec"), str(saved / "rendered"), "--out", str(tmp_path / "r")])
+    assert res.exit_code == 0, res.output
+    md = (tmp_path / "r" / "report.md").read_text()
+    assert f"evaluate-vision (recorded frames from {saved / 'frames'})" in md and "recorded RGB-D" in md
+    assert "evaluate-vision (rendered frames)" in md
+    assert "## Table II" not in md and "Table II (compliant interaction) is left out: no simulate run" in md
 
 
 def test_a_ros_camera_info_with_16_bit_millimetre_depth_is_read(runner, saved, tmp_path):

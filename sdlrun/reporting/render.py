@@ -62,11 +62,19 @@ def _runs_lines(sims: list[SimRun], visions: list[VisionRun]) -> list[str]:
     lines = []
     for r in [*sims, *visions]:
         m = _manifest(r)
-        kind = "evaluate-vision" if isinstance(r, VisionRun) else f"simulate (task: {r.exp.task})"
+        kind = (f"evaluate-vision ({r.source})" if isinstance(r, VisionRun) else f"simulate (task: {r.exp.task})")
         n = len(r.frames) if isinstance(r, VisionRun) else len(r.metrics)
         lines.append(f"`{r.path}`: {r.exp.name}, {kind}, {n} {'frames' if isinstance(r, VisionRun) else 'trials'}, "
-                     f"seed {r.exp.seed}, {_sensing(r.exp)}, git {str(m.get('git_commit'))[:10]}")
+                     f"seed {r.exp.seed}, {_run_sensing(r)}, git {str(m.get('git_commit'))[:10]}")
     return lines
+
+
+def _run_sensing(r) -> str:
+    """The sensing the run's numbers came from: recorded RGB-D, the rendered depth profile, or the
+    configured F/T and depth profiles of a simulate run."""
+    if isinstance(r, VisionRun):
+        return "recorded RGB-D" if r.recorded_dir else f"depth {r.exp.camera.depth.profile}"
+    return _sensing(r.exp)
 
 
 def _warnings(sims: list[SimRun]) -> list[str]:
@@ -115,7 +123,7 @@ def _groups(sims: list[SimRun]) -> list[tuple[str, list[SimRun]]]:
     out: dict[str, list[SimRun]] = {}
     for r in sims:
         out.setdefault(r.exp.name, []).append(r)
-    return list(out.items()) or [("(none)", [])]
+    return list(out.items())
 
 
 def _sensing_table(t2s: list[tuple[str, list[Row]]], groups: list[tuple[str, list[SimRun]]]) -> list[str]:
@@ -173,10 +181,13 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1: list[Row], t2s: list[t
         md += ["Table I (vision and grasping) is left out: no run here detects anything (task: hold only).", ""]
     md += [f"## Table II: compliant interaction ({name})\n\n{_md_table(_HEAD, [_cells(r) for r in t2])}\n"
            for name, t2 in t2s]
-    md += ["Closed form: the ideal target model (eq10, x_d fixed) with the run's gains, driven by the force each "
-           "trial logged as applied and scored by the same estimator (mean over trials). The paper's figures are "
-           "for the paper's conditions (below), which may differ from a run's pushes. Definitions: docs/metrics.md.",
-           ""]
+    if not sims:
+        md += ["Table II (compliant interaction) is left out: no simulate run among the inputs.", ""]
+    else:
+        md += ["Closed form: the ideal target model (eq10, x_d fixed) with the run's gains, driven by the force each "
+               "trial logged as applied and scored by the same estimator (mean over trials). The paper's figures are "
+               "for the paper's conditions (below), which may differ from a run's pushes. Definitions: "
+               "docs/metrics.md.", ""]
     md += _sensing_table(t2s, groups)
     for sw in sweeps:
         md += sweep_lines(sw, ref)
@@ -207,8 +218,7 @@ def write_report(sims: list[SimRun], visions: list[VisionRun], out: Path, ref: d
     figs = _figures(sims, visions, sweeps)
     t1 = table1(sims, visions, ref)
     points = {id(p) for sw in sweeps for p in sw.points}  # a sweep gets one table across its points
-    t2s = [(name, table2(group, ref)) for name, group in _groups([r for r in sims if id(r) not in points])
-           if group or not sweeps]
+    t2s = [(name, table2(group, ref)) for name, group in _groups([r for r in sims if id(r) not in points])]
     failures = failure_table(sims, top=10**9)
     md = report_markdown(sims, visions, ref, sweeps, figs, t1, t2s, failures, out)
     written = []

@@ -104,6 +104,11 @@ class VisionRun:
     path: Path
     exp: Experiment
     frames: pd.DataFrame
+    recorded_dir: str | None = None  # --recorded DIR (manifest): frames from a camera, not rendered
+
+    @property
+    def source(self) -> str:
+        return f"recorded frames from {self.recorded_dir}" if self.recorded_dir else "rendered frames"
 
     def overlays(self) -> list[Path]:
         return sorted((self.path / "overlays").glob("*.png"))
@@ -221,7 +226,8 @@ def _load_one(path: Path, problems: list[str], depth: int = 0) -> SimRun | Visio
         return SweepRun(path, exp, table, points)
     if (path / "frames.csv").is_file():
         frames = read_table(path / "frames.csv", problems, _FRAMES)
-        return None if frames is None else VisionRun(path, exp, frames)
+        recorded = m.get("recorded_dir")
+        return None if frames is None else VisionRun(path, exp, frames, recorded if isinstance(recorded, str) else None)
     if (path / "metrics.csv").is_file():
         return _sim_run(path, exp, m, problems)
     if (path / "pairs.csv").is_file():

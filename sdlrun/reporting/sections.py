@@ -66,8 +66,9 @@ def settings_lines(sims, visions) -> list[str]:
                          planner if e.task == "grasp" else "—", f"{e.controller.on_release}" if e.task == "grasp"
                          else "—"])
         else:  # evaluate-vision: frames, the detector and the camera matter
+            sensing = "recorded RGB-D" if r.recorded_dir else f"depth {e.camera.depth.profile}"
             rows.append([e.name, "evaluate-vision", f"{len(r.frames)} frames", str(e.seed), "—", "—",
-                         f"depth {e.camera.depth.profile}; {e.vision.detector}, {e.vision.pose_method}", "—", "—"])
+                         f"{sensing}; {e.vision.detector}, {e.vision.pose_method}", "—", "—"])
     if not rows:
         return []
     head = ["Run", "Task", "Trials", "Seed", "Gains (eq10)", "Pushes", "Sensing", "Planner", "After a push"]
