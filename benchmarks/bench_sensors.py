@@ -26,6 +26,7 @@ COLS = ("model_rmse_pct_of_peak", "max_deviation_cm", "force_tracking_rmse_N", "
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--trials", type=int, default=3)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a config override (repeatable)")
     args = ap.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -33,7 +34,7 @@ def main() -> None:
             for latency in (0.0, 0.002):
                 exp = load_experiment(ROOT / "configs" / "hold_step.yaml", [
                     f"sensor.profile={profile}", f"controller.latency_s={latency}", f"trials.count={args.trials}",
-                    "output.plots=false", "effort.enabled=false"])
+                    "output.plots=false", "effort.enabled=false", *args.set])
                 m = run_experiment(exp, Path(tmp) / f"{profile}_{latency}").metrics
                 row = {"sensor": str(profile), "actuation_latency_s": latency}
                 for c in COLS:
