@@ -9,6 +9,8 @@ named after the sdlrun experiment:
   and its Wilson bounds), and each trial's values as steps (step = trial id);
 * **artifacts**: the run directory's tables and provenance (CSV, JSON, YAML, planner.log) and the
   per-trial figures (PNG) under ``trials/``;
+* **where**: with a ``sqlite:///PATH.db`` store, artifacts go beside the database
+  (``PATH_artifacts/``), not into ``./mlruns`` of the current directory;
 * **tags**: ``sdlrun.run_dir``, ``sdlrun.task``, ``sdlrun.seed``, ``sdlrun.version``, and the git
   commit (``mlflow.source.git.commit``).
 
@@ -23,7 +25,7 @@ from pathlib import Path
 
 import pandas as pd
 
-__all__ = ["MlflowUnavailable", "check_mlflow", "flatten", "log_run", "log_sweep"]
+__all__ = ["MlflowUnavailable", "artifact_location", "check_mlflow", "flatten", "log_run", "log_sweep"]
 
 MAX_PARAM_CHARS = 6000
 #: artifacts taken from a run directory: its tables and provenance, and the trials' figures
@@ -76,6 +78,16 @@ def _clean(name: str) -> str:
     return "".join(ch if ch.isalnum() or ch in "_-./ " else "_" for ch in name)
 
 
+def artifact_location(uri: str) -> str | None:
+    """Where a new experiment keeps its artifacts: beside a sqlite database (``<db stem>_artifacts/``),
+    never MLflow's default ``./mlruns`` in whatever directory sdlrun was started from. ``None`` (the
+    store's own default) for a file store (inside it) or a server (its artifact root)."""
+    if not uri.startswith("sqlite:///"):
+        return None
+    db = Path(uri[len("sqlite:///"):]).resolve()
+    return (db.parent / f"{db.stem}_artifacts").as_uri()
+
+
 def log_run(uri: str, run_dir: Path, exp, metrics: pd.DataFrame, completion: dict | None = None,
             parent_run_id: str | None = None, experiment_name: str | None = None) -> str:
     """Log one finished run directory (module docstring); returns the MLflow run id."""
@@ -89,7 +101,8 @@ def log_run(uri: str, run_dir: Path, exp, metrics: pd.DataFrame, completion: dic
     client = MlflowClient(tracking_uri=uri)
     name = experiment_name or exp.name
     got = client.get_experiment_by_name(name)
-    exp_id = got.experiment_id if got is not None else client.create_experiment(name)
+    exp_id = got.experiment_id if got is not None else client.create_experiment(
+        name, artifact_location=artifact_location(uri))
     manifest = read_manifest(run_dir)
     tags = {"sdlrun.run_dir": str(run_dir), "sdlrun.task": str(exp.task), "sdlrun.seed": str(exp.seed),
             "sdlrun.version": __version__, "mlflow.runName": Path(run_dir).name if not parent_run_id else exp.name}

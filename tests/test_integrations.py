@@ -72,6 +72,9 @@ def test_mlflow_run_reads_back_params_metrics_artifacts_and_tags(runner, tmp_pat
     names = {a.path for a in c.list_artifacts(run.info.run_id)}
     assert {"metrics.csv", "summary.csv", "manifest.json", "config.resolved.yaml"} <= names
     assert run.data.tags["sdlrun.run_dir"] == str(out) and run.data.tags["sdlrun.task"] == "hold"
+    if store == "sqlite":  # artifacts beside the database, never in ./mlruns of the working directory
+        assert run.info.artifact_uri.startswith((tmp_path / "mlruns_artifacts").as_uri())
+        assert (tmp_path / "mlruns_artifacts").is_dir()
 
 
 def test_mlflow_sweep_is_a_parent_with_one_child_per_point(runner, tmp_path):
