@@ -339,7 +339,9 @@ def evaluate_vision(
     allow_absolute: Annotated[
         bool,
         typer.Option(
-            "--allow-absolute-paths", metavar=FLAG, help="With --pairs: let pairs.csv name files outside its directory."
+            "--allow-absolute-paths",
+            metavar=FLAG,
+            help="With --pairs or --recorded: let pairs.csv / frames.csv name files outside the directory.",
         ),
     ] = False,
     recorded: Annotated[
@@ -381,7 +383,7 @@ def evaluate_vision(
         from sdlrun.tasks.vision_recorded import run_recorded_eval
 
         try:
-            path, summary = run_recorded_eval(exp, recorded, out or default_run_dir(exp))
+            path, summary = run_recorded_eval(exp, recorded, out or default_run_dir(exp), allow_absolute)
         except InputProblems as e:
             _fail_config(e)
         _echo_summary(summary)

@@ -76,13 +76,26 @@ def _break(d, how):
     elif how == "bad quaternion":
         f.loc[0, "qw"] = 3.0
         f.to_csv(d / "frames.csv", index=False)
+    elif how == "absolute path":
+        f.loc[0, "color"] = str((d / f.color[0]).resolve())
+        f.to_csv(d / "frames.csv", index=False)
+    elif how == "path leaving the directory":
+        shutil.copy(d / f.depth[1], d.parent / "outside.npy")  # a real file, but outside the directory
+        f.loc[1, "depth"] = "../outside.npy"
+        f.to_csv(d / "frames.csv", index=False)
+    elif how == "repeated frame":
+        f.loc[2, "frame"] = f.frame[0]
+        f.to_csv(d / "frames.csv", index=False)
 
 
 @pytest.mark.parametrize("how, needle", [("missing depth", "depth: "),
                                          ("size mismatch", "camera_info.yaml says 640x480"),
                                          ("unreadable colour", "not a readable image"),
                                          ("malformed intrinsics", "camera_matrix/K must be 9 numbers"),
-                                         ("bad quaternion", "the quaternion must be unit length")])
+                                         ("bad quaternion", "the quaternion must be unit length"),
+                                         ("absolute path", "absolute path (allowed with --allow-absolute-paths)"),
+                                         ("path leaving the directory", "leaves the recorded-frames directory"),
+                                         ("repeated frame", "frame 0 repeats")])
 def test_bad_recorded_input_names_the_file_and_writes_nothing(runner, saved, tmp_path, how, needle):
     d = tmp_path / "bad"
     shutil.copytree(saved / "frames", d)
@@ -93,6 +106,26 @@ def test_bad_recorded_input_names_the_file_and_writes_nothing(runner, saved, tmp
     assert needle in res.output and str(d) in res.output, res.output
     assert res.exception is None or isinstance(res.exception, SystemExit)
     assert not out.exists()
+
+
+def test_frames_are_checked_first_then_loaded_one_at_a_time(saved, tmp_path):
+    from sdlrun.vision.recorded import RecordedInputError, index_recorded
+
+    d = tmp_path / "lazy"
+    shutil.copytree(saved / "frames", d)
+    frames = index_recorded(d)
+    assert len(frames) == 6 and all(not hasattr(e, "rgb") for e in frames.entries)  # no arrays kept
+    it = iter(frames)
+    first = next(it)
+    assert first.rgb.shape == (480, 640, 3) and first.depth_m.shape == (480, 640)
+    (d / pd.read_csv(d / "frames.csv").color[1]).write_bytes(b"gone bad since the check")
+    with pytest.raises(RecordedInputError, match=r"frames.csv:3: color: .*not a readable image"):
+        next(it)
+    shutil.copytree(saved / "frames", tmp_path / "abs")
+    f = pd.read_csv(tmp_path / "abs" / "frames.csv")
+    f.loc[0, "color"] = str((tmp_path / "abs" / f.color[0]).resolve())
+    f.to_csv(tmp_path / "abs" / "frames.csv", index=False)
+    assert len(index_recorded(tmp_path / "abs", allow_absolute=True)) == 6
 
 
 def test_occluded_frames_are_recalled(runner, tmp_path):

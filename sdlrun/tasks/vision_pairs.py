@@ -29,6 +29,7 @@ import pandas as pd
 from sdlrun.config import Experiment
 from sdlrun.core.planar_pose import apply_h
 from sdlrun.errors import InputProblems
+from sdlrun.input_paths import confined_file
 from sdlrun.results import RunDir, write_csv_atomic
 from sdlrun.settings import detector_settings
 from sdlrun.vision.features import Template
@@ -119,20 +120,6 @@ def _image_problem(path: Path) -> str | None:
     return None
 
 
-def _resolve(root: Path, value: str, allow_absolute: bool) -> tuple[Path | None, str | None]:
-    """The file a pairs.csv cell names, confined to the pairs directory (absolute paths and paths
-    leaving the directory only with ``allow_absolute``); (None, why) when it is refused."""
-    p = Path(value)
-    if p.is_absolute() and not allow_absolute:
-        return None, "absolute path (allowed with --allow-absolute-paths)"
-    full = (p if p.is_absolute() else root / p).resolve()
-    if not allow_absolute and not full.is_relative_to(root.resolve()):
-        return None, "leaves the pairs directory (allowed with --allow-absolute-paths)"
-    if not full.is_file():
-        return None, "file not found"
-    return full, None
-
-
 def read_pairs(pairs_dir: Path, allow_absolute: bool = False) -> list[Pair]:
     """Parse and check ``pairs_dir/pairs.csv`` and every file it names (raises PairsInputError).
     Paths are relative to ``pairs_dir`` and must stay inside it unless ``allow_absolute``."""
@@ -164,7 +151,7 @@ def read_pairs(pairs_dir: Path, allow_absolute: bool = False) -> list[Pair]:
                     if col != "points":
                         problems.append(f"{f}:{line}: {col}: empty")
                     continue
-                p, why = _resolve(root, v, allow_absolute)
+                p, why = confined_file(root, v, allow_absolute, "the pairs directory")
                 if why:
                     problems.append(f"{f}:{line}: {col}: {v[:200]}: {why}")
                 else:

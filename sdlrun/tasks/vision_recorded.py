@@ -22,13 +22,14 @@ from sdlrun.tasks.vision_eval import _timings, score_detection, summarise
 from sdlrun.vision.features import Template
 from sdlrun.vision.overlay import cover_quad_px, overlay_png
 from sdlrun.vision.pipeline import Detector
-from sdlrun.vision.recorded import read_recorded
+from sdlrun.vision.recorded import RecordedSet, index_recorded
 
 __all__ = ["run_recorded_eval"]
 
 
-def evaluate_recorded(exp: Experiment, root: Path, overlay_dir: Path | None = None) -> pd.DataFrame:
-    frames = read_recorded(root)  # every input checked before anything runs
+def evaluate_recorded(exp: Experiment, frames: RecordedSet, overlay_dir: Path | None = None) -> pd.DataFrame:
+    """Detection and pose on each frame of a checked set (:func:`index_recorded`), one frame in memory
+    at a time; overlays for the first ``vision.overlays`` frames and every failed one."""
     v, o = exp.vision, exp.object
     detector = Detector(Template(cover_template(o.texture, o.size_m[1], o.size_m[2])), detector_settings(exp))
     rows = []
@@ -51,10 +52,11 @@ def evaluate_recorded(exp: Experiment, root: Path, overlay_dir: Path | None = No
     return pd.DataFrame(rows)
 
 
-def run_recorded_eval(exp: Experiment, root: Path, out: Path) -> tuple[Path, pd.DataFrame]:
-    read_recorded(root)  # refuse a bad directory before the run directory exists
+def run_recorded_eval(exp: Experiment, root: Path, out: Path, allow_absolute: bool = False
+                      ) -> tuple[Path, pd.DataFrame]:
+    frames = index_recorded(root, allow_absolute)  # a bad directory is refused before the run directory exists
     run = RunDir(out, exp)
-    table = evaluate_recorded(exp, root, run.path / "overlays")
+    table = evaluate_recorded(exp, frames, run.path / "overlays")
     write_csv_atomic(run.path / "frames.csv", table)
     summary = summarise(table)
     write_csv_atomic(run.path / "summary.csv", summary)

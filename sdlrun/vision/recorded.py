@@ -5,7 +5,7 @@ Layout::
 
     DIR/camera_info.yaml   intrinsics, ROS CameraInfo-compatible (see below)
     DIR/frames.csv         frame, color, depth[, present][, x_m, y_m, z_m, qw, qx, qy, qz]
-    DIR/<color>            colour image (PNG or JPEG), any path relative to DIR
+    DIR/<color>            colour image (PNG or JPEG), a path inside DIR (others: --allow-absolute-paths)
     DIR/<depth>            aligned depth: 16-bit PNG (units × depth_scale = metres) or .npy (metres)
 
 ``camera_info.yaml`` is the ``camera_calibration`` file ROS writes (``image_width``,
@@ -31,18 +31,21 @@ from __future__ import annotations
 import csv
 import io
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
 import numpy as np
 
+from sdlrun.core.frames import quat_to_matrix, transform
 from sdlrun.core.planar_pose import quaternion_wxyz
 from sdlrun.errors import InputProblems
+from sdlrun.input_paths import confined_file
 from sdlrun.results import write_atomic
 from sdlrun.yaml_input import YamlInputError, compose_and_load, read_text_file
 
-__all__ = ["RecordedFrame", "RecordedInputError", "read_recorded", "write_recorded"]
+__all__ = ["RecordedFrame", "RecordedInputError", "RecordedSet", "index_recorded", "read_recorded", "write_recorded"]
 
 GT_COLUMNS = ("x_m", "y_m", "z_m", "qw", "qx", "qy", "qz")
 MAX_FRAMES = 100_000
@@ -101,13 +104,7 @@ def _pose(row: dict, where: str) -> np.ndarray | None:
     n = float(np.linalg.norm(q))
     if not (np.all(np.isfinite(q)) and abs(n - 1.0) < 1e-3 and all(map(math.isfinite, (x, y, z)))):
         raise ValueError(f"{where}: the quaternion must be unit length and every value finite")
-    w, a, b, c = q / n
-    R = np.array([[1 - 2 * (b * b + c * c), 2 * (a * b - c * w), 2 * (a * c + b * w)],
-                  [2 * (a * b + c * w), 1 - 2 * (a * a + c * c), 2 * (b * c - a * w)],
-                  [2 * (a * c - b * w), 2 * (b * c + a * w), 1 - 2 * (a * a + b * b)]])
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = R, (x, y, z)
-    return T
+    return transform(quat_to_matrix(q / n), np.array([x, y, z]))
 
 
 def _depth(path: Path, scale: float) -> np.ndarray:
@@ -124,8 +121,84 @@ def _depth(path: Path, scale: float) -> np.ndarray:
     return out
 
 
-def read_recorded(root: Path) -> list[RecordedFrame]:
-    """Every frame of ``root`` (module docstring), checked before any is used; RecordedInputError."""
+@dataclass
+class _Entry:
+    """One frames.csv row, checked: the files it names and its truth."""
+
+    where: str  # "<frames.csv>:<line>"
+    frame: int
+    color: Path
+    depth: Path
+    present: bool
+    T_cam_cover: np.ndarray | None
+
+
+@dataclass
+class RecordedSet:
+    """A checked recorded-frames directory: the intrinsics and one entry per frame. Iterating loads
+    one frame at a time (a long recording is never held in memory whole)."""
+
+    root: Path
+    K: np.ndarray
+    D: np.ndarray
+    size_wh: tuple[int, int]
+    depth_scale: float
+    entries: list[_Entry]
+
+    def __len__(self) -> int:
+        return len(self.entries)
+
+    def __iter__(self) -> Iterator[RecordedFrame]:
+        W, H = self.size_wh
+        maps = cv2.initUndistortRectifyMap(self.K, self.D, None, self.K, (W, H), cv2.CV_32FC1) \
+            if self.D.size and np.any(self.D != 0) else None
+        for e in self.entries:
+            try:
+                rgb, depth = self._load(e)
+            except ValueError as err:  # changed on disk since the check
+                raise RecordedInputError([f"{e.where}: {err}"]) from None
+            if maps is not None:
+                rgb = cv2.remap(rgb, maps[0], maps[1], cv2.INTER_LINEAR)
+                depth = cv2.remap(depth.astype(np.float32), maps[0], maps[1], cv2.INTER_NEAREST,
+                                  borderValue=float("nan")).astype(float)
+            yield RecordedFrame(e.frame, rgb, depth, self.K, e.present, e.T_cam_cover)
+
+    def _load(self, e: _Entry) -> tuple[np.ndarray, np.ndarray]:
+        """(rgb, depth_m) of one entry; ValueError naming the file that is wrong."""
+        bgr = cv2.imread(str(e.color), cv2.IMREAD_COLOR)
+        if bgr is None:
+            raise ValueError(f"color: {e.color}: not a readable image")
+        try:
+            depth = _depth(e.depth, self.depth_scale)
+        except (ValueError, OSError) as err:
+            raise ValueError(f"depth: {e.depth}: {err}") from None
+        W, H = self.size_wh
+        if bgr.shape[:2] != (H, W) or depth.shape != (H, W):
+            raise ValueError(f"color {bgr.shape[1]}x{bgr.shape[0]}, depth {depth.shape[1]}x{depth.shape[0]}; "
+                             f"camera_info.yaml says {W}x{H}")
+        return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB), depth
+
+
+def _entry(root: Path, row: dict, where: str, allow_absolute: bool) -> _Entry:
+    """One frames.csv row as an entry; ValueError (with ``where``) when a cell or a file is wrong."""
+    try:
+        frame = int(row["frame"])
+    except (TypeError, ValueError):
+        raise ValueError(f"{where}: frame must be an integer") from None
+    files = {}
+    for col in ("color", "depth"):
+        p, why = confined_file(root, (row.get(col) or "").strip(), allow_absolute, "the recorded-frames directory")
+        if p is None:
+            raise ValueError(f"{where}: {col}: {root / (row.get(col) or '').strip()}: {why}")
+        files[col] = p
+    present = (row.get("present") or "1").strip().lower() in ("1", "true", "yes")
+    return _Entry(where, frame, files["color"], files["depth"], present, _pose(row, where))
+
+
+def index_recorded(root: Path, allow_absolute: bool = False) -> RecordedSet:
+    """Check every input of ``root`` (module docstring) — each image is read once and dropped —
+    before any is used; RecordedInputError with one line per problem. Files named in frames.csv
+    stay inside ``root`` unless ``allow_absolute``."""
     root = Path(root)
     info, table = root / "camera_info.yaml", root / "frames.csv"
     for f in (info, table):
@@ -146,50 +219,35 @@ def read_recorded(root: Path) -> list[RecordedFrame]:
     missing = [c for c in ("frame", "color", "depth") if c not in fields]
     if missing:
         raise RecordedInputError([f"{table}:1: missing column(s) {', '.join(missing)}"])
-    problems, frames = [], []
-    maps = None
-    if D.size and np.any(D != 0):
-        maps = cv2.initUndistortRectifyMap(K, D, None, K, (W, H), cv2.CV_32FC1)
+    out = RecordedSet(root, K, D, (W, H), scale, [])
+    problems: list[str] = []
+    seen: dict[int, str] = {}
     for line, row in enumerate(reader, start=2):
         if line - 1 > MAX_FRAMES:
             problems.append(f"{table}:{line}: more than {MAX_FRAMES} frames")
             break
         where = f"{table}:{line}"
         try:
-            frame = int(row["frame"])
-            color_p, depth_p = root / row["color"].strip(), root / row["depth"].strip()
-            present = (row.get("present") or "1").strip().lower() in ("1", "true", "yes")
-            T = _pose(row, where)
-        except (ValueError, AttributeError) as e:
-            problems.append(str(e) if str(e).startswith(where) else f"{where}: {e}")
+            e = _entry(root, row, where, allow_absolute)
+            if e.frame in seen:
+                raise ValueError(f"{where}: frame {e.frame} repeats {seen[e.frame]}")
+            seen[e.frame] = where
+            out._load(e)  # readable, the right size; the arrays are dropped
+        except ValueError as err:
+            problems.append(str(err) if str(err).startswith(where) else f"{where}: {err}")
             continue
-        bgr = cv2.imread(str(color_p), cv2.IMREAD_COLOR) if color_p.is_file() else None
-        if bgr is None:
-            problems.append(f"{where}: color: {color_p}: {'not a readable image' if color_p.is_file() else 'missing'}")
-            continue
-        if not depth_p.is_file():
-            problems.append(f"{where}: depth: {depth_p}: missing")
-            continue
-        try:
-            depth = _depth(depth_p, scale)
-        except (ValueError, OSError) as e:
-            problems.append(f"{where}: depth: {depth_p}: {e}")
-            continue
-        if bgr.shape[:2] != (H, W) or depth.shape != (H, W):
-            problems.append(f"{where}: color {bgr.shape[1]}x{bgr.shape[0]}, depth {depth.shape[1]}x{depth.shape[0]}; "
-                            f"camera_info.yaml says {W}x{H}")
-            continue
-        rgb = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
-        if maps is not None:
-            rgb = cv2.remap(rgb, maps[0], maps[1], cv2.INTER_LINEAR)
-            depth = cv2.remap(depth.astype(np.float32), maps[0], maps[1], cv2.INTER_NEAREST,
-                              borderValue=float("nan")).astype(float)
-        frames.append(RecordedFrame(frame, rgb, depth, K, present, T))
+        out.entries.append(e)
     if problems:
         raise RecordedInputError(problems)
-    if not frames:
+    if not out.entries:
         raise RecordedInputError([f"{table}: no frames"])
-    return frames
+    return out
+
+
+def read_recorded(root: Path, allow_absolute: bool = False) -> list[RecordedFrame]:
+    """Every frame of ``root``, checked, in memory (small directories and tests; evaluation iterates
+    :func:`index_recorded` instead)."""
+    return list(index_recorded(root, allow_absolute))
 
 
 def write_recorded(root: Path, K: np.ndarray, width: int, height: int, frames) -> Path:
