@@ -51,6 +51,27 @@ def test_response_to_force_matches_step_and_settling():
     assert settling_time_after(t, x, 2.0, 0.05) == pytest.approx(1.26, abs=0.01)
 
 
+@pytest.mark.parametrize("m", [1, 2, 3, 7, 64, 1000, 1025])
+def test_zoh_prefix_scan_equals_the_sequential_recurrence(m):
+    from sdlrun.core.model import _zoh_scan
+
+    rng = np.random.default_rng(m)
+    Phi = np.array([[0.99, 0.0019], [-0.2, 0.9]]) + rng.normal(0, 1e-3, (2, 2))
+    u = rng.normal(0, 1, (m, 2))
+    s, want = np.zeros(2), np.zeros((m, 2))
+    for k in range(m):
+        s = Phi @ s + u[k]
+        want[k] = s
+    np.testing.assert_allclose(_zoh_scan(Phi, u), want, rtol=1e-11, atol=1e-13)
+
+
+def test_non_uniform_sampling_uses_each_interval():
+    t = np.concatenate([np.arange(0, 1, 0.002), 1 + np.arange(1, 201) * 0.005])  # 2 ms, then 5 ms
+    F = np.full(t.size, 12.0)
+    x, _ = response_to_force(5, 50, 100, t, F)
+    assert np.max(np.abs(x - step_response(5, 50, 100, 12.0, t))) < 1e-10
+
+
 def test_semi_implicit_instability_detected_and_zoh_always_stable():
     g = AdmittanceGains.from_diagonal(0.01, 1.0, 1e5)
     ok, why = check_discrete_stability(g, 0.1, "semi_implicit")

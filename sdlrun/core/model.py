@@ -58,6 +58,12 @@ def response_to_force(M: float, B: float, K: float, t_s: np.ndarray, F_N: np.nda
         return x, v
     A = np.array([[0.0, 1.0, 0.0], [-K / M, -B / M, 1.0 / M], [0.0, 0.0, 0.0]])
     dts = np.diff(t)
+    h0 = round(float(dts[0]), 12)
+    if np.all(np.round(dts, 12) == h0):  # uniform sampling (every logged run): a prefix scan, no loop
+        E = expm(A * h0)
+        s = _zoh_scan(E[:2, :2], np.outer(F[: n - 1], E[:2, 2]))
+        x[1:], v[1:] = s[:, 0], s[:, 1]
+        return x, v
     cache: dict[float, np.ndarray] = {}
     s = np.zeros(2)
     for k in range(n - 1):
@@ -68,6 +74,21 @@ def response_to_force(M: float, B: float, K: float, t_s: np.ndarray, F_N: np.nda
         s = E[:2, :2] @ s + E[:2, 2] * F[k]
         x[k + 1], v[k + 1] = s
     return x, v
+
+
+def _zoh_scan(Phi: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """s[k] = Σ_{j≤k} Φ^{k−j} u[j] for every k (u: (m, 2)), i.e. the recurrence s[k] = Φ s[k−1] + u[k]
+    from s[−1] = 0, as a Hillis–Steele prefix scan: after the step with offset d each row holds the
+    sum over its last 2d inputs; ⌈log₂ m⌉ vectorised steps, and only bounded powers Φ^d of a stable
+    (or marginally stable) Φ are ever formed, so nothing overflows."""
+    y = np.array(u, dtype=float)
+    P = np.array(Phi, dtype=float)
+    d = 1
+    while d < len(y):
+        y[d:] += y[:-d] @ P.T  # the right side is evaluated from the previous step's rows first
+        P = P @ P
+        d *= 2
+    return y
 
 
 def predict_response(M, B, K, t_s: np.ndarray, F_N: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
