@@ -6,12 +6,43 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from typer.core import TyperCommand, TyperGroup
 
 from sdlrun import __version__
 from sdlrun.choices import Executor
 from sdlrun.errors import InputProblems
 
+
+def _no_flag_placeholders(cmd) -> None:
+    """Typer's own flags (--help, --install-completion, --show-completion) print a ``<bool>`` value
+    placeholder; a flag takes no value, so show none (as sdlrun's own flags do, via FLAG)."""
+    for p in cmd.params:
+        if getattr(p, "is_flag", False) and p.metavar is None:
+            p.metavar = ""
+
+
+class _QuietHelpFlag:
+    """Mixin: the --help option without a value placeholder."""
+
+    def get_help_option(self, ctx):
+        opt = super().get_help_option(ctx)
+        if opt is not None and opt.metavar is None:
+            opt.metavar = ""
+        return opt
+
+
+class _Command(_QuietHelpFlag, TyperCommand):
+    pass
+
+
+class _Group(_QuietHelpFlag, TyperGroup):
+    def get_params(self, ctx):  # the completion flags are appended after the group is built
+        _no_flag_placeholders(self)
+        return super().get_params(ctx)
+
+
 app = typer.Typer(
+    cls=_Group,
     name="sdlrun",
     help="Experiment runner for compliant, vision-guided manipulation (UR5e, admittance control, RRT*).",
     no_args_is_help=True,
@@ -115,7 +146,7 @@ def _config_files(paths: list[Path]) -> list[Path]:
     return files
 
 
-@app.command()
+@app.command(cls=_Command)
 def validate(
     configs: Annotated[
         list[Path], typer.Argument(metavar="CONFIG_OR_DIR...", help="YAML files or directories (searched recursively).")
@@ -147,7 +178,7 @@ def validate(
         raise typer.Exit(EXIT_BAD_CONFIG) from None
 
 
-@app.command()
+@app.command(cls=_Command)
 def schema(
     out: Annotated[
         Path | None, typer.Option("-o", "--out", metavar="FILE", help="Write the JSON Schema to this file.")
@@ -172,7 +203,7 @@ def schema(
         typer.echo(f"wrote {out}")
 
 
-@app.command()
+@app.command(cls=_Command)
 def simulate(
     config: Annotated[
         Path | None, typer.Argument(metavar="CONFIG", help="Experiment YAML file (omit with --resume).")
@@ -318,7 +349,7 @@ def simulate(
         raise typer.Exit(EXIT_RUN_FAILED)
 
 
-@app.command("evaluate-vision")
+@app.command("evaluate-vision", cls=_Command)
 def evaluate_vision(
     config: Annotated[
         Path, typer.Argument(metavar="CONFIG", help="Experiment YAML file (its vision, camera, object sections).")
@@ -362,6 +393,7 @@ def evaluate_vision(
 
     Example: sdlrun evaluate-vision configs/smoke/vision.yaml --frames 12
     With --pairs DIR: homography on image pairs with known H (pairs.csv, pairs_summary.csv).
+    With --recorded DIR: detection and pose on a camera's recorded RGB-D frames (docs/vision.md).
     """
     from sdlrun.loader import ConfigError, load_experiment  # lazy: --help stays fast
 
@@ -409,7 +441,7 @@ def evaluate_vision(
     typer.echo(f"results: {path}")
 
 
-@app.command()
+@app.command(cls=_Command)
 def report(
     run_dirs: Annotated[
         list[Path], typer.Argument(metavar="RUN_DIR...", help="Run directories of simulate and/or evaluate-vision.")

@@ -123,8 +123,8 @@ def test_help_shows_clean_placeholders_and_examples_that_fit_the_command(runner)
     for placeholder in ("KEY=VALUE", "local|ray", "RUN_DIR", "HOST:PORT"):
         assert placeholder in sim, placeholder
     assert "list[str]" not in sim and "<int range>" not in sim
-    assert sim.count("<bool>") == 1  # Typer's own --help; sdlrun's flags show none
+    assert "<bool>" not in sim  # no flag shows a value placeholder, Typer's own --help included
     vis = runner.invoke(app, ["evaluate-vision", "--help"], env={"COLUMNS": "200"}).output
     assert "--set vision.detector=orb" in vis and "controller.admittance" not in vis
     top = runner.invoke(app, ["--help"], env={"COLUMNS": "200"}).output
-    assert "--install-completion" in top
+    assert "--install-completion" in top and "<bool>" not in top
