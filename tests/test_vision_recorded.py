@@ -83,6 +83,11 @@ def _break(d, how):
         shutil.copy(d / f.depth[1], d.parent / "outside.npy")  # a real file, but outside the directory
         f.loc[1, "depth"] = "../outside.npy"
         f.to_csv(d / "frames.csv", index=False)
+    elif how == "not a npy file":
+        (d / f.depth[1]).write_bytes(b"garbage, not an array")
+    elif how == "empty colour cell":
+        f.loc[0, "color"] = ""
+        f.to_csv(d / "frames.csv", index=False)
     elif how == "repeated frame":
         f.loc[2, "frame"] = f.frame[0]
         f.to_csv(d / "frames.csv", index=False)
@@ -95,7 +100,9 @@ def _break(d, how):
                                          ("bad quaternion", "the quaternion must be unit length"),
                                          ("absolute path", "absolute path (allowed with --allow-absolute-paths)"),
                                          ("path leaving the directory", "leaves the recorded-frames directory"),
-                                         ("repeated frame", "frame 0 repeats")])
+                                         ("repeated frame", "frame 0 repeats"),
+                                         ("not a npy file", "not a .npy array file"),
+                                         ("empty colour cell", "frames.csv:2: color: empty")])
 def test_bad_recorded_input_names_the_file_and_writes_nothing(runner, saved, tmp_path, how, needle):
     d = tmp_path / "bad"
     shutil.copytree(saved / "frames", d)
@@ -106,6 +113,23 @@ def test_bad_recorded_input_names_the_file_and_writes_nothing(runner, saved, tmp
     assert needle in res.output and str(d) in res.output, res.output
     assert res.exception is None or isinstance(res.exception, SystemExit)
     assert not out.exists()
+
+
+def test_positive_frames_without_truth_are_not_scored_as_misses(runner, saved, tmp_path):
+    d = tmp_path / "partial"
+    shutil.copytree(saved / "frames", d)
+    f = pd.read_csv(d / "frames.csv")
+    f.loc[[0, 1], ["x_m", "y_m", "z_m", "qw", "qx", "qy", "qz"]] = np.nan  # two frames recorded without truth
+    f.to_csv(d / "frames.csv", index=False)
+    res = runner.invoke(app, ["evaluate-vision", VISION, "--recorded", str(d), "--out", str(tmp_path / "o"),
+                              "--set", "vision.overlays=0"])
+    assert res.exit_code == 0, res.output
+    s = pd.read_csv(tmp_path / "o" / "summary.csv").iloc[0]
+    full = pd.read_csv(saved / "rendered" / "summary.csv").iloc[0]
+    assert s.without_truth == 2 and s.detected_without_truth == 2 and full.without_truth == 0
+    assert s.positives == full.positives - 2 and s.correct == full.correct - 2 and s.recall == 1.0
+    frames = pd.read_csv(tmp_path / "o" / "frames.csv")
+    assert list(frames.judged) == [False, False] + [True] * (len(frames) - 2)
 
 
 def test_frames_are_checked_first_then_loaded_one_at_a_time(saved, tmp_path):

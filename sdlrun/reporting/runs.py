@@ -116,9 +116,11 @@ class VisionRun:
     def problem_frames(self) -> set[int]:
         """Frames that failed (a positive not correct, a negative detected) or were occluded."""
         f = self.frames
-        s = {c: f[c].astype(str).str.lower() == "true" for c in ("object_present", "detected", "correct", "occluded")
-             if c in f.columns}
-        bad = (s["object_present"] & ~s["correct"]) | (~s["object_present"] & s["detected"])
+        s = {c: f[c].astype(str).str.lower() == "true" for c in ("object_present", "detected", "correct", "occluded",
+                                                                 "judged") if c in f.columns}
+        judged = s.get("judged", pd.Series(True, index=f.index))
+        bad = (s["object_present"] & ((judged & ~s["correct"]) | ~s["detected"])) | \
+            (~s["object_present"] & s["detected"])
         if "occluded" in s:
             bad |= s["occluded"]
         return {int(x) for x in f.frame[bad]}

@@ -44,10 +44,12 @@ def _floats(values) -> np.ndarray:
 
 def frames_summary(frames) -> dict:
     """:func:`~sdlrun.core.detection_metrics.detection_summary` of a frames.csv table (a mapping of
-    columns: ``object_present, detected, correct, pos_error_cm, rot_error_deg, latency_ms``)."""
+    columns: ``object_present, detected, correct, pos_error_cm, rot_error_deg, latency_ms`` and, where
+    some frames have no true pose, ``judged``)."""
+    judged = _bools(frames["judged"]) if "judged" in frames else None
     return detection_summary(_bools(frames["object_present"]), _bools(frames["detected"]), _bools(frames["correct"]),
                              _floats(frames["pos_error_cm"]), _floats(frames["rot_error_deg"]),
-                             _floats(frames["latency_ms"]))
+                             _floats(frames["latency_ms"]), judged)
 
 
 def log_model_metrics(log: ControlLog, gains, settings: MetricSettings) -> dict:

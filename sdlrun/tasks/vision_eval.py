@@ -102,7 +102,8 @@ def _add_bar(cid, T_cov, size_m, rng, width_range, q_book) -> int:
 def score_detection(det: Detection, frame: int, present: bool, truth: np.ndarray | None, v) -> dict:
     """The frames.csv row of one detection against the truth (camera frame; None: not known, so
     detection and timing only). A detection is *correct* when the cover is present and the pose is
-    within vision.correct_position_cm and vision.correct_rotation_deg."""
+    within vision.correct_position_cm and vision.correct_rotation_deg; ``judged`` says whether that
+    could be decided (a negative frame, or a positive one with its truth)."""
     pos_err = rot_err = float("nan")
     if det.found and present and truth is not None:
         pos_err = 100 * float(np.linalg.norm(det.T_cam_obj[:3, 3] - truth[:3, 3]))
@@ -111,7 +112,7 @@ def score_detection(det: Detection, frame: int, present: bool, truth: np.ndarray
     t = det.timings_ms
     return {"frame": frame, "object_present": present, "detected": det.found, "correct": correct,
             "pos_error_cm": pos_err, "rot_error_deg": rot_err, "latency_ms": t.get("total", float("nan")),
-            "inliers": det.inliers, "reason": det.reason}
+            "inliers": det.inliers, "reason": det.reason, "judged": bool(not present or truth is not None)}
 
 
 def _timings(det: Detection) -> dict:

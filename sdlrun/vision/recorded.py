@@ -109,6 +109,9 @@ def _pose(row: dict, where: str) -> np.ndarray | None:
 
 def _depth(path: Path, scale: float) -> np.ndarray:
     if path.suffix == ".npy":
+        with open(path, "rb") as f:
+            if f.read(6) != b"\x93NUMPY":
+                raise ValueError("not a .npy array file")
         d = np.load(path, allow_pickle=False)
         if d.ndim != 2 or not np.issubdtype(d.dtype, np.floating):
             raise ValueError("a .npy depth must be a 2-D float array in metres")
@@ -187,7 +190,9 @@ def _entry(root: Path, row: dict, where: str, allow_absolute: bool) -> _Entry:
         raise ValueError(f"{where}: frame must be an integer") from None
     files = {}
     for col in ("color", "depth"):
-        p, why = confined_file(root, (row.get(col) or "").strip(), allow_absolute, "the recorded-frames directory")
+        if not (row.get(col) or "").strip():
+            raise ValueError(f"{where}: {col}: empty")
+        p, why = confined_file(root, row[col].strip(), allow_absolute, "the recorded-frames directory")
         if p is None:
             raise ValueError(f"{where}: {col}: {root / (row.get(col) or '').strip()}: {why}")
         files[col] = p
@@ -203,8 +208,8 @@ def index_recorded(root: Path, allow_absolute: bool = False) -> RecordedSet:
     info, table = root / "camera_info.yaml", root / "frames.csv"
     for f in (info, table):
         if not f.is_file():
-            raise RecordedInputError([f"{f}: missing (a recorded-frames directory has camera_info.yaml and "
-                                      "frames.csv)"])
+            raise RecordedInputError([f"{f}: {'not a regular file' if f.exists() else 'missing'} (a recorded-frames "
+                                      "directory has the files camera_info.yaml and frames.csv)"])
     try:
         K, D, W, H, scale = _intrinsics(info)
     except ValueError as e:
