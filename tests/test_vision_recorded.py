@@ -130,6 +130,15 @@ def test_positive_frames_without_truth_are_not_scored_as_misses(runner, saved, t
     assert s.positives == full.positives - 2 and s.correct == full.correct - 2 and s.recall == 1.0
     frames = pd.read_csv(tmp_path / "o" / "frames.csv")
     assert list(frames.judged) == [False, False] + [True] * (len(frames) - 2)
+    f.loc[:, ["x_m", "y_m", "z_m", "qw", "qx", "qy", "qz"]] = np.nan  # no truth at all: the report says why
+    f.to_csv(d / "frames.csv", index=False)
+    res = runner.invoke(app, ["evaluate-vision", VISION, "--recorded", str(d), "--out", str(tmp_path / "none"),
+                              "--set", "vision.overlays=0"])
+    assert res.exit_code == 0, res.output
+    res = runner.invoke(app, ["report", str(tmp_path / "none"), "--out", str(tmp_path / "rep")])
+    md = (tmp_path / "rep" / "report.md").read_text()
+    assert "n/a: no true pose for the 6 detected frame(s)" in md
+    assert "n/a: no judged frame (6 positive frame(s) without a true pose, 6 detected)" in md
 
 
 def test_frames_are_checked_first_then_loaded_one_at_a_time(saved, tmp_path):

@@ -142,14 +142,19 @@ def _vision_rows(rows: dict[str, Row], rot: Row, frames: pd.DataFrame) -> None:
     for row, key in ((rows["pose_error_cm"], "pos_error_cm"), (rot, "rot_error_deg")):
         row.mean, row.std, row.p95, row.n, row.source = (s[f"{key}_mean"], s[f"{key}_std"], s[f"{key}_p95"],
                                                          s["pose_errors_n"], src)
+        none = (f"n/a: no true pose for the {s['detected_without_truth']} detected frame(s)"
+                if s["detected_without_truth"] else "n/a: no detected positive frame")
         row.ours = f"{fmt_pm(row.mean, row.std)} (n={row.n})" if row.n > 1 else \
-            (f"{fmt(row.mean)} (n=1)" if row.n else "n/a: no detected positive frame")
+            (f"{fmt(row.mean)} (n=1)" if row.n else none)
     _latency_rows(rows, pd.to_numeric(frames.latency_ms, errors="coerce").dropna().tolist(), "evaluate-vision frames")
     for key, num, den in (("precision_pct", "correct", "detected"), ("recall_pct", "correct", "positives")):
         r = rows[key]
         if s[den]:
             r.mean, r.n, r.source = 100.0 * s[key.removesuffix("_pct")], s[den], "evaluate-vision frames"
             r.ours = f"{r.mean:.1f} ({s[num]}/{s[den]})"
+        elif s["without_truth"]:
+            r.ours = (f"n/a: no judged frame ({s['without_truth']} positive frame(s) without a true pose, "
+                      f"{s['detected_without_truth']} detected)")
         else:
             r.ours = "n/a: no " + ("detections" if den == "detected" else "positive frames")
 
