@@ -119,12 +119,17 @@ def simulate(config: str | Path | Experiment | dict, overrides: Sequence[str] = 
 
 def evaluate_vision(config: str | Path | Experiment | dict, overrides: Sequence[str] = (),
                     out: str | Path | None = None, frames: int | None = None,
-                    pairs: str | Path | None = None, allow_absolute_paths: bool = False) -> VisionResult:
-    """Detection and pose on rendered frames, or with ``pairs`` the homography on image pairs
-    (``sdlrun evaluate-vision``)."""
-    from sdlrun.loader import experiment_from
+                    pairs: str | Path | None = None, recorded: str | Path | None = None,
+                    save_frames: str | Path | None = None, allow_absolute_paths: bool = False) -> VisionResult:
+    """Detection and pose on rendered frames (``save_frames``: also written in the recorded format),
+    on ``recorded`` RGB-D frames, or with ``pairs`` the homography on image pairs (``sdlrun
+    evaluate-vision``; the three modes exclude one another)."""
+    from sdlrun.loader import ConfigError, experiment_from
     from sdlrun.results import default_run_dir
 
+    if sum(x is not None for x in (pairs, recorded, save_frames)) > 1:
+        raise ConfigError(["--pairs, --recorded and --save-frames exclude one another (--save-frames writes "
+                           "rendered frames)"])
     extra = list(overrides) + ([f"vision.frames={frames}"] if frames is not None else [])
     exp = experiment_from(config, extra)
     where = Path(out) if out is not None else default_run_dir(exp)
@@ -133,28 +138,45 @@ def evaluate_vision(config: str | Path | Experiment | dict, overrides: Sequence[
 
         path, summary = run_pairs_eval(exp, Path(pairs), where, allow_absolute_paths)
         return VisionResult(path, summary, _csv(path / "pairs.csv"))
+    if recorded is not None:
+        from sdlrun.tasks.vision_recorded import run_recorded_eval
+
+        path, summary = run_recorded_eval(exp, Path(recorded), where, allow_absolute_paths)
+        return VisionResult(path, summary, _csv(path / "frames.csv"))
     from sdlrun.tasks.vision_eval import run_vision_eval
 
-    path, summary = run_vision_eval(exp, where, exp.vision.frames)
+    path, summary = run_vision_eval(exp, where, exp.vision.frames,
+                                    Path(save_frames) if save_frames is not None else None)
     return VisionResult(path, summary, _csv(path / "frames.csv"))
 
 
 def report(run_dirs: Sequence[str | Path], out: str | Path | None = None,
            reference: str | Path | None = None) -> ReportResult:
-    """Aggregate run directories into report.md, report.html, summary.csv and failures.csv
-    (``sdlrun report``; ``out`` defaults to ``RUN_DIR/report`` for one run)."""
+    """Aggregate run directories into report.md, report.html, report.tex, summary.csv and
+    failures.csv (``sdlrun report``; ``out`` defaults to ``RUN_DIR/report`` for one run, else
+    ``results/report/<time>``). The runs, the reference and ``out`` are checked before anything is
+    written."""
     from sdlrun.reporting.render import write_report
     from sdlrun.reporting.runs import ReportInputError, load_runs
     from sdlrun.reporting.tables import default_reference_path, load_reference
+    from sdlrun.results import prepare_output_dir
 
     paths = [Path(p) for p in run_dirs]
     if not paths:
         raise ReportInputError(["report: no run directories given"])
     sims, visions, sweeps = load_runs(paths)
-    ref = load_reference(Path(reference) if reference is not None else default_reference_path())
+    ref_path = Path(reference) if reference is not None else default_reference_path()
+    try:
+        ref = load_reference(ref_path)
+    except (OSError, ValueError, KeyError) as e:
+        raise ReportInputError([f"{ref_path}: cannot read the paper's figures ({e})"]) from None
     if out is None:
-        if len(paths) != 1:
-            raise ReportInputError(["report: out is required for several run directories"])
-        out = paths[0] / "report"
+        if len(paths) == 1:
+            out = paths[0] / "report"
+        else:
+            import datetime as _dt
+
+            out = Path("results") / "report" / _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
+    prepare_output_dir(Path(out))
     files = write_report(sims, visions, Path(out), ref, sweeps)
     return ReportResult(Path(out), files)

@@ -395,50 +395,14 @@ def evaluate_vision(
     With --pairs DIR: homography on image pairs with known H (pairs.csv, pairs_summary.csv).
     With --recorded DIR: detection and pose on a camera's recorded RGB-D frames (docs/vision.md).
     """
-    from sdlrun.loader import ConfigError, load_experiment  # lazy: --help stays fast
-
-    extra = list(overrides or [])
-    if frames is not None:
-        extra.append(f"vision.frames={frames}")
-    try:
-        exp = load_experiment(config, extra)
-    except ConfigError as e:
-        _fail_config(e)
-    from sdlrun.results import default_run_dir
-
-    if sum(x is not None for x in (pairs, recorded)) > 1 or (save_frames is not None and (pairs or recorded)):
-        typer.echo(
-            "--pairs, --recorded and --save-frames exclude one another (--save-frames writes rendered frames)", err=True
-        )
-        raise typer.Exit(EXIT_BAD_CONFIG)
-    if recorded is not None:
-        from sdlrun.tasks.vision_recorded import run_recorded_eval
-
-        try:
-            path, summary = run_recorded_eval(exp, recorded, out or default_run_dir(exp), allow_absolute)
-        except InputProblems as e:
-            _fail_config(e)
-        _echo_summary(summary)
-        typer.echo(f"results: {path}")
-        return
-    if pairs is not None:
-        from sdlrun.tasks.vision_pairs import PairsInputError, run_pairs_eval
-
-        try:
-            path, summary = run_pairs_eval(exp, pairs, out or default_run_dir(exp), allow_absolute)
-        except (PairsInputError, InputProblems) as e:
-            _fail_config(e)
-        _echo_summary(summary)
-        typer.echo(f"results: {path}")
-        return
-    from sdlrun.tasks.vision_eval import run_vision_eval
+    from sdlrun.api import evaluate_vision as run  # lazy: --help stays fast
 
     try:
-        path, summary = run_vision_eval(exp, out or default_run_dir(exp), exp.vision.frames, save_frames)
-    except InputProblems as e:  # the run directory
+        res = run(config, list(overrides or []), out, frames, pairs, recorded, save_frames, allow_absolute)
+    except InputProblems as e:  # the config, the inputs, the run directory
         _fail_config(e)
-    _echo_summary(summary)
-    typer.echo(f"results: {path}")
+    _echo_summary(res.summary)
+    typer.echo(f"results: {res.run_dir}")
 
 
 @app.command(cls=_Command)
@@ -463,38 +427,14 @@ def report(
 
     Example: sdlrun report results/paper_sim/20261213T030000Z results/smoke_vision/20261213T031000Z
     """
-    from sdlrun.reporting.render import write_report
-    from sdlrun.reporting.runs import ReportInputError, load_runs
-    from sdlrun.reporting.tables import default_reference_path, load_reference
+    from sdlrun.api import report as make_report
 
     try:
-        sims, visions, sweeps = load_runs(run_dirs)
-    except ReportInputError as e:
+        written = make_report(run_dirs, out, reference)
+    except InputProblems as e:  # runs, reference or --out refused; or a trial log found damaged while read
         _fail_config(e)
-    ref_path = reference or default_reference_path()
-    try:
-        ref = load_reference(ref_path)
-    except (OSError, ValueError, KeyError) as e:
-        typer.echo(f"{ref_path}: cannot read the paper's figures ({e})", err=True)
-        raise typer.Exit(EXIT_BAD_CONFIG) from None
-    if out is None:
-        if len(run_dirs) == 1:
-            out = run_dirs[0] / "report"
-        else:
-            import datetime as _dt
-
-            out = Path("results") / "report" / _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
-    from sdlrun.results import OutputDirError, prepare_output_dir
-
-    try:
-        prepare_output_dir(out)
-    except OutputDirError as e:
-        _fail_config(e)
-    try:
-        written = write_report(sims, visions, out, ref, sweeps)
-    except InputProblems as e:  # a trial log found damaged while the figures read it
-        _fail_config(e)
-    figures = sum(1 for p in written if p.parent.name == "figures" and p.suffix == ".png")
+    out = written.out
+    figures = sum(1 for p in written.files if p.parent.name == "figures" and p.suffix == ".png")
     typer.echo(
         f"report: {out / 'report.md'}, {out / 'report.html'}, {out / 'summary.csv'}, {out / 'failures.csv'} "
         f"({figures} figure(s))"

@@ -54,6 +54,22 @@ def find_log(trial_dir: Path, stem: str = "timeseries") -> Path | None:
     return None
 
 
+def check_parquet_log(path: Path) -> None:
+    """The footer of a Parquet log — readable, with every control-log column — without reading its
+    rows (they are read once, by whoever uses the log); LogFormatError otherwise."""
+    try:
+        import pyarrow.parquet as pq
+
+        names = pq.read_schema(path).names
+    except ImportError:
+        raise LogFormatError(f"{path}: reading Parquet needs pyarrow (pip install 'sdlrun[parquet]')") from None
+    except Exception as e:  # noqa: BLE001 - pyarrow raises its own kinds for a damaged file
+        raise LogFormatError(f"{path}: not a readable Parquet file ({type(e).__name__})") from None
+    missing = [c for c in COLUMNS if c not in names]
+    if missing:
+        raise LogFormatError(f"{path}: missing column(s) {', '.join(missing[:5])}")
+
+
 def read_log(path: Path) -> ControlLog:
     """A log written by :func:`write_log` (raises LogFormatError when the file is not one)."""
     path = Path(path)

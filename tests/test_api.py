@@ -57,3 +57,23 @@ def test_evaluate_vision_on_the_sample_pairs_and_report(hold_run, tmp_path):
     r = sdlrun.report([hold_run.run_dir], out=tmp_path / "rep")
     assert (tmp_path / "rep" / "report.html").is_file() and r.failures.empty
     assert "max_deviation_cm" in set(r.summary.name)
+
+
+def test_evaluate_vision_saves_and_reads_recorded_frames(tmp_path):
+    vision = str(ROOT / "configs" / "smoke" / "vision.yaml")
+    a = sdlrun.evaluate_vision(vision, overrides=["vision.overlays=0"], frames=3, out=tmp_path / "a",
+                               save_frames=tmp_path / "frames")
+    b = sdlrun.evaluate_vision(vision, overrides=["vision.overlays=0"], out=tmp_path / "b",
+                               recorded=tmp_path / "frames")
+    assert list(a.frames.detected) == list(b.frames.detected) and len(b.frames) == 3
+    with pytest.raises(InputProblems, match="exclude one another"):
+        sdlrun.evaluate_vision(vision, recorded=tmp_path / "frames", save_frames=tmp_path / "x")
+
+
+def test_report_refuses_an_unreadable_reference_before_writing(hold_run, tmp_path):
+    bad = tmp_path / "ref.yaml"
+    bad.write_text("table1: [1, 2]\n")
+    with pytest.raises(InputProblems) as e:
+        sdlrun.report([hold_run.run_dir], out=tmp_path / "rep", reference=bad)
+    assert e.value.problems[0].startswith(f"{bad}: cannot read the paper's figures")
+    assert not (tmp_path / "rep").exists()

@@ -48,6 +48,11 @@ def test_a_parquet_run_reports_like_a_csv_run(runner, tmp_path):
     s2 = pd.read_csv(tmp_path / "rep_parquet" / "summary.csv").set_index(["group", "name"])
     np.testing.assert_allclose(s1["closed_form"].astype(float), s2["closed_form"].astype(float), rtol=1e-5,
                                equal_nan=True)
+    log = tmp_path / "parquet" / "trials" / "0000" / "timeseries.parquet"
+    log.write_bytes(log.read_bytes()[: log.stat().st_size // 2])  # cut mid-file: no footer
+    res = runner.invoke(app, ["report", str(tmp_path / "parquet"), "--out", str(tmp_path / "rep_cut")])
+    assert res.exit_code == 2 and f"{log}: not a readable Parquet file" in res.output, res.output
+    assert not (tmp_path / "rep_cut").exists()
 
 
 @pytest.mark.parametrize("store", ["sqlite", "file"])

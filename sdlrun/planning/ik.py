@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg.lapack import dgesv
 
-from sdlrun.core.frames import rotation_log
+from sdlrun.core.frames import inverse, rotation_log, transform
 from sdlrun.robot.model import ArmModel
 from sdlrun.robot.ur5e_ik import ik_tool0, nearest_equivalent
 
@@ -128,9 +128,7 @@ def _closed_form(arm: ArmModel, frame: str, p_d: np.ndarray, R_d: np.ndarray, q_
                  ) -> tuple[IKResult | None, int]:
     """Stage 1 (module docstring): (result, branches in collision); the result is None when no
     admitted branch is within the limits and the tolerance."""
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = R_d, p_d
-    T_tool0 = T @ np.linalg.inv(arm.T_tool0_frame(frame))
+    T_tool0 = transform(R_d, p_d) @ inverse(arm.T_tool0_frame(frame))
     cands = [c for q in ik_tool0(T_tool0, q6_hint=float(q_current[5]))
              if (c := nearest_equivalent(q, q_current, lo, hi)) is not None]
     cands.sort(key=lambda c: float(np.linalg.norm(c - q_current)))

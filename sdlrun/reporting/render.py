@@ -7,7 +7,6 @@ The report is written once, as Markdown; the HTML is that Markdown rendered by m
 from __future__ import annotations
 
 import base64
-import json
 from pathlib import Path
 
 import pandas as pd
@@ -54,14 +53,10 @@ def _sensing(exp) -> str:
     return f"F/T {exp.sensor.profile}, depth {exp.camera.depth.profile}"
 
 
-def _manifest(r) -> dict:
-    return json.loads((r.path / "manifest.json").read_text())
-
-
 def _runs_lines(sims: list[SimRun], visions: list[VisionRun]) -> list[str]:
     lines = []
     for r in [*sims, *visions]:
-        m = _manifest(r)
+        m = r.manifest
         kind = (f"evaluate-vision ({r.source})" if isinstance(r, VisionRun) else f"simulate (task: {r.exp.task})")
         n = len(r.frames) if isinstance(r, VisionRun) else len(r.metrics)
         lines.append(f"`{r.path}`: {r.exp.name}, {kind}, {n} {'frames' if isinstance(r, VisionRun) else 'trials'}, "
@@ -78,7 +73,7 @@ def _run_sensing(r) -> str:
 
 
 def _warnings(sims: list[SimRun]) -> list[str]:
-    return [f"{r.exp.name}: {w}" for r in sims for w in (_manifest(r).get("warnings") or [])]
+    return [f"{r.exp.name}: {w}" for r in sims for w in (r.manifest.get("warnings") or [])]
 
 
 def _figures(sims: list[SimRun], visions: list[VisionRun], sweeps) -> list[tuple[str, str, dict | Path]]:

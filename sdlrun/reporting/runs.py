@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 
@@ -23,7 +23,7 @@ from sdlrun.loader import ConfigError, load_experiment
 from sdlrun.reporting.checks import read_manifest_checked, read_table
 from sdlrun.settings import admittance_gains, force_profile, metric_settings
 from sdlrun.tasks.scoring import log_model_metrics
-from sdlrun.timeseries_io import find_log, read_log
+from sdlrun.timeseries_io import check_parquet_log, find_log, read_log
 from sdlrun.trial import trial_dir
 
 __all__ = ["ReportInputError", "SimRun", "SweepRun", "VisionRun", "load_runs"]
@@ -48,6 +48,7 @@ class SimRun:
     metrics: pd.DataFrame
     timing: pd.DataFrame | None
     effort: pd.DataFrame | None
+    manifest: dict = field(default_factory=dict, repr=False)  # manifest.json as read by the checks
 
     @cached_property
     def timeseries(self) -> list[ControlLog]:
@@ -104,7 +105,13 @@ class VisionRun:
     path: Path
     exp: Experiment
     frames: pd.DataFrame
-    recorded_dir: str | None = None  # --recorded DIR (manifest): frames from a camera, not rendered
+    manifest: dict = field(default_factory=dict, repr=False)  # manifest.json as read by the checks
+
+    @property
+    def recorded_dir(self) -> str | None:
+        """``--recorded DIR`` (from the manifest): frames from a camera, not rendered."""
+        d = self.manifest.get("recorded_dir")
+        return d if isinstance(d, str) else None
 
     @property
     def source(self) -> str:
@@ -187,7 +194,7 @@ def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRu
                 problems.append(why)
         elif (d / "timeseries.parquet").is_file():
             try:
-                read_log(d / "timeseries.parquet")
+                check_parquet_log(d / "timeseries.parquet")
             except LogFormatError as e:
                 problems.append(str(e))
     if len(problems) > before:
@@ -197,7 +204,7 @@ def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRu
         if (path / "effort.csv").is_file() else None
     if len(problems) > before:
         return None
-    return SimRun(path, exp, metrics, timing, effort)
+    return SimRun(path, exp, metrics, timing, effort, m)
 
 
 def _load_one(path: Path, problems: list[str], depth: int = 0) -> SimRun | VisionRun | SweepRun | None:
@@ -228,8 +235,7 @@ def _load_one(path: Path, problems: list[str], depth: int = 0) -> SimRun | Visio
         return SweepRun(path, exp, table, points)
     if (path / "frames.csv").is_file():
         frames = read_table(path / "frames.csv", problems, _FRAMES)
-        recorded = m.get("recorded_dir")
-        return None if frames is None else VisionRun(path, exp, frames, recorded if isinstance(recorded, str) else None)
+        return None if frames is None else VisionRun(path, exp, frames, m)
     if (path / "metrics.csv").is_file():
         return _sim_run(path, exp, m, problems)
     if (path / "pairs.csv").is_file():

@@ -21,7 +21,7 @@ import numpy as np
 
 from sdlrun.choices import Outcome
 from sdlrun.control.log import Phase
-from sdlrun.core.frames import geodesic_angle_rad, inverse
+from sdlrun.core.frames import geodesic_angle_rad, inverse, transform
 from sdlrun.core.grasp import book_from_cover
 from sdlrun.core.trajectory import HoldPose
 from sdlrun.planning.scene import CollisionScene
@@ -63,9 +63,8 @@ def implausible(T_B_book: np.ndarray, exp) -> str | None:
 
 def _look(tr, scene) -> tuple[object, Frame, np.ndarray]:
     exp, w = tr.exp, tr.world
-    T_B_tool0 = np.eye(4)
-    T_B_tool0[:3, 3], T_B_tool0[:3, :3] = tr.arm.fk(tr._q(), "tool0")
-    T_B_cam = gs.T_base_cam(exp, T_B_tool0, w)
+    p, R = tr.arm.fk(tr._q(), "tool0")
+    T_B_cam = gs.T_base_cam(exp, transform(R, p), w)
     t0 = time.perf_counter()
     frame = render(w.cid, camera_spec(exp), w.T_W_B @ T_B_cam, tr.rng, scene.light)
     tr.timing["render_s"] = tr.timing.get("render_s", 0.0) + time.perf_counter() - t0

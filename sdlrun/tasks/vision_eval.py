@@ -115,7 +115,8 @@ def score_detection(det: Detection, frame: int, present: bool, truth: np.ndarray
             "inliers": det.inliers, "reason": det.reason, "judged": bool(not present or truth is not None)}
 
 
-def _timings(det: Detection) -> dict:
+def stage_timings(det: Detection) -> dict:
+    """frames.csv's per-stage wall-clock columns (ms) of one detection."""
     return {f"{k}_ms": det.timings_ms.get(k, float("nan")) for k in ("features", "matching", "homography", "pose")}
 
 
@@ -123,7 +124,7 @@ def score(det: Detection, sf: SampledFrame, v) -> dict:
     """The frames.csv row of one rendered frame's detection against the simulator's truth."""
     return {**score_detection(det, sf.frame, sf.present, sf.T_cam_cover, v), "distance_m": sf.distance_m,
             "off_normal_deg": sf.off_normal_deg, "occluded": sf.occluded, "light_ambient": sf.light.ambient,
-            **_timings(det)}
+            **stage_timings(det)}
 
 
 #: at most this many overlays of failed or occluded frames (beside the first vision.overlays frames)

@@ -18,7 +18,7 @@ from sdlrun.config import Experiment
 from sdlrun.results import RunDir, write_atomic, write_csv_atomic
 from sdlrun.settings import detector_settings
 from sdlrun.sim.book import cover_template
-from sdlrun.tasks.vision_eval import _timings, score_detection, summarise
+from sdlrun.tasks.vision_eval import score_detection, stage_timings, summarise
 from sdlrun.vision.features import Template
 from sdlrun.vision.overlay import cover_quad_px, overlay_png
 from sdlrun.vision.pipeline import Detector
@@ -40,7 +40,7 @@ def evaluate_recorded(exp: Experiment, frames: RecordedSet, overlay_dir: Path | 
         off = math.degrees(math.acos(min(1.0, abs(float(T[:3, 2] @ -T[:3, 3] / dist))))) if T is not None else \
             float("nan")
         rows.append({**score_detection(det, fr.frame, fr.present, T, v), "distance_m": dist, "off_normal_deg": off,
-                     "occluded": False, "light_ambient": float("nan"), **_timings(det)})
+                     "occluded": False, "light_ambient": float("nan"), **stage_timings(det)})
         failed = (fr.present and T is not None and not rows[-1]["correct"]) or (not fr.present and det.found)
         if overlay_dir is not None and (k < v.overlays or failed):
             gt = cover_quad_px(fr.K, T, o.size_m[1], o.size_m[2]) if T is not None and fr.present else None
