@@ -61,7 +61,10 @@ def test_bias_drift_latency_sampling_range_and_resolution_each_do_what_they_say(
     assert np.linalg.norm(m.drift) == pytest.approx(0.5)
     np.testing.assert_allclose(y[1000] - y[0], m.drift * 1000 * T, atol=1e-12)  # linear drift
     np.testing.assert_allclose(y[0], m.bias)
-    assert _spec().ideal and not _spec(latency_s=0.002).ideal
+    assert _spec().passes_through(T) and not _spec(latency_s=0.002).passes_through(T)
+    # a slower sensor or a finite range is an error too, even with every other figure zero
+    assert not _spec(rate_hz=100.0).passes_through(T) and not _spec(range_N=(30.0, 30.0, 30.0)).passes_through(T)
+    assert _spec(rate_hz=500.0).passes_through(T)  # one fresh sample every 2 ms period
 
 
 def test_depth_error_grows_with_the_square_of_distance_and_matches_the_formula():
@@ -121,3 +124,16 @@ def test_noisiest_sensor_still_matches_the_closed_form_within_5pct():
     m, dev, model = deviation_metrics(res.log, exp.controller.admittance.gains())
     assert m["model_rmse_pct_of_peak"] <= 5.0
     assert 0.1 < np.std(res.log.f_meas[res.log.t_s < 0.4, 0]) < 1.75  # noisy, and low-passed
+
+
+def test_a_sensor_range_set_on_the_ideal_profile_saturates_the_reading(runner, tmp_path):
+    """An override on the ideal profile is not skipped: a 5 N range holds the 12 N push's reading to
+    5 N, so the deviation stays under the 5 cm static deflection of 5 N at K_d = 100 N/m."""
+    import pandas as pd
+
+    from sdlrun.cli import app
+
+    res = runner.invoke(app, ["simulate", str(ROOT / "configs" / "smoke" / "hold_step.yaml"), "--set",
+                              "sensor.range_N=[5,5,5]", "--out", str(tmp_path / "r"), "--quiet"])
+    assert res.exit_code == 0, res.output
+    assert pd.read_csv(tmp_path / "r" / "metrics.csv").max_deviation_cm[0] < 5.0

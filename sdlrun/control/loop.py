@@ -120,7 +120,7 @@ class AdmittanceExecutor:
         self.sensor = WristForceEstimator(arm.distal_mass_kg, self.g_B, self.T, settings.force_filter_hz,
                                           settings.force_deadband_N)
         #: the wrist sensor's errors (None: ideal), on a random stream of its own
-        self.ft = None if settings.ft_sensor.ideal else FTSensorModel(
+        self.ft = None if settings.ft_sensor.passes_through(self.T) else FTSensorModel(
             settings.ft_sensor, self.T, np.random.default_rng([seed, FT_SENSOR_STREAM]))
         self._delay = int(round(settings.latency_s * settings.rate_hz))
         self._tau_queue: deque[np.ndarray] = deque(maxlen=self._delay + 1)

@@ -23,7 +23,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["FTSensorModel", "FTSensorSpec"]
+__all__ = ["UNLIMITED_N", "FTSensorModel", "FTSensorSpec"]
+
+#: a sensor range beyond any force a simulated push or contact produces (N)
+UNLIMITED_N = 1.0e6
 
 
 @dataclass(frozen=True)
@@ -38,10 +41,13 @@ class FTSensorSpec:
     quantum_N: float  # resolution (0: none)
     range_N: tuple[float, float, float]  # saturation, per axis
 
-    @property
-    def ideal(self) -> bool:
-        """No error of any kind (the reading passes through unchanged)."""
-        return not (any(self.noise_std_N) or any(self.bias_N) or self.drift_N_s or self.latency_s or self.quantum_N)
+    def passes_through(self, dt_s: float) -> bool:
+        """True when the reported reading would equal the true one at control period ``dt_s``: no
+        noise, bias, drift, latency or quantisation, a fresh sample every period, and a range no
+        simulated force reaches (≥ UNLIMITED_N). Then the model can be skipped."""
+        fresh = int(round(1.0 / (self.rate_hz * dt_s))) <= 1
+        errors = any(self.noise_std_N) or any(self.bias_N) or self.drift_N_s or self.latency_s or self.quantum_N
+        return fresh and not errors and min(self.range_N) >= UNLIMITED_N
 
 
 class FTSensorModel:
