@@ -83,6 +83,8 @@ def _break(d, how):
         shutil.copy(d / f.depth[1], d.parent / "outside.npy")  # a real file, but outside the directory
         f.loc[1, "depth"] = "../outside.npy"
         f.to_csv(d / "frames.csv", index=False)
+    elif how == "no directory":
+        shutil.rmtree(d)
     elif how == "not a npy file":
         (d / f.depth[1]).write_bytes(b"garbage, not an array")
     elif how == "empty colour cell":
@@ -102,6 +104,7 @@ def _break(d, how):
                                          ("path leaving the directory", "leaves the recorded-frames directory"),
                                          ("repeated frame", "frame 0 repeats"),
                                          ("not a npy file", "not a .npy array file"),
+                                         ("no directory", "not a directory (--recorded takes"),
                                          ("empty colour cell", "frames.csv:2: color: empty")])
 def test_bad_recorded_input_names_the_file_and_writes_nothing(runner, saved, tmp_path, how, needle):
     d = tmp_path / "bad"

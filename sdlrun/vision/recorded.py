@@ -205,6 +205,8 @@ def index_recorded(root: Path, allow_absolute: bool = False) -> RecordedSet:
     before any is used; RecordedInputError with one line per problem. Files named in frames.csv
     stay inside ``root`` unless ``allow_absolute``."""
     root = Path(root)
+    if not root.is_dir():
+        raise RecordedInputError([f"{root}: not a directory (--recorded takes a recorded-frames directory)"])
     info, table = root / "camera_info.yaml", root / "frames.csv"
     for f in (info, table):
         if not f.is_file():
