@@ -17,9 +17,11 @@ import numpy as np
 
 from sdlrun.control.loop import AdmittanceExecutor
 from sdlrun.core.trajectory import HoldPose
-from sdlrun.loader import load_experiment
+from sdlrun.experiment.loader import load_experiment
+from sdlrun.experiment.settings.control import control_settings
+from sdlrun.experiment.settings.dynamics import force_profile
+from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.robot.model import ArmModel
-from sdlrun.settings import control_settings, force_profile, world_spec
 from sdlrun.sim.native import pb
 from sdlrun.sim.world import World
 

@@ -20,10 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
-from sdlrun.loader import load_experiment
+from sdlrun.experiment.loader import load_experiment
+from sdlrun.experiment.settings.planning import planner_settings
+from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.planning.rrt import plan_with_restarts
 from sdlrun.planning.scene import CollisionScene
-from sdlrun.settings import planner_settings, world_spec
 from sdlrun.sim.world import World
 from sdlrun.tasks import grasp_setup as gs
 from sdlrun.tasks.common import trial_seed

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import pandas as pd
 
+from sdlrun.campaign.runner import run_experiment
 from sdlrun.choices import SensorProfile
-from sdlrun.loader import load_experiment
-from sdlrun.runner import run_experiment
+from sdlrun.experiment.loader import load_experiment
 
 ROOT = Path(__file__).resolve().parent.parent
 COLS = ("model_rmse_pct_of_peak", "max_deviation_cm", "force_tracking_rmse_N", "recovery_time_s", "settling_time_s",

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from bench_hold import bare_rate  # the same bare-stepping baseline (script directory on sys.path)
 
-from sdlrun.loader import load_experiment
+from sdlrun.experiment.loader import load_experiment
 from sdlrun.tasks.common import trial_seed
 from sdlrun.tasks.grasp import run_grasp_trial
 

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import yaml
 
-from sdlrun.loader import ConfigError, load_experiment
+from sdlrun.experiment.loader import ConfigError, load_experiment
 
 ROOT = Path(__file__).resolve().parent.parent
 WEIRD = [float("nan"), float("inf"), -float("inf"), 1e308, -1e308, 5e-324, 0, -1, 10**20, -(10**20), 2**63,

@@ -9,7 +9,7 @@
     run.completion()     # {completed, trials, pct, wilson95_pct}
 
 Each mirrors its command (``sdlrun simulate``, ``evaluate-vision``, ``report``): the config is a YAML
-path, an :class:`~sdlrun.config.Experiment` or a mapping, ``overrides`` are ``--set`` strings, ``out``
+path, an :class:`~sdlrun.experiment.schema.Experiment` or a mapping, ``overrides`` are ``--set`` strings, ``out``
 is the run directory (default ``results/<name>/<time>``). Bad input raises
 :class:`~sdlrun.errors.InputProblems` (``ConfigError``, ``ReportInputError``, …), whose ``problems``
 are the lines the CLI would print; nothing is printed unless ``echo`` is given.
@@ -25,7 +25,7 @@ from pathlib import Path
 import pandas as pd
 
 from sdlrun.choices import Executor
-from sdlrun.config import Experiment
+from sdlrun.experiment.schema import Experiment
 
 __all__ = ["ReportResult", "SimulateRun", "VisionResult", "evaluate_vision", "report", "simulate"]
 
@@ -54,8 +54,8 @@ class SimulateRun:
         return _csv(self.run_dir / "timing.csv")
 
     def completion(self) -> dict:
-        """Completed trials over all, with the Wilson 95 % interval (:mod:`sdlrun.run_summary`)."""
-        from sdlrun.run_summary import RunSummary
+        """Completed trials over all, with the Wilson 95 % interval (:mod:`sdlrun.campaign.run_summary`)."""
+        from sdlrun.campaign.run_summary import RunSummary
 
         return RunSummary(self.run_dir, self.metrics).completion()
 
@@ -91,9 +91,9 @@ def simulate(config: str | Path | Experiment | dict, overrides: Sequence[str] = 
              echo: Callable[[str], None] | None = None, mlflow_uri: str | None = None) -> SimulateRun:
     """Run an experiment's trials (``sdlrun simulate``). A ``sweep:`` section is not run here: use
     the CLI, or one call per point. ``mlflow_uri`` (or ``output.mlflow_uri``) logs the run to MLflow
-    (:mod:`sdlrun.tracking`)."""
-    from sdlrun.loader import ConfigError, experiment_from
-    from sdlrun.runner import run_experiment
+    (:mod:`sdlrun.campaign.tracking`)."""
+    from sdlrun.campaign.runner import run_experiment
+    from sdlrun.experiment.loader import ConfigError, experiment_from
 
     extra = list(overrides)
     if trials is not None:
@@ -105,13 +105,13 @@ def simulate(config: str | Path | Experiment | dict, overrides: Sequence[str] = 
         raise ConfigError(["sweep: the Python API runs one experiment; run a sweep with `sdlrun simulate`"])
     uri = mlflow_uri or exp.output.mlflow_uri
     if uri:
-        from sdlrun.tracking import check_mlflow
+        from sdlrun.campaign.tracking import check_mlflow
 
         check_mlflow(uri)
     s = run_experiment(exp, out_dir=Path(out) if out is not None else None, echo=echo, executor=Executor(executor),
                        workers=workers, address=address)
     if uri:
-        from sdlrun.tracking import log_run
+        from sdlrun.campaign.tracking import log_run
 
         log_run(uri, s.run_dir, exp, s.metrics, s.completion())
     return SimulateRun(s.run_dir, exp)
@@ -124,8 +124,8 @@ def evaluate_vision(config: str | Path | Experiment | dict, overrides: Sequence[
     """Detection and pose on rendered frames (``save_frames``: also written in the recorded format),
     on ``recorded`` RGB-D frames, or with ``pairs`` the homography on image pairs (``sdlrun
     evaluate-vision``; the three modes exclude one another)."""
-    from sdlrun.loader import ConfigError, experiment_from
-    from sdlrun.results import default_run_dir
+    from sdlrun.experiment.loader import ConfigError, experiment_from
+    from sdlrun.rundir.directory import default_run_dir
 
     if sum(x is not None for x in (pairs, recorded, save_frames)) > 1:
         raise ConfigError(["--pairs, --recorded and --save-frames exclude one another (--save-frames writes "
@@ -159,7 +159,7 @@ def report(run_dirs: Sequence[str | Path], out: str | Path | None = None,
     from sdlrun.reporting.render import write_report
     from sdlrun.reporting.runs import ReportInputError, load_runs
     from sdlrun.reporting.tables import default_reference_path, load_reference
-    from sdlrun.results import prepare_output_dir
+    from sdlrun.rundir.directory import prepare_output_dir
 
     paths = [Path(p) for p in run_dirs]
     if not paths:

@@ -145,7 +145,7 @@ class SweepMode(StrEnum):
 
 class TimeseriesFormat(StrEnum):
     CSV = "csv"  #: text, 9 significant digits, readable anywhere
-    PARQUET = "parquet"  #: pyarrow, float32 except the clock and phase (sdlrun/timeseries_io.py)
+    PARQUET = "parquet"  #: pyarrow, float32 except the clock and phase (sdlrun/rundir/timeseries.py)
 
 
 #: scikit-image photographs a cover texture may name (all ship with scikit-image, no download)

@@ -97,7 +97,7 @@ def _track(uri: str, exp, summary, points) -> str:
     """Log the finished run (or sweep) to MLflow; its run id."""
     import pandas as pd
 
-    from sdlrun.tracking import log_run, log_sweep
+    from sdlrun.campaign.tracking import log_run, log_sweep
 
     if points:
         subs = [
@@ -157,7 +157,7 @@ def validate(
 
     Example: sdlrun validate configs/
     """
-    from sdlrun.loader import ConfigError, load_experiment  # lazy: --help stays fast
+    from sdlrun.experiment.loader import ConfigError, load_experiment  # lazy: --help stays fast
 
     files = _config_files(configs)
     if not files:
@@ -189,8 +189,8 @@ def schema(
     Example: sdlrun schema -o experiment.schema.json, then put
     "# yaml-language-server: $schema=experiment.schema.json" at the top of a config.
     """
-    from sdlrun.docgen import schema_json
-    from sdlrun.results import write_atomic
+    from sdlrun.experiment.docgen import schema_json
+    from sdlrun.rundir.directory import write_atomic
 
     text = schema_json()
     if out is not None and (out.is_dir() or (out.parent.exists() and not out.parent.is_dir())):
@@ -262,9 +262,9 @@ def simulate(
     Example: sdlrun simulate configs/hold_step.yaml --trials 1 --set forces.0.magnitude_N=6
     Campaigns: --workers 2, --executor ray, --sweep path=v1,v2, --resume RUN_DIR.
     """
-    from sdlrun.executors import ExecutorUnavailable
-    from sdlrun.loader import ConfigError, load_experiment  # lazy: --help stays fast
-    from sdlrun.progress import make_progress
+    from sdlrun.campaign.executors import ExecutorUnavailable
+    from sdlrun.campaign.progress import make_progress
+    from sdlrun.experiment.loader import ConfigError, load_experiment  # lazy: --help stays fast
 
     extra = list(overrides or [])
     if trials is not None:
@@ -289,7 +289,7 @@ def simulate(
         if not config.is_file():
             typer.echo(f"{config}: missing (not an sdlrun run directory)", err=True)
             raise typer.Exit(EXIT_BAD_CONFIG)
-        from sdlrun.results import OutputDirError, read_manifest
+        from sdlrun.rundir.directory import OutputDirError, read_manifest
 
         try:  # a sweep resumes as the sweep it was (its --sweep strings are in the manifest)
             recorded = read_manifest(resume).get("sweep")
@@ -300,7 +300,7 @@ def simulate(
     if config is None:
         typer.echo("missing CONFIG (or --resume RUN_DIR)", err=True)
         raise typer.Exit(EXIT_BAD_CONFIG)
-    from sdlrun.sweep import SweepError, expand_sweep
+    from sdlrun.campaign.sweep import SweepError, expand_sweep
 
     try:
         exp = load_experiment(config, extra)
@@ -312,7 +312,7 @@ def simulate(
     opts = {"executor": executor, "workers": workers, "address": address, "resume": resume is not None, "force": force}
     mlflow_uri = mlflow or exp.output.mlflow_uri
     if mlflow_uri:
-        from sdlrun.tracking import MlflowUnavailable, check_mlflow
+        from sdlrun.campaign.tracking import MlflowUnavailable, check_mlflow
 
         try:
             check_mlflow(mlflow_uri)
@@ -326,11 +326,11 @@ def simulate(
     progress = make_progress(quiet, say, to_stderr=as_json)
     try:
         if points:
-            from sdlrun.sweep import run_sweep
+            from sdlrun.campaign.sweep import run_sweep
 
             summary = run_sweep(exp, points, out, progress, None if quiet else say, cli_sweep=list(sweep or []), **opts)
         else:
-            from sdlrun.runner import run_experiment
+            from sdlrun.campaign.runner import run_experiment
 
             summary = run_experiment(exp, out_dir=out, echo=None if quiet else say, progress=progress, **opts)
     except ExecutorUnavailable as e:

@@ -7,7 +7,7 @@ import pytest
 
 import sdlrun
 from sdlrun.errors import InputProblems
-from sdlrun.loader import load_experiment
+from sdlrun.experiment.loader import load_experiment
 from tests.conftest import ROOT
 
 HOLD = ROOT / "configs" / "smoke" / "hold_step.yaml"

@@ -162,7 +162,7 @@ def test_grasp_trials_serial_and_parallel_identical(runner, tmp_path):
 
 def crash_on_trial_1(exp_json: str, run_path: str, trial: int):
     """A stand-in trial function for the executor test: trial 1 kills its worker process."""
-    from sdlrun.trial import TrialResult
+    from sdlrun.campaign.trial import TrialResult
 
     if trial == 1:
         os._exit(3)
@@ -170,7 +170,7 @@ def crash_on_trial_1(exp_json: str, run_path: str, trial: int):
 
 
 def test_a_crashing_worker_is_retried_then_recorded_and_others_survive(tmp_path):
-    from sdlrun.executors import _local
+    from sdlrun.campaign.executors import _local
 
     results = {r.trial: r for r in _local('{"seed": 3}', tmp_path, [0, 1, 2, 3], workers=2, retries=1,
                                           task=crash_on_trial_1)}

@@ -56,7 +56,7 @@ def test_discretisations_and_pulse_shapes_refuse_unknown_names():
 
 
 def test_unknown_executor_and_outcome_semantics(tmp_path):
-    from sdlrun.executors import ExecutorUnavailable, run_trials
+    from sdlrun.campaign.executors import ExecutorUnavailable, run_trials
 
     with pytest.raises(ExecutorUnavailable, match=r"unknown executor 'dask' \(local, ray\)"):
         run_trials("{}", tmp_path, [0], "dask")

@@ -13,8 +13,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from sdlrun.cli import app
-from sdlrun.config import Experiment
-from sdlrun.loader import ConfigError, load_experiment
+from sdlrun.experiment.loader import ConfigError, load_experiment
+from sdlrun.experiment.schema import Experiment
 
 ROOT = Path(__file__).resolve().parent.parent
 CONFIGS = sorted((ROOT / "configs").rglob("*.yaml"))

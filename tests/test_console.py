@@ -52,7 +52,7 @@ def test_output_files_and_directories_follow_the_umask(quiet_grasp):
 
 
 def test_umask_077_keeps_files_private(tmp_path):
-    from sdlrun.results import write_atomic
+    from sdlrun.rundir.directory import write_atomic
 
     old = os.umask(0o077)
     try:
@@ -84,7 +84,7 @@ def test_verbose_adds_one_row_per_trial(tmp_path):
 
 
 def test_summary_csv_has_units_and_counts_in_their_own_columns(tmp_path):
-    from sdlrun.run_summary import SUMMARY_FILE_COLUMNS, run_summary_frame
+    from sdlrun.campaign.run_summary import SUMMARY_FILE_COLUMNS, run_summary_frame
 
     m = pd.DataFrame({"trial": [0, 1, 2], "outcome": ["success", "no_detection", "success"],
                       "grasp_success": [True, False, True], "settling_time_s": [1.0, float("nan"), 2.0]})

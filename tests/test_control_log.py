@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 
 from sdlrun.control.log import COLUMNS, FIELDS, N_COLUMNS, ControlLog, LogFormatError, Phase
-from sdlrun.results import write_array_csv_atomic
+from sdlrun.rundir.directory import write_array_csv_atomic
 
 
 def _filled(n: int = 5) -> tuple[ControlLog, dict[str, np.ndarray]]:

@@ -9,10 +9,12 @@ import pytest
 
 from sdlrun.core.depth_sensor import DepthSensorSpec, degrade_depth
 from sdlrun.core.top_edge import top_edge_offset
+from sdlrun.experiment.settings import defaults
+from sdlrun.experiment.settings.planning import ik_settings
+from sdlrun.experiment.settings.sim import gripper_spec
 from sdlrun.planning.ik import solve_ik
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.model import ArmModel
-from sdlrun.settings import defaults, gripper_spec, ik_settings
 
 SIZE = (0.03, 0.15, 0.21)
 K = np.array([[600.0, 0.0, 320.0], [0.0, 600.0, 240.0], [0.0, 0.0, 1.0]])

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 from sdlrun.cli import app
-from sdlrun.results import LOCK_FILE
+from sdlrun.rundir.directory import LOCK_FILE
 from tests.conftest import ROOT
 
 HOLD = str(ROOT / "configs" / "smoke" / "hold_step.yaml")
@@ -165,7 +165,7 @@ def test_pool_workers_stop_when_the_parent_is_killed(tmp_path):
 
 def test_a_trial_directory_that_cannot_be_written_is_a_recorded_error_and_the_run_goes_on(runner, tmp_path,
                                                                                        monkeypatch):
-    import sdlrun.trial as trial_mod
+    import sdlrun.campaign.trial as trial_mod
 
     real = trial_mod._fresh
 

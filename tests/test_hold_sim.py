@@ -10,9 +10,11 @@ import pytest
 from sdlrun.control.loop import AdmittanceExecutor
 from sdlrun.core.model import settling_time_after
 from sdlrun.core.trajectory import MinJerkLine
-from sdlrun.loader import load_experiment
+from sdlrun.experiment.loader import load_experiment
+from sdlrun.experiment.settings.control import control_settings
+from sdlrun.experiment.settings.dynamics import force_profile
+from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.robot.model import ArmModel
-from sdlrun.settings import control_settings, force_profile, world_spec
 from sdlrun.sim.world import World
 from sdlrun.tasks.hold import deviation_metrics
 

@@ -16,7 +16,7 @@ FAST = ["--quiet", "--set", "effort.enabled=false", "--set", "output.plots=none"
 
 def test_parquet_round_trip_equals_the_csv_within_float32(tmp_path):
     pytest.importorskip("pyarrow")
-    from sdlrun.timeseries_io import read_log, write_log
+    from sdlrun.rundir.timeseries import read_log, write_log
 
     rng = np.random.default_rng(0)
     data = rng.normal(size=(500, len(COLUMNS))) * 10

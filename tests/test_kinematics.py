@@ -7,9 +7,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from sdlrun.experiment.settings import defaults
+from sdlrun.experiment.settings.sim import gripper_spec, world_spec
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.model import ArmModel
-from sdlrun.settings import defaults, gripper_spec, world_spec
 from sdlrun.sim.world import World
 
 
@@ -88,8 +89,8 @@ def test_closed_form_ik_all_branches_reproduce_the_pose_to_1e9():
 
 
 def test_ik_picks_the_branch_nearest_the_current_configuration(world_arm):
+    from sdlrun.experiment.settings.planning import ik_settings
     from sdlrun.planning.ik import solve_ik
-    from sdlrun.settings import ik_settings
 
     _, arm = world_arm
     q0 = np.array([0.3, -1.7, 1.8, -1.7, -1.5, 0.4])

@@ -23,7 +23,8 @@ from sdlrun.core.metrics import (
 from sdlrun.core.model import response_to_force, step_response
 from sdlrun.core.signals import savgol_derivatives
 from sdlrun.core.stats import describe, wilson_interval
-from sdlrun.settings import defaults, metric_settings
+from sdlrun.experiment.settings import defaults
+from sdlrun.experiment.settings.dynamics import metric_settings
 
 DT = 0.002
 SETTINGS = metric_settings(defaults())  # the schema's defaults (docs/metrics.md)

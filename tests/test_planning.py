@@ -11,12 +11,14 @@ import pytest
 from sdlrun.core.frames import geodesic_angle_rad, rot_z, transform
 from sdlrun.core.grasp import book_from_cover, grasp_candidates
 from sdlrun.core.joint_trajectory import JointTrajectory
+from sdlrun.experiment.settings import defaults
+from sdlrun.experiment.settings.planning import ik_settings, planner_settings
+from sdlrun.experiment.settings.sim import gripper_spec
 from sdlrun.planning.ik import solve_ik
 from sdlrun.planning.rrt import PlanStatus, plan_isolated, plan_with_restarts
 from sdlrun.planning.scene import Box, CollisionScene
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.model import ArmModel
-from sdlrun.settings import defaults, gripper_spec, ik_settings, planner_settings
 from sdlrun.sim.book import T_W_cover
 
 Q_HOME = np.array([0.0, -1.9, 1.9, -1.571, -1.571, 0.0])

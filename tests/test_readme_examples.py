@@ -42,7 +42,7 @@ def test_the_readme_has_examples_of_every_command():
 
 @pytest.mark.parametrize("args", EXAMPLES, ids=[" ".join(a)[:60] for a in EXAMPLES])
 def test_readme_example_parses_and_its_inputs_exist(args):
-    from sdlrun.loader import load_experiment
+    from sdlrun.experiment.loader import load_experiment
 
     cmd = typer.main.get_command(app)
     sub = cmd.get_command(click.Context(cmd), args[0])

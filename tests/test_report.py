@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from sdlrun.cli import app
-from sdlrun.loader import load_experiment
+from sdlrun.experiment.loader import load_experiment
 from sdlrun.reporting.physics import condition_of, condition_prediction, paper_vs_physics
 from sdlrun.reporting.render import SUMMARY_COLUMNS
 from sdlrun.reporting.tables import fmt, load_reference

@@ -10,9 +10,10 @@ import pytest
 from sdlrun.choices import DepthProfile, SensorProfile
 from sdlrun.core.depth_sensor import DepthSensorSpec, degrade_depth, depth_rms_m
 from sdlrun.core.ft_sensor import FTSensorModel, FTSensorSpec
-from sdlrun.loader import load_experiment
-from sdlrun.profiles import DEPTH_PROFILES, FT_PROFILES
-from sdlrun.settings import camera_spec, ft_sensor_spec
+from sdlrun.experiment.loader import load_experiment
+from sdlrun.experiment.profiles import DEPTH_PROFILES, FT_PROFILES
+from sdlrun.experiment.settings.dynamics import ft_sensor_spec
+from sdlrun.experiment.settings.sim import camera_spec
 from tests.conftest import ROOT
 
 T = 0.002
@@ -107,8 +108,10 @@ def test_camera_spec_takes_the_depth_profile_and_overrides():
 def test_noisiest_sensor_still_matches_the_closed_form_within_5pct():
     from sdlrun.control.loop import AdmittanceExecutor
     from sdlrun.core.trajectory import HoldPose
+    from sdlrun.experiment.settings.control import control_settings
+    from sdlrun.experiment.settings.dynamics import force_profile
+    from sdlrun.experiment.settings.sim import world_spec
     from sdlrun.robot.model import ArmModel
-    from sdlrun.settings import control_settings, force_profile, world_spec
     from sdlrun.sim.world import World
     from sdlrun.tasks.hold import deviation_metrics
 

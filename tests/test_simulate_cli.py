@@ -92,7 +92,7 @@ def test_fast_log_writer_matches_pandas_bytes(tmp_path):
     import numpy as np
     import pandas as pd
 
-    from sdlrun.results import write_array_csv_atomic, write_csv_atomic
+    from sdlrun.rundir.directory import write_array_csv_atomic, write_csv_atomic
 
     rng = np.random.default_rng(1)
     a = rng.normal(size=(50, 4)) * [1e-6, 1.0, 1e4, 3.0]

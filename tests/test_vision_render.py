@@ -9,7 +9,9 @@ import pytest
 
 from sdlrun.core.frames import geodesic_angle_rad, inverse, rot_z, transform
 from sdlrun.core.planar_pose import pose_plane_fit, pose_three_point
-from sdlrun.settings import camera_spec, defaults, detector_settings
+from sdlrun.experiment.settings import defaults
+from sdlrun.experiment.settings.sim import camera_spec
+from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.sim.book import T_W_cover, add_book, cover_template
 from sdlrun.sim.camera import look_at, render
 from sdlrun.sim.native import pb

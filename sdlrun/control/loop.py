@@ -56,7 +56,8 @@ FT_SENSOR_STREAM = 0xF7
 
 @dataclass(frozen=True)
 class ControlSettings:
-    """The loop's parameters (from ``controller`` and ``robot`` by :func:`sdlrun.settings.control_settings`)."""
+    """The loop's parameters (from ``controller`` and ``robot`` by
+    :func:`sdlrun.experiment.settings.control.control_settings`)."""
 
     rate_hz: float  # control rate
     substeps: int  # physics steps per control period

@@ -20,6 +20,7 @@ Discretisations at the control period T (force held constant over a period):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,6 +31,7 @@ __all__ = [
     "AdmittanceFilter",
     "AdmittanceGains",
     "check_discrete_stability",
+    "eq14_violation",
     "discrete_matrices",
 ]
 
@@ -45,6 +47,18 @@ def _diag3(value: float | tuple[float, ...] | list[float], name: str) -> np.ndar
     return arr
 
 
+def eq14_violation(name: str, value) -> str | None:
+    """Why a diagonal gain breaks eq14 (None: it holds): ``M_d`` and ``B_d`` > 0, ``K_d`` >= 0, finite,
+    on every axis. ``value`` a scalar or a 3-sequence. The one statement of eq14 (the config's
+    validator and :meth:`AdmittanceGains.from_diagonal` both call it)."""
+    values = [float(c) for c in np.ravel(np.asarray(value, float))]
+    strict = name != "K_d"
+    if any((c <= 0) if strict else (c < 0) for c in values) or not all(math.isfinite(c) for c in values):
+        shown = tuple(value) if isinstance(value, (tuple, list)) else value
+        return f"eq14 requires {name} {'> 0' if strict else '>= 0'} (finite) on every axis, got {shown}"
+    return None
+
+
 @dataclass(frozen=True)
 class AdmittanceGains:
     """Diagonal target inertia M (kg), damping B (N s/m) and stiffness K (N/m), each shape (3,)."""
@@ -56,14 +70,11 @@ class AdmittanceGains:
     @classmethod
     def from_diagonal(cls, M, B, K) -> AdmittanceGains:
         """Build from scalars or 3-vectors; raises ValueError when eq14 fails (M ≻ 0, B ≻ 0, K ⪰ 0)."""
-        m, b, k = _diag3(M, "M_d"), _diag3(B, "B_d"), _diag3(K, "K_d")
-        if np.any(m <= 0):
-            raise ValueError(f"eq14 requires M_d > 0 on every axis, got {m.tolist()}")
-        if np.any(b <= 0):
-            raise ValueError(f"eq14 requires B_d > 0 on every axis, got {b.tolist()}")
-        if np.any(k < 0):
-            raise ValueError(f"eq14 requires K_d >= 0 on every axis, got {k.tolist()}")
-        return cls(m, b, k)
+        for name, v in (("M_d", M), ("B_d", B), ("K_d", K)):
+            why = eq14_violation(name, v)
+            if why:
+                raise ValueError(why)
+        return cls(_diag3(M, "M_d"), _diag3(B, "B_d"), _diag3(K, "K_d"))
 
     @property
     def damping_ratio(self) -> np.ndarray:

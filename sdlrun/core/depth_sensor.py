@@ -23,7 +23,7 @@ __all__ = ["DepthSensorSpec", "degrade_depth", "depth_rms_m"]
 
 @dataclass(frozen=True)
 class DepthSensorSpec:
-    """A depth camera's error model (from ``camera.depth`` by sdlrun.settings)."""
+    """A depth camera's error model (from ``camera.depth`` by sdlrun.experiment.settings)."""
 
     baseline_m: float  # 0: no depth noise
     subpixel: float  # RMS disparity error, px

@@ -31,7 +31,7 @@ UNLIMITED_N = 1.0e6
 
 @dataclass(frozen=True)
 class FTSensorSpec:
-    """A force sensor's error model, force axes of its own frame (from ``sensor`` by sdlrun.settings)."""
+    """A force sensor's error model, force axes of its own frame (from ``sensor`` by sdlrun.experiment.settings)."""
 
     noise_std_N: tuple[float, float, float]  # σ per axis, per sample
     bias_N: tuple[float, float, float]  # per-trial bias drawn uniformly within ± this, per axis

@@ -1,1 +1,6 @@
-"""Grasp planning: IK, the collision scene, OMPL RRT*, time parameterisation."""
+"""Grasp planning: IK (closed form and damped least squares), the collision scene, OMPL RRT* and
+RRTConnect with restarts.
+
+May import: ``sdlrun.core``, ``sdlrun.robot``, ``sdlrun.sim`` (the native engine for collision
+queries), ompl. Never a task, the campaign or a report.
+"""

@@ -45,7 +45,7 @@ class IKResult:
 
 @dataclass(frozen=True)
 class IKSettings:
-    """From ``ik`` by :func:`sdlrun.settings.ik_settings`."""
+    """From ``ik`` by :func:`sdlrun.experiment.settings.ik_settings`."""
 
     damping: float  # λ
     tolerance_m: float

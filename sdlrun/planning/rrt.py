@@ -68,7 +68,7 @@ class PlanStatus(StrEnum):
 
 @dataclass(frozen=True)
 class PlannerSettings:
-    """From ``planner`` by :func:`sdlrun.settings.planner_settings`."""
+    """From ``planner`` by :func:`sdlrun.experiment.settings.planner_settings`."""
 
     algorithm: PlannerAlgorithm
     time_limit_s: float  # wall-clock cap

@@ -12,10 +12,10 @@ import numpy as np
 from sdlrun.control.log import INTERACTION_PHASES
 from sdlrun.core.metrics import force_axis
 from sdlrun.core.model import predict_deviation
-from sdlrun.plot_style import draw_box, equal_3d, robust_ylim, shade_phases
-from sdlrun.plots import png_bytes
+from sdlrun.experiment.settings.dynamics import admittance_gains
+from sdlrun.figures.style import draw_box, equal_3d, robust_ylim, shade_phases
+from sdlrun.figures.trial_plots import png_bytes
 from sdlrun.reporting.runs import SimRun, VisionRun
-from sdlrun.settings import admittance_gains
 from sdlrun.tasks.registry import task_spec
 
 __all__ = ["interaction_figure", "path3d_figure", "vision_figure"]

@@ -15,10 +15,11 @@ import math
 
 import numpy as np
 
-from sdlrun.core.admittance import AdmittanceGains
 from sdlrun.core.metrics import model_prediction
+from sdlrun.experiment.schema import AdmittanceConfig
+from sdlrun.experiment.settings import defaults
+from sdlrun.experiment.settings.dynamics import admittance_gains, metric_settings
 from sdlrun.reporting.tables import fmt
-from sdlrun.settings import defaults, metric_settings
 
 __all__ = ["condition_of", "condition_prediction", "paper_vs_physics"]
 
@@ -37,7 +38,7 @@ def condition_of(ref: dict, key: str, column: str) -> dict:
 
 def condition_prediction(gains_cfg: dict, cond: dict) -> dict:
     """Closed form for the paper's gains and one push (force_N for duration_s, along −y)."""
-    g = AdmittanceGains.from_diagonal(gains_cfg["M_d"], gains_cfg["B_d"], gains_cfg["K_d"])
+    g = admittance_gains(AdmittanceConfig(M_d=gains_cfg["M_d"], B_d=gains_cfg["B_d"], K_d=gains_cfg["K_d"]))
     D, F0 = float(cond["duration_s"]), float(cond["force_N"])
     t = np.arange(0.0, _REST_S + D + _AFTER_S, _T)
     tau = t - _REST_S

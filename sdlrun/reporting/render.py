@@ -19,7 +19,7 @@ from sdlrun.reporting.physics import paper_vs_physics
 from sdlrun.reporting.runs import SimRun, VisionRun
 from sdlrun.reporting.sections import links_lines, settings_lines, sweep_lines, sweep_table
 from sdlrun.reporting.tables import Row, fmt, table1, table2
-from sdlrun.results import write_atomic, write_csv_atomic
+from sdlrun.rundir.directory import write_atomic, write_csv_atomic
 from sdlrun.tasks.registry import task_spec
 
 __all__ = ["SUMMARY_COLUMNS", "write_report"]

@@ -15,16 +15,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sdlrun.config import Experiment
+from sdlrun.campaign.trial import trial_dir
 from sdlrun.control.log import COLUMNS, ControlLog, LogFormatError
 from sdlrun.core.metrics import model_prediction
 from sdlrun.errors import InputProblems
-from sdlrun.loader import ConfigError, load_experiment
+from sdlrun.experiment.loader import ConfigError, load_experiment
+from sdlrun.experiment.schema import Experiment
+from sdlrun.experiment.settings.dynamics import admittance_gains, force_profile, metric_settings
 from sdlrun.reporting.checks import read_manifest_checked, read_table
-from sdlrun.settings import admittance_gains, force_profile, metric_settings
+from sdlrun.rundir.timeseries import check_parquet_log, find_log, read_log
 from sdlrun.tasks.scoring import log_model_metrics
-from sdlrun.timeseries_io import check_parquet_log, find_log, read_log
-from sdlrun.trial import trial_dir
 
 __all__ = ["ReportInputError", "SimRun", "SweepRun", "VisionRun", "load_runs"]
 

@@ -9,9 +9,9 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from sdlrun.campaign.trial import trial_dir
 from sdlrun.reporting.numbers import fmt_pm
 from sdlrun.reporting.tables import table2
-from sdlrun.trial import trial_dir
 
 __all__ = ["links_lines", "settings_lines", "sweep_lines", "sweep_table"]
 

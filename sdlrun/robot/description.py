@@ -29,7 +29,7 @@ TINY_KG = 1e-5
 
 @dataclass(frozen=True)
 class GripperSpec:
-    """The parallel gripper (from the config by :func:`sdlrun.settings.gripper_spec`)."""
+    """The parallel gripper (from the config by :func:`sdlrun.experiment.settings.gripper_spec`)."""
 
     stroke_m: float  # full opening
     body_mass_kg: float

@@ -19,7 +19,8 @@ from sdlrun.sim.native import pb
 
 @dataclass(frozen=True)
 class CameraSpec:
-    """Image size (px), vertical field of view, clip planes and noise (from :func:`sdlrun.settings.camera_spec`)."""
+    """Image size (px), vertical field of view, clip planes and noise (from
+    :func:`sdlrun.experiment.settings.sim.camera_spec`)."""
 
     width: int
     height: int

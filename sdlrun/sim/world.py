@@ -22,7 +22,8 @@ from sdlrun.sim.native import pb
 
 @dataclass(frozen=True)
 class WorldSpec:
-    """What to build (from the config by :func:`sdlrun.settings.world_spec`). Distances in m, angles in rad."""
+    """What to build (from the config by :func:`sdlrun.experiment.settings.sim.world_spec`). Distances in m,
+    angles in rad."""
 
     dt_s: float  # physics step
     base_position_m: tuple[float, float, float]  # mobile base on the floor, world frame

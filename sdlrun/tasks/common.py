@@ -18,8 +18,8 @@ def trial_seed(run_seed: int, trial_id: int) -> int:
 
 def write_log(path, log: ControlLog, fmt="csv"):
     """Write a control log at ``path`` (``.../timeseries.csv``; the suffix follows ``fmt``:
-    :mod:`sdlrun.timeseries_io`)."""
-    from sdlrun.timeseries_io import write_log as write
+    :mod:`sdlrun.rundir.timeseries`)."""
+    from sdlrun.rundir.timeseries import write_log as write
 
     path = Path(path)
     return write(path.parent, log, fmt, stem=path.stem)

@@ -32,15 +32,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sdlrun.config import Experiment
 from sdlrun.control.log import ControlLog
 from sdlrun.control.loop import AdmittanceExecutor, SegmentOutcome
 from sdlrun.core.admittance import AdmittanceGains
 from sdlrun.core.stats import reduction_pct
 from sdlrun.core.trajectory import HoldPose
-from sdlrun.results import write_csv_atomic
+from sdlrun.experiment.schema import Experiment
+from sdlrun.experiment.settings.control import control_settings
+from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.robot.model import ArmModel
-from sdlrun.settings import control_settings, world_spec
+from sdlrun.rundir.directory import write_csv_atomic
 from sdlrun.sim.world import World
 from sdlrun.tasks.common import trial_seed, write_log
 

@@ -28,25 +28,21 @@ from pathlib import Path
 import numpy as np
 
 from sdlrun.choices import CameraMount, ForcePhase, OnRelease, Outcome
-from sdlrun.config import Experiment
 from sdlrun.control.log import ControlLog, Phase
 from sdlrun.control.loop import AdmittanceExecutor, ExecutionResult, SegmentOutcome
 from sdlrun.control.reference import JointPathReference
 from sdlrun.core.joint_trajectory import JointTrajectory
 from sdlrun.core.trajectory import HoldPose, MinJerkLine
+from sdlrun.experiment.schema import Experiment
+from sdlrun.experiment.settings.control import control_settings
+from sdlrun.experiment.settings.dynamics import force_profile, metric_settings
+from sdlrun.experiment.settings.planning import ik_settings, planner_settings
+from sdlrun.experiment.settings.sim import world_spec
+from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.planning.ik import solve_ik
 from sdlrun.planning.rrt import PlanResult, plan_with_restarts
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.robot.model import ArmModel
-from sdlrun.settings import (
-    control_settings,
-    detector_settings,
-    force_profile,
-    ik_settings,
-    metric_settings,
-    planner_settings,
-    world_spec,
-)
 from sdlrun.sim.book import cover_template
 from sdlrun.sim.distractors import PlacedDistractor, place_distractors
 from sdlrun.sim.grasp_scene import add_book_in_holder, book_pose_base, couple_fingers, finger_contacts

@@ -24,8 +24,8 @@ from sdlrun.control.log import Phase
 from sdlrun.core.frames import geodesic_angle_rad, inverse, transform
 from sdlrun.core.grasp import book_from_cover
 from sdlrun.core.trajectory import HoldPose
+from sdlrun.experiment.settings.sim import camera_spec
 from sdlrun.planning.scene import CollisionScene
-from sdlrun.settings import camera_spec
 from sdlrun.sim.book import T_W_cover
 from sdlrun.sim.camera import Frame, render
 from sdlrun.tasks import grasp_setup as gs

@@ -16,7 +16,7 @@ from sdlrun.choices import Outcome
 from sdlrun.control.log import INTERACTION_PHASES, ControlLog
 from sdlrun.core.metrics import MetricSettings
 from sdlrun.core.model import predict_deviation
-from sdlrun.results import write_array_csv_atomic, write_atomic
+from sdlrun.rundir.directory import write_array_csv_atomic, write_atomic
 from sdlrun.tasks.common import write_log
 from sdlrun.tasks.scoring import log_interaction_metrics
 
@@ -70,7 +70,7 @@ def write_grasp_outputs(tr, trial_dir: Path, outcome: Outcome, plots: bool, metr
     m.update(log_interaction_metrics(log, tr.settings.gains, metric_settings))
     m["steps"] = len(log)
     if plots and len(log) > 1:
-        from sdlrun.plots import displacement_plot, force_plot, path3d_plot
+        from sdlrun.figures.trial_plots import displacement_plot, force_plot, path3d_plot
 
         g = tr.settings.gains
         model = predict_deviation(g.M, g.B, g.K, log.t_s, log.f_ext)

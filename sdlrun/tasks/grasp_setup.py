@@ -8,9 +8,9 @@ import math
 import numpy as np
 
 from sdlrun.choices import CameraMount
-from sdlrun.config import Experiment
 from sdlrun.core.frames import inverse, rot_z, rpy_to_matrix, transform
 from sdlrun.core.grasp import book_centre_in_holder, holder_boxes
+from sdlrun.experiment.schema import Experiment
 from sdlrun.planning.scene import Box
 from sdlrun.sim.camera import Light, look_at
 from sdlrun.sim.world import World

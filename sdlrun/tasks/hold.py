@@ -12,13 +12,15 @@ from pathlib import Path
 
 import numpy as np
 
-from sdlrun.config import Experiment
 from sdlrun.control.log import ControlLog
 from sdlrun.control.loop import AdmittanceExecutor
 from sdlrun.core.model import predict_deviation
 from sdlrun.core.trajectory import MinJerkLine
+from sdlrun.experiment.schema import Experiment
+from sdlrun.experiment.settings.control import control_settings
+from sdlrun.experiment.settings.dynamics import force_profile, metric_settings
+from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.robot.model import ArmModel
-from sdlrun.settings import control_settings, force_profile, metric_settings, world_spec
 from sdlrun.sim.world import World
 from sdlrun.tasks.common import TrialResult, write_log
 from sdlrun.tasks.scoring import log_interaction_metrics
@@ -61,7 +63,7 @@ def run_hold_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plot
     metrics.update(log_interaction_metrics(res.log, settings.gains, metric_settings(exp)))
     metrics["steps"] = res.steps
     if plots and res.steps > 1:
-        from sdlrun.plots import displacement_plot, force_plot
+        from sdlrun.figures.trial_plots import displacement_plot, force_plot
 
         force_plot(res.log.t_s, res.log.f_ext, res.log.f_meas, trial_dir / "force.png", res.log.phase)
         displacement_plot(res.log.t_s, dev, model, trial_dir / "displacement.png", res.log.phase)

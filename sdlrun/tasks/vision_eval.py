@@ -18,10 +18,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sdlrun.config import Experiment
 from sdlrun.core.frames import geodesic_angle_rad, inverse, rot_z, transform
-from sdlrun.results import RunDir, write_atomic, write_csv_atomic
-from sdlrun.settings import camera_spec, detector_settings
+from sdlrun.experiment.schema import Experiment
+from sdlrun.experiment.settings.sim import camera_spec
+from sdlrun.experiment.settings.vision import detector_settings
+from sdlrun.rundir.directory import RunDir, write_atomic, write_csv_atomic
 from sdlrun.sim.book import T_W_cover, add_book, cover_template
 from sdlrun.sim.camera import Frame, Light, look_at, render
 from sdlrun.sim.native import pb
@@ -169,7 +170,7 @@ def run_vision_eval(exp: Experiment, out: Path, frames: int, save_frames: Path |
     """Rendered frames → frames.csv, summary.csv, overlays; with ``save_frames`` the frames too, in
     the recorded-frames format (``--recorded`` reads them back)."""
     if save_frames is not None:
-        from sdlrun.results import prepare_output_dir
+        from sdlrun.rundir.directory import prepare_output_dir
 
         prepare_output_dir(save_frames)
     run = RunDir(out, exp)

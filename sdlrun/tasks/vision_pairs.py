@@ -26,12 +26,12 @@ import cv2
 import numpy as np
 import pandas as pd
 
-from sdlrun.config import Experiment
 from sdlrun.core.planar_pose import apply_h
 from sdlrun.errors import InputProblems
-from sdlrun.input_paths import confined_file
-from sdlrun.results import RunDir, write_csv_atomic
-from sdlrun.settings import detector_settings
+from sdlrun.experiment.schema import Experiment
+from sdlrun.experiment.settings.vision import detector_settings
+from sdlrun.rundir.directory import RunDir, write_csv_atomic
+from sdlrun.rundir.input_paths import confined_file
 from sdlrun.vision.features import Template
 from sdlrun.vision.pipeline import Detector
 

@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sdlrun.config import Experiment
-from sdlrun.results import RunDir, write_atomic, write_csv_atomic
-from sdlrun.settings import detector_settings
+from sdlrun.experiment.schema import Experiment
+from sdlrun.experiment.settings.vision import detector_settings
+from sdlrun.rundir.directory import RunDir, write_atomic, write_csv_atomic
 from sdlrun.sim.book import cover_template
 from sdlrun.tasks.vision_eval import score_detection, stage_timings, summarise
 from sdlrun.vision.features import Template

@@ -37,7 +37,8 @@ class Detection:
 
 @dataclass(frozen=True)
 class DetectorSettings:
-    """Everything a :class:`Detector` is configured with (built from ``vision`` by :mod:`sdlrun.settings`)."""
+    """Everything a :class:`Detector` is configured with (built from ``vision`` by
+    :mod:`sdlrun.experiment.settings.vision`)."""
 
     detector: FeatureDetector
     matcher: MatcherKind

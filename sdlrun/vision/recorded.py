@@ -41,9 +41,9 @@ import numpy as np
 from sdlrun.core.frames import quat_to_matrix, transform
 from sdlrun.core.planar_pose import quaternion_wxyz
 from sdlrun.errors import InputProblems
-from sdlrun.input_paths import confined_file
-from sdlrun.results import write_atomic
-from sdlrun.yaml_input import YamlInputError, compose_and_load, read_text_file
+from sdlrun.experiment.yaml_input import YamlInputError, compose_and_load, read_text_file
+from sdlrun.rundir.directory import write_atomic
+from sdlrun.rundir.input_paths import confined_file
 
 __all__ = ["RecordedFrame", "RecordedInputError", "RecordedSet", "index_recorded", "read_recorded", "write_recorded"]
 

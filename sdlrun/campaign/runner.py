@@ -12,16 +12,16 @@ from pathlib import Path
 
 import pandas as pd
 
+from sdlrun.campaign.executors import run_trials
+from sdlrun.campaign.planner_log import write_planner_log
+from sdlrun.campaign.progress import Progress
+from sdlrun.campaign.run_summary import RunSummary, run_summary_frame
+from sdlrun.campaign.trial import TrialResult, load_result
 from sdlrun.choices import Executor, Outcome
-from sdlrun.config import Experiment
-from sdlrun.executors import run_trials
-from sdlrun.planner_log import write_planner_log
-from sdlrun.progress import Progress
-from sdlrun.results import RunDir, default_run_dir, write_csv_atomic
-from sdlrun.run_summary import RunSummary, run_summary_frame
+from sdlrun.experiment.schema import Experiment
+from sdlrun.rundir.directory import RunDir, default_run_dir, write_csv_atomic
 from sdlrun.tasks.common import trial_seed
 from sdlrun.tasks.registry import task_spec
-from sdlrun.trial import TrialResult, load_result
 
 __all__ = ["RunSummary", "run_experiment", "timing_row"]
 
@@ -82,7 +82,7 @@ def run_experiment(exp: Experiment, out_dir: Path | None = None, echo: Callable[
 
     With ``resume`` the directory must exist; trials with a readable ``result.json`` are kept and the
     rest rerun (their partial files removed first). A config edited since the start is refused
-    unless ``force`` (:class:`~sdlrun.results.RunDir`).
+    unless ``force`` (:class:`~sdlrun.rundir.directory.RunDir`).
     """
     path = Path(out_dir) if out_dir is not None else default_run_dir(exp)
     run = RunDir(path, exp, resume=resume, force=force)

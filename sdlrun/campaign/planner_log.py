@@ -30,11 +30,11 @@ import socket
 from importlib import metadata
 from pathlib import Path
 
+from sdlrun.campaign.trial import TrialResult
 from sdlrun.choices import PlannerAlgorithm
-from sdlrun.config import Experiment
+from sdlrun.experiment.schema import Experiment
 from sdlrun.planning.rrt import OMPL_PLANNERS, STRAIGHT_LINE
-from sdlrun.results import write_atomic
-from sdlrun.trial import TrialResult
+from sdlrun.rundir.directory import write_atomic
 
 __all__ = ["write_planner_log"]
 

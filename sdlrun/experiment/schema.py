@@ -2,7 +2,7 @@
 
 Units are in the field names (``_m``, ``_s``, ``_N``, ``_deg``, ``_rad``, ``_hz``).
 All models are frozen and forbid unknown keys. Loading YAML (with line numbers in
-errors and ``--set`` overrides) lives in :mod:`sdlrun.loader`.
+errors and ``--set`` overrides) lives in :mod:`sdlrun.experiment.loader`.
 """
 
 from __future__ import annotations
@@ -34,8 +34,8 @@ from sdlrun.choices import (
     Task,
     TimeseriesFormat,
 )
-from sdlrun.core.admittance import AdmittanceGains, check_discrete_stability
-from sdlrun.profiles import DEPTH_PROFILES, FT_PROFILES
+from sdlrun.core.admittance import AdmittanceGains, check_discrete_stability, eq14_violation
+from sdlrun.experiment.profiles import DEPTH_PROFILES, FT_PROFILES
 from sdlrun.robot import ur5e
 
 Vec3 = tuple[float, float, float]
@@ -457,14 +457,13 @@ class AdmittanceConfig(_Model):
     @field_validator("M_d", "B_d", "K_d")
     @classmethod
     def _eq14(cls, v: Gain, info) -> Gain:
-        values = v if isinstance(v, tuple) else (v,)
-        strict = info.field_name != "K_d"
-        if any((c <= 0) if strict else (c < 0) for c in values) or not all(math.isfinite(c) for c in values):
-            rel = "> 0" if strict else ">= 0"
-            raise ValueError(f"eq14 requires {info.field_name} {rel} (finite) on every axis, got {v}")
+        why = eq14_violation(info.field_name, v)
+        if why:
+            raise ValueError(why)
         return v
 
     def gains(self) -> AdmittanceGains:
+        """The one place the target dynamics are built (settings, reports and the stability check call it)."""
         return AdmittanceGains.from_diagonal(self.M_d, self.B_d, self.K_d)
 
 

@@ -12,8 +12,8 @@ from functools import lru_cache
 from pathlib import Path
 
 from sdlrun.choices import Outcome
-from sdlrun.config import Experiment
-from sdlrun.results import write_atomic
+from sdlrun.experiment.schema import Experiment
+from sdlrun.rundir.directory import write_atomic
 from sdlrun.tasks.common import TrialResult, trial_seed
 from sdlrun.tasks.registry import task_spec
 

@@ -17,11 +17,11 @@ from typing import Any
 import pandas as pd
 
 from sdlrun.choices import Executor, SweepMode
-from sdlrun.config import Experiment
 from sdlrun.errors import InputProblems
-from sdlrun.loader import ConfigError, load_experiment
-from sdlrun.results import RunDir, default_run_dir, write_csv_atomic
-from sdlrun.yaml_input import YamlInputError, load_value
+from sdlrun.experiment.loader import ConfigError, load_experiment
+from sdlrun.experiment.schema import Experiment
+from sdlrun.experiment.yaml_input import YamlInputError, load_value
+from sdlrun.rundir.directory import RunDir, default_run_dir, write_csv_atomic
 
 __all__ = ["SweepError", "SweepPoint", "SweepSummary", "expand_sweep", "run_sweep"]
 
@@ -108,7 +108,7 @@ def run_sweep(exp: Experiment, points: list[SweepPoint], out: Path | None, progr
               resume: bool = False, force: bool = False, cli_sweep: list[str] | None = None) -> SweepSummary:
     """Run every point as a sub-run ``points/pNNN``. The ``--sweep`` strings (``cli_sweep``) are kept
     in the parent's manifest, so ``--resume`` of the parent resumes the same sweep."""
-    from sdlrun.runner import run_experiment
+    from sdlrun.campaign.runner import run_experiment
 
     run = RunDir(Path(out) if out is not None else default_run_dir(exp), exp, resume=resume, force=force)
     if not resume:

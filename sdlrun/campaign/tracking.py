@@ -96,7 +96,7 @@ def log_run(uri: str, run_dir: Path, exp, metrics: pd.DataFrame, completion: dic
     from mlflow.tracking import MlflowClient
 
     from sdlrun import __version__
-    from sdlrun.results import read_manifest
+    from sdlrun.rundir.directory import read_manifest
 
     client = MlflowClient(tracking_uri=uri)
     name = experiment_name or exp.name

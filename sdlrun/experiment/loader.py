@@ -14,9 +14,9 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from sdlrun.config import Experiment, LocatedError, section_model
 from sdlrun.errors import InputProblems
-from sdlrun.yaml_input import YamlInputError, compose_and_load, load_value, read_text_file
+from sdlrun.experiment.schema import Experiment, LocatedError, section_model
+from sdlrun.experiment.yaml_input import YamlInputError, compose_and_load, load_value, read_text_file
 
 __all__ = ["ConfigError", "experiment_from", "load_experiment", "parse_overrides", "validate_data"]
 
@@ -48,7 +48,7 @@ def _marks(node: yaml.Node, path: Path_t, out: dict[Path_t, tuple[int, int]], du
 
 def _read_yaml(path: Path) -> tuple[Any, dict[Path_t, tuple[int, int]]]:
     """The mapping in ``path`` and the (line, col) of each key, through the bounded front door
-    (:mod:`sdlrun.yaml_input`)."""
+    (:mod:`sdlrun.experiment.yaml_input`)."""
     name = str(path)
     try:
         node, data = compose_and_load(read_text_file(path))

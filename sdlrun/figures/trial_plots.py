@@ -12,8 +12,8 @@ import numpy as np
 from matplotlib import patheffects
 
 from sdlrun.control.log import INTERACTION_PHASES
-from sdlrun.plot_style import AXIS_COLOURS, draw_box, equal_3d, robust_ylim, shade_phases
-from sdlrun.results import write_atomic
+from sdlrun.figures.style import AXIS_COLOURS, draw_box, equal_3d, robust_ylim, shade_phases
+from sdlrun.rundir.directory import write_atomic
 
 _AX = "xyz"
 #: a white edge under the applied force, so it stays readable over the measured one

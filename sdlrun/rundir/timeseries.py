@@ -28,7 +28,7 @@ NAMES = {TimeseriesFormat.CSV: "timeseries.csv", TimeseriesFormat.PARQUET: "time
 def write_log(trial_dir: Path, log: ControlLog, fmt: TimeseriesFormat | str = TimeseriesFormat.CSV,
               stem: str = "timeseries") -> Path:
     """Write ``log`` into ``trial_dir`` as ``<stem>.csv`` or ``<stem>.parquet``; returns the path."""
-    from sdlrun.results import write_array_csv_atomic, write_atomic
+    from sdlrun.rundir.directory import write_array_csv_atomic, write_atomic
 
     fmt = TimeseriesFormat(fmt)
     if fmt is TimeseriesFormat.CSV:

@@ -1,6 +1,6 @@
 """Executors: run trial ids and stream back :class:`TrialResult` values as trials finish.
 
-All three run :func:`sdlrun.trial.run_trial`, an importable function (nothing is pickled from
+All three run :func:`sdlrun.campaign.trial.run_trial`, an importable function (nothing is pickled from
 ``__main__``) that writes the trial's directory and, last and atomically, its ``result.json``; a trial
 that raises is recorded there as outcome ``error``. What is shipped per task is the experiment as
 JSON (a few kB) and a trial id; every worker keeps its imported modules and the generated URDF warm
@@ -15,7 +15,7 @@ across the trials it runs.
   temp dir), with one it joins that cluster. Needs the ``sdlrun[ray]`` extra. Workers need no
   filesystem shared with the driver: each task gets the experiment JSON and a trial id, runs the trial
   in a scratch directory of its own and returns the trial's files as bytes with its result; the
-  driver writes them (:func:`sdlrun.trial.run_trial_packed`, :func:`sdlrun.trial.store_packed`).
+  driver writes them (:func:`sdlrun.campaign.trial.run_trial_packed`, :func:`sdlrun.campaign.trial.store_packed`).
 """
 
 from __future__ import annotations
@@ -30,8 +30,8 @@ from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from pathlib import Path
 
+from sdlrun.campaign.trial import TrialResult, error_result, run_trial_json, run_trial_packed, store_packed, trial_seed
 from sdlrun.choices import Executor
-from sdlrun.trial import TrialResult, error_result, run_trial_json, run_trial_packed, store_packed, trial_seed
 
 __all__ = ["ExecutorUnavailable", "run_trials"]
 

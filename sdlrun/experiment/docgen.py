@@ -2,7 +2,7 @@
 docs/experiment.schema.json from the schema, and the ``timeseries.csv`` column table of
 docs/outputs.md from :data:`sdlrun.control.log.FIELDS`.
 
-Run ``python -m sdlrun.docgen`` after changing either; a test fails while they differ.
+Run ``python -m sdlrun.experiment.docgen`` after changing either; a test fails while they differ.
 """
 
 from __future__ import annotations
@@ -16,9 +16,9 @@ from pathlib import Path
 from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
-from sdlrun.config import Experiment, section_model
+from sdlrun.experiment.schema import Experiment, section_model
 
-DOCS = Path(__file__).resolve().parent.parent / "docs"
+DOCS = Path(__file__).resolve().parents[2] / "docs"
 
 
 _BOUND_TEXT = {"gt": ">", "ge": "≥", "lt": "<", "le": "≤"}
@@ -90,7 +90,8 @@ def _first_paragraph(doc: str | None) -> str:
 
 def config_reference() -> str:
     lines = ["# Experiment config reference", "",
-             "Generated from `sdlrun/config.py` by `python -m sdlrun.docgen`; do not edit by hand.",
+             "Generated from `sdlrun/experiment/schema.py` by `python -m sdlrun.experiment.docgen`; "
+             "do not edit by hand.",
              "Units are in the field names (`_m`, `_s`, `_N`, `_deg`, `_rad`, `_hz`) and repeated in the meanings.",
              "Bounds are shown after the type (`float > 0`); unknown keys are refused.", ""]
 
@@ -149,7 +150,8 @@ def schema_json() -> str:
     return json.dumps(schema, indent=2) + "\n"
 
 
-TIMESERIES_BEGIN = "<!-- BEGIN generated: timeseries columns (sdlrun.control.log.FIELDS; python -m sdlrun.docgen) -->"
+TIMESERIES_BEGIN = ("<!-- BEGIN generated: timeseries columns (sdlrun.control.log.FIELDS; "
+                    "python -m sdlrun.experiment.docgen) -->")
 TIMESERIES_END = "<!-- END generated: timeseries columns -->"
 
 

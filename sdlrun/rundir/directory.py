@@ -30,8 +30,8 @@ from typing import Any
 import yaml
 
 from sdlrun.atomic import replace_atomic
-from sdlrun.config import Experiment
 from sdlrun.errors import InputProblems
+from sdlrun.experiment.schema import Experiment
 
 KEY_PACKAGES = ("sdlrun", "numpy", "scipy", "pydantic", "typer", "pybullet", "pin", "ompl",
                 "opencv-python-headless", "pandas", "matplotlib", "airo-models")
@@ -94,7 +94,7 @@ def default_run_dir(exp: Experiment, root: Path = Path("results")) -> Path:
 
 def _git_commit() -> str | None:
     try:
-        here = Path(__file__).resolve().parent.parent
+        here = Path(__file__).resolve().parents[2]
         r = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5)
         return r.stdout.strip() or None if r.returncode == 0 else None
     except (OSError, subprocess.SubprocessError):

@@ -1,0 +1,75 @@
+"""Settings of the numpy-only layer (``sdlrun.core``): the admittance gains (built here and only here),
+the wrist F/T sensor, the force pulses and the metrics' thresholds. Imports nothing but
+``sdlrun.core`` and the schema, so ``sdlrun.reporting`` may use it without reaching a simulator."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from sdlrun.core.forces import ForceProfile, Pulse
+from sdlrun.core.ft_sensor import FTSensorSpec
+from sdlrun.core.metrics import MetricSettings
+from sdlrun.experiment.schema import RANDOM_HORIZONTAL, AdmittanceConfig, Experiment
+
+if TYPE_CHECKING:
+    from sdlrun.core.admittance import AdmittanceGains
+
+__all__ = ["PUSH_STREAM", "admittance_gains", "force_profile", "ft_sensor_spec", "metric_settings"]
+
+#: the random stream of per-trial push draws
+PUSH_STREAM = 0x9054
+
+
+def admittance_gains(source: Experiment | AdmittanceConfig) -> AdmittanceGains:
+    """The diagonal target dynamics of eq10 from an experiment (``controller.admittance``) or an
+    :class:`~sdlrun.experiment.schema.AdmittanceConfig` (e.g. the paper's gains, validated as one)."""
+    a = source.controller.admittance if isinstance(source, Experiment) else source
+    return a.gains()
+
+
+def _axis3(v) -> tuple[float, float, float]:
+    return tuple(float(x) for x in v) if isinstance(v, tuple) else (float(v),) * 3
+
+
+def ft_sensor_spec(exp: Experiment) -> FTSensorSpec:
+    s = exp.sensor
+    return FTSensorSpec(noise_std_N=_axis3(s.noise_std_N), bias_N=_axis3(s.bias_N), drift_N_s=s.drift_N_s,
+                        rate_hz=s.rate_hz, latency_s=s.latency_s, quantum_N=s.quantum_N, range_N=_axis3(s.range_N))
+
+
+def force_profile(exp: Experiment, seed: int | None = None) -> ForceProfile:
+    """The configured pulses (``forces``) as the loop's force source. A pulse given by ranges or a
+    random horizontal direction is drawn from SeedSequence([seed, PUSH_STREAM]) (one stream per
+    trial, so the draws never shift the trial's other random numbers); ``seed=None`` takes the
+    middle of each range and the base's +x direction (a deterministic stand-in, e.g. for a plot)."""
+    rng = np.random.default_rng([seed, PUSH_STREAM]) if seed is not None else None
+    pulses = []
+    for p in exp.forces:
+        direction = np.asarray(_draw_direction(p.direction, rng), float)
+        pulses.append(Pulse(direction=direction, magnitude_N=_draw(p.magnitude_N, rng), start_s=_draw(p.start_s, rng),
+                            duration_s=p.duration_s, shape=p.shape, ramp_s=p.ramp_s, phase=p.phase))
+    return ForceProfile(pulses)
+
+
+def _draw(v, rng) -> float:
+    if not isinstance(v, tuple):
+        return float(v)
+    lo, hi = v
+    return float(rng.uniform(lo, hi)) if rng is not None else 0.5 * (lo + hi)
+
+
+def _draw_direction(v, rng):
+    if v != RANDOM_HORIZONTAL:
+        return v
+    a = float(rng.uniform(0.0, 2.0 * math.pi)) if rng is not None else 0.0
+    return (math.cos(a), math.sin(a), 0.0)
+
+
+def metric_settings(exp: Experiment) -> MetricSettings:
+    m = exp.metrics
+    return MetricSettings(savgol_window_s=m.savgol_window_s, savgol_polyorder=m.savgol_polyorder,
+                          recovery_band=m.recovery_band, settling_band=m.settling_band, band_floor_m=m.band_floor_m,
+                          force_threshold_N=m.force_threshold_N)

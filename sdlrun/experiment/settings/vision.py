@@ -1,0 +1,15 @@
+"""Settings of the detector (``sdlrun.vision``)."""
+
+from __future__ import annotations
+
+from sdlrun.experiment.schema import Experiment
+from sdlrun.vision.pipeline import DetectorSettings
+
+__all__ = ["detector_settings"]
+
+
+def detector_settings(exp: Experiment) -> DetectorSettings:
+    v = exp.vision
+    return DetectorSettings(detector=v.detector, matcher=v.matcher, ratio=v.ratio, ransac_reproj_px=v.ransac_reproj_px,
+                            min_inliers=v.min_inliers, max_features=v.max_features, pose_method=v.pose_method,
+                            image_scale=v.image_scale, fallback_scale=v.fallback_scale)
