@@ -21,11 +21,17 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pandas as pd
 
 from sdlrun.choices import Executor
 from sdlrun.experiment.schema import Experiment
+
+if TYPE_CHECKING:
+    from sdlrun.campaign.progress import Progress
+    from sdlrun.campaign.run_summary import RunSummary
+    from sdlrun.campaign.sweep import SweepSummary
 
 __all__ = ["ReportResult", "SimulateRun", "VisionResult", "evaluate_vision", "report", "simulate"]
 
@@ -36,10 +42,14 @@ def _csv(path: Path) -> pd.DataFrame:
 
 @dataclass
 class SimulateRun:
-    """A finished ``simulate`` run directory and its tables (read when first used)."""
+    """A finished ``simulate`` run directory and its tables (read when first used); ``result`` the
+    run's (or the sweep's) summary as the console prints it, ``mlflow_run_id`` where it was logged."""
 
     run_dir: Path
     experiment: Experiment
+    result: RunSummary | SweepSummary | None = field(default=None, repr=False)
+    mlflow_run_id: str | None = None
+    mlflow_uri: str | None = None
 
     @cached_property
     def metrics(self) -> pd.DataFrame:
@@ -58,6 +68,11 @@ class SimulateRun:
         from sdlrun.campaign.run_summary import RunSummary
 
         return RunSummary(self.run_dir, self.metrics).completion()
+
+    @property
+    def failed_runs(self) -> int:
+        """Trials whose software failed (outcome ``error``), over every point of a sweep."""
+        return self.result.failed_runs if self.result is not None else 0
 
 
 @dataclass
@@ -85,36 +100,25 @@ class ReportResult:
         return _csv(self.out / "failures.csv")
 
 
-def simulate(config: str | Path | Experiment | dict, overrides: Sequence[str] = (), out: str | Path | None = None,
-             trials: int | None = None, seed: int | None = None, workers: int = 1,
+def simulate(config: str | Path | Experiment | dict | None, overrides: Sequence[str] = (),
+             out: str | Path | None = None, trials: int | None = None, seed: int | None = None, workers: int = 1,
              executor: Executor | str = Executor.LOCAL, address: str | None = None,
-             echo: Callable[[str], None] | None = None, mlflow_uri: str | None = None) -> SimulateRun:
-    """Run an experiment's trials (``sdlrun simulate``). A ``sweep:`` section is not run here: use
-    the CLI, or one call per point. ``mlflow_uri`` (or ``output.mlflow_uri``) logs the run to MLflow
-    (:mod:`sdlrun.campaign.tracking`)."""
-    from sdlrun.campaign.runner import run_experiment
-    from sdlrun.experiment.loader import ConfigError, experiment_from
+             echo: Callable[[str], None] | None = None, mlflow_uri: str | None = None,
+             resume: str | Path | None = None, force: bool = False, sweep: Sequence[str] = (),
+             gui: bool = False, progress: Progress | None = None) -> SimulateRun:
+    """Run an experiment's trials (``sdlrun simulate``): its ``sweep:`` section and ``sweep``
+    (``PATH=V1,V2`` strings) as a sweep of sub-runs when ``config`` is a YAML path; ``resume`` a run
+    directory to complete (then no config, overrides or sweep: the run's own are used);
+    ``mlflow_uri`` (or ``output.mlflow_uri``) logs the run to MLflow (:mod:`sdlrun.campaign.tracking`).
+    Everything is checked before anything runs (:func:`sdlrun.campaign.simulate.plan`)."""
+    from sdlrun.campaign.simulate import SimulateOptions, flag_overrides, plan, run
 
-    extra = list(overrides)
-    if trials is not None:
-        extra.append(f"trials.count={trials}")
-    if seed is not None:
-        extra.append(f"seed={seed}")
-    exp = experiment_from(config, extra)
-    if exp.sweep is not None:
-        raise ConfigError(["sweep: the Python API runs one experiment; run a sweep with `sdlrun simulate`"])
-    uri = mlflow_uri or exp.output.mlflow_uri
-    if uri:
-        from sdlrun.campaign.tracking import check_mlflow
-
-        check_mlflow(uri)
-    s = run_experiment(exp, out_dir=Path(out) if out is not None else None, echo=echo, executor=Executor(executor),
-                       workers=workers, address=address)
-    if uri:
-        from sdlrun.campaign.tracking import log_run
-
-        log_run(uri, s.run_dir, exp, s.metrics, s.completion())
-    return SimulateRun(s.run_dir, exp)
+    options = SimulateOptions(tuple(flag_overrides(overrides, trials, seed, gui)),
+                              Path(out) if out is not None else None, Path(resume) if resume is not None else None,
+                              force, tuple(sweep), Executor(executor), workers, address, mlflow_uri)
+    checked = plan(config, options)
+    result, run_id = run(checked, progress, echo)
+    return SimulateRun(result.run_dir, checked.exp, result, run_id, checked.mlflow_uri)
 
 
 def evaluate_vision(config: str | Path | Experiment | dict, overrides: Sequence[str] = (),

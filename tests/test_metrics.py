@@ -55,21 +55,21 @@ def test_settling_overshoot_and_zeta_of_a_closed_form_step(zeta):
     info = control.step_info(r.outputs, r.time, SettlingTimeThreshold=0.02)
     overshoot = info["Overshoot"]
     if zeta >= 1:  # peak = static deflection: the peak-relative band is the classic one
-        assert m["settling_time_s"] == pytest.approx(info["SettlingTime"], rel=0.02)
+        assert m.settling_time_s == pytest.approx(info["SettlingTime"], rel=0.02)
     else:  # band relative to the peak (overshoot included): compare with the dense closed form
         y = step_response(M, B, K, 1.0, tt) * K  # unit static deflection
         dense = 1.0 - y  # free response after release from steady state
         band = 0.02 * (1 + overshoot / 100)
         ts = tt[np.nonzero(np.abs(dense) > band)[0][-1] + 1]
-        assert m["settling_time_s"] == pytest.approx(ts, rel=0.02)
-        assert m["damping_ratio_method"] == "log_decrement"
-        assert m["deviation_overshoot_pct"] == pytest.approx(overshoot, rel=0.02)
+        assert m.settling_time_s == pytest.approx(ts, rel=0.02)
+        assert m.damping_ratio_method == "log_decrement"
+        assert m.deviation_overshoot_pct == pytest.approx(overshoot, rel=0.02)
         assert overshoot == pytest.approx(100 * math.exp(-math.pi * zeta / math.sqrt(1 - zeta**2)), rel=5e-3)
-    assert m["damping_ratio"] == pytest.approx(zeta, rel=0.02)
-    assert m["damping_ratio_fit"] == pytest.approx(zeta, rel=0.02)
-    assert m["damping_ratio_design"] == pytest.approx(zeta, rel=1e-9)
+    assert m.damping_ratio == pytest.approx(zeta, rel=0.02)
+    assert m.damping_ratio_fit == pytest.approx(zeta, rel=0.02)
+    assert m.damping_ratio_design == pytest.approx(zeta, rel=1e-9)
     # the model's own signal: only the two force jumps, smeared by the differentiator, leave a residual
-    assert m["force_tracking_rmse_N"] < 0.05 * 12
+    assert m.force_tracking_rmse_N < 0.05 * 12
 
 
 def test_rmse_zero_and_overshoot_zero_for_the_models_own_smooth_response():
@@ -81,10 +81,10 @@ def test_rmse_zero_and_overshoot_zero_for_the_models_own_smooth_response():
     x = np.zeros_like(F)
     x[:, 1] = response_to_force(5, 50, 100, t, F[:, 1])[0]
     m = interaction_metrics(t, x, np.zeros_like(x), F, F, g, SETTINGS)
-    assert m["force_tracking_rmse_N"] < 1e-3 * 12
-    assert m["velocity_overshoot_pct"] == pytest.approx(0.0, abs=0.1)
-    assert m["identified_K_N_m"] == pytest.approx(100, rel=1e-3)
-    assert m["identified_M_kg"] == pytest.approx(5, rel=1e-2)
+    assert m.force_tracking_rmse_N < 1e-3 * 12
+    assert m.velocity_overshoot_pct == pytest.approx(0.0, abs=0.1)
+    assert m.identified_K_N_m == pytest.approx(100, rel=1e-3)
+    assert m.identified_M_kg == pytest.approx(5, rel=1e-2)
     # a less damped realised system moves faster than the configured model: positive overshoot
     x2 = np.zeros_like(F)
     x2[:, 1], v2 = response_to_force(5, 25, 100, t, F[:, 1])
@@ -92,8 +92,8 @@ def test_rmse_zero_and_overshoot_zero_for_the_models_own_smooth_response():
     v1 = response_to_force(5, 50, 100, t, F[:, 1])[1]
     expected = 100 * (np.abs(v2).max() / np.abs(v1).max() - 1)
     assert expected > 1
-    assert m2["velocity_overshoot_pct"] == pytest.approx(expected, rel=0.02)
-    assert m2["force_tracking_rmse_N"] > 0.1
+    assert m2.velocity_overshoot_pct == pytest.approx(expected, rel=0.02)
+    assert m2.force_tracking_rmse_N > 0.1
 
 
 def test_jerk_of_a_cubic_is_exact():
@@ -105,7 +105,7 @@ def test_jerk_of_a_cubic_is_exact():
     F = np.zeros_like(x)
     F[100:300, 0] = 5.0
     m = interaction_metrics(t, x, np.zeros_like(x), F, F, AdmittanceGains.from_diagonal(5, 50, 100), SETTINGS)
-    assert m["peak_jerk_m_s3"] == pytest.approx(6 * np.linalg.norm(a), rel=1e-6)
+    assert m.peak_jerk_m_s3 == pytest.approx(6 * np.linalg.norm(a), rel=1e-6)
 
 
 def test_energy_of_a_known_velocity_profile():
@@ -144,8 +144,8 @@ def test_no_pulse_gives_nan_with_design_zeta():
     t = np.arange(0, 2, DT)
     z = np.zeros((t.size, 3))
     m = interaction_metrics(t, z, z, z, z, AdmittanceGains.from_diagonal(5, 50, 100), SETTINGS)
-    assert math.isnan(m["settling_time_s"]) and m["damping_ratio_method"] == "n/a"
-    assert m["damping_ratio_design"] == pytest.approx(1.118034, abs=1e-6)
+    assert math.isnan(m.settling_time_s) and m.damping_ratio_method == "n/a"
+    assert m.damping_ratio_design == pytest.approx(1.118034, abs=1e-6)
 
 
 def test_model_prediction_paper_gains():
@@ -154,14 +154,14 @@ def test_model_prediction_paper_gains():
     F = np.zeros((t.size, 3))
     F[(t >= 1) & (t < 3), 1] = -12
     p = model_prediction(g, t, F, SETTINGS)
-    assert p["static_deflection_cm"] == pytest.approx(12.0)
-    assert p["damping_ratio_design"] == pytest.approx(1.118034, abs=1e-6)
-    assert p["damping_ratio"] == pytest.approx(1.118034, rel=0.03)  # the same estimator on the ideal response
+    assert p.static_deflection_cm == pytest.approx(12.0)
+    assert p.damping_ratio_design == pytest.approx(1.118034, abs=1e-6)
+    assert p.damping_ratio == pytest.approx(1.118034, rel=0.03)  # the same estimator on the ideal response
     # the estimator's floor: a step force has infinite jerk and an RMSE residual at the corners,
     # which the closed-form column now shows instead of 0
-    assert p["force_tracking_rmse_N"] > 0.1 and p["velocity_overshoot_pct"] < 0.1
-    assert p["max_deviation_cm"] == pytest.approx(11.9, abs=0.05)
-    assert p["settling_time_s"] == pytest.approx(1.59, abs=0.01)
+    assert p.force_tracking_rmse_N > 0.1 and p.velocity_overshoot_pct < 0.1
+    assert p.max_deviation_cm == pytest.approx(11.9, abs=0.05)
+    assert p.settling_time_s == pytest.approx(1.59, abs=0.01)
 
 
 def test_wilson_interval_and_describe():

@@ -4,8 +4,8 @@ One definition of each figure, from ``metrics.csv`` only (so it is deterministic
 
 * *completion rate*: trials whose outcome completed the task (``success`` for a grasp, ``ok`` for a
   hold; :attr:`sdlrun.choices.Outcome.completed`) over all trials, with its Wilson 95 % interval;
-* per numeric metric: mean, sample std (ddof = 1), n (finite values), p95, and its unit (from the
-  name's suffix, :func:`sdlrun.core.units.unit_of`);
+* per numeric metric (its :class:`~sdlrun.metrics.registry.Kind`: floats, integers, booleans as
+  0/1): mean, sample std (ddof = 1), n (finite values), p95, and its unit (its definition's);
 * outcome counts.
 """
 
@@ -20,24 +20,17 @@ import pandas as pd
 
 from sdlrun.choices import Outcome
 from sdlrun.core.stats import describe, wilson_interval
-from sdlrun.core.units import unit_of
+from sdlrun.metrics import lookup
+from sdlrun.metrics.definitions import CONSOLE, VERBOSE
+from sdlrun.metrics.table import numeric as _numeric
 
 __all__ = ["CONSOLE_METRICS", "SUMMARY_FILE_COLUMNS", "RunSummary", "run_summary_frame"]
 
 SUMMARY_FILE_COLUMNS = ("name", "unit", "mean", "std", "n", "p95", "count")
 #: metrics the console summary shows, in order, when the run has them (all are in summary.csv)
-CONSOLE_METRICS = ("pose_error_cm", "rot_error_deg", "looks", "max_deviation_cm", "recovered_deviation_cm",
-                   "final_deviation_cm", "model_rmse_pct_of_peak", "force_tracking_rmse_N", "recovery_time_s",
-                   "settling_time_s", "damping_ratio", "energy_dissipated_J", "path_length_rad")
+CONSOLE_METRICS = tuple(m.name for m in CONSOLE)
 #: the per-trial columns ``--verbose`` prints
-TRIAL_COLUMNS = ("trial", "outcome", "grasp_success", "pose_error_cm", "rot_error_deg", "path_length_rad",
-                 "max_deviation_cm", "recovered_deviation_cm", "final_deviation_cm", "model_rmse_pct_of_peak")
-
-
-def _numeric(s: pd.Series) -> pd.Series | None:
-    if s.dtype == bool:
-        return s.astype(float)
-    return s if pd.api.types.is_numeric_dtype(s) else None
+TRIAL_COLUMNS = tuple(m.name for m in VERBOSE)
 
 
 def run_summary_frame(metrics: pd.DataFrame) -> pd.DataFrame:
@@ -47,9 +40,9 @@ def run_summary_frame(metrics: pd.DataFrame) -> pd.DataFrame:
     rows = [{"name": f"outcome_{k}", "unit": "trials", "n": n, "count": int(v)}
             for k, v in metrics["outcome"].value_counts().sort_index().items()]
     for col in metrics.columns:
-        s = None if col in ("trial", "seed") else _numeric(metrics[col])
+        s = _numeric(col, metrics[col])
         if s is not None:
-            rows.append({"name": col, "unit": unit_of(col), **describe(s.tolist())})
+            rows.append({"name": col, "unit": lookup(col).unit, **describe(s.tolist())})
     return pd.DataFrame(rows, columns=list(SUMMARY_FILE_COLUMNS)).astype({"count": "Int64"})
 
 
@@ -82,10 +75,10 @@ class RunSummary:
 
     def metric_rows(self) -> list[dict]:
         out = []
-        for col in CONSOLE_METRICS:
-            s = _numeric(self.metrics[col]) if col in self.metrics.columns else None
+        for m in CONSOLE:
+            s = _numeric(m.name, self.metrics[m.name]) if m.name in self.metrics.columns else None
             if s is not None:
-                out.append({"name": col, "unit": unit_of(col), **describe(s.tolist())})
+                out.append({"name": m.name, "unit": m.unit, **describe(s.tolist())})
         return out
 
     def as_dict(self) -> dict:

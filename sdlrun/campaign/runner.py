@@ -19,6 +19,8 @@ from sdlrun.campaign.run_summary import RunSummary, run_summary_frame
 from sdlrun.campaign.trial import TrialResult, load_result
 from sdlrun.choices import Executor, Outcome
 from sdlrun.experiment.schema import Experiment
+from sdlrun.metrics import METRIC
+from sdlrun.metrics.table import metrics_frame
 from sdlrun.rundir.directory import RunDir, default_run_dir, write_csv_atomic
 from sdlrun.tasks.common import trial_seed
 from sdlrun.tasks.registry import task_spec
@@ -40,19 +42,14 @@ def timing_row(r: TrialResult) -> dict:
 
 def run_warnings(results: list[TrialResult]) -> list[str]:
     """Every trial's warnings (e.g. a phase-tied push that outlasted its phase), one line each."""
-    out = []
-    for r in results:
-        text = r.metrics.get("force_warnings")
-        if isinstance(text, str) and text:
-            out += [f"trial {r.trial}: {w}" for w in text.split("; ")]
-    return out
+    return [f"trial {r.trial}: {w}" for r in results for w in r.warnings]
 
 
 def _finish(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None) -> RunSummary:
     results = [load_result(run.path, t) or TrialResult(t, trial_seed(exp.seed, t), Outcome.ERROR,
                                                        "no result.json: the trial's directory could not be written")
                for t in range(exp.trials.count)]
-    metrics = pd.DataFrame([r.row() for r in results])
+    metrics = metrics_frame([r.row() for r in results])
     write_csv_atomic(run.path / "metrics.csv", metrics)
     write_csv_atomic(run.path / "timing.csv", pd.DataFrame([timing_row(r) for r in results]))
     write_csv_atomic(run.path / "summary.csv", run_summary_frame(metrics))
@@ -68,7 +65,7 @@ def _finish(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None) ->
         extra["effort"] = run_effort_study(exp, run.path)
         if echo:
             e = extra["effort"]
-            echo(f"effort study: reduction {e['effort_reduction_pct']:.1f} % vs the stiff arm, "
+            echo(f"effort study: reduction {e[METRIC.effort_reduction_pct.name]:.1f} % vs the stiff arm, "
                  f"{e['effort_reduction_vs_free_drive_pct']:.1f} % vs free drive (effort.csv)")
     run.write_manifest(complete=True, extra=extra)
     run.release()

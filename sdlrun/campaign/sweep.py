@@ -21,6 +21,7 @@ from sdlrun.errors import InputProblems
 from sdlrun.experiment.loader import ConfigError, load_experiment
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.yaml_input import YamlInputError, load_value
+from sdlrun.metrics.definitions import SWEEP
 from sdlrun.rundir.directory import RunDir, default_run_dir, write_csv_atomic
 
 __all__ = ["SweepError", "SweepPoint", "SweepSummary", "expand_sweep", "run_sweep"]
@@ -126,7 +127,7 @@ def run_sweep(exp: Experiment, points: list[SweepPoint], out: Path | None, progr
         m = s.metrics
         row = {"point": p.index, **{k: v for k, v in p.params.items()}, "run_dir": f"points/{p.dirname}",
                "trials": len(m)}
-        for col in ("grasp_success", "max_deviation_cm", "settling_time_s", "damping_ratio"):
+        for col in (metric.name for metric in SWEEP):
             if col in m.columns:
                 row[f"{col}_mean"] = float(pd.to_numeric(m[col], errors="coerce").astype(float).mean())
         rows.append(row)

@@ -25,6 +25,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from sdlrun.metrics.table import numeric
+
 __all__ = ["MlflowUnavailable", "artifact_location", "check_mlflow", "flatten", "log_run", "log_sweep"]
 
 MAX_PARAM_CHARS = 6000
@@ -63,12 +65,11 @@ def flatten(data, prefix: str = "") -> dict[str, str]:
 
 
 def _numeric_columns(m: pd.DataFrame) -> dict[str, pd.Series]:
+    """The metrics MLflow logs: every numeric metric of the registry (:func:`sdlrun.metrics.table.numeric`)."""
     out = {}
     for c in m.columns:
-        if c in ("trial", "seed"):
-            continue
-        s = m[c].astype(float) if m[c].dtype == bool else m[c]
-        if pd.api.types.is_numeric_dtype(s):
+        s = numeric(c, m[c])
+        if s is not None:
             out[c] = s
     return out
 

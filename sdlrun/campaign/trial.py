@@ -13,6 +13,8 @@ from pathlib import Path
 
 from sdlrun.choices import Outcome
 from sdlrun.experiment.schema import Experiment
+from sdlrun.metrics import METRIC
+from sdlrun.metrics.table import parse_list
 from sdlrun.rundir.directory import write_atomic
 from sdlrun.tasks.common import TrialResult, trial_seed
 from sdlrun.tasks.registry import task_spec
@@ -121,4 +123,6 @@ def load_result(run_path: Path, trial: int) -> TrialResult | None:
     except ValueError:
         return None
     metrics = {k: (math.nan if v is None else v) for k, v in d.items()}
+    if METRIC.force_warnings.name in metrics:  # a list (written before lists: a '; '-joined string)
+        metrics[METRIC.force_warnings.name] = parse_list(metrics[METRIC.force_warnings.name])
     return TrialResult(int(base[0]), int(base[1]), outcome, str(base[3]), metrics, timing)

@@ -10,14 +10,15 @@ release of the last pulse plus the 2 % settling time (or the end of the log if i
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
 from sdlrun.core.model import predict_response, settling_time_after
 from sdlrun.core.signals import savgol_derivatives
 
-__all__ = ["MetricSettings", "damping_ratio_from_gains", "deviation_overshoot_pct", "energy_dissipated_J",
+__all__ = ["ClosedForm", "DeviationExtent", "InteractionMetrics", "MetricSettings", "damping_ratio_from_gains",
+           "deviation_extent", "deviation_overshoot_pct", "energy_dissipated_J",
            "force_axis", "force_tracking_rmse_N", "force_work_J", "force_at_samples", "identify_second_order",
            "interaction_metrics",
            "log_decrement_zeta", "model_prediction", "pulse_window", "velocity_overshoot_pct"]
@@ -152,13 +153,62 @@ def _smooth_jumps_mask(F_u: np.ndarray, half_window: int) -> np.ndarray:
     return ok
 
 
-#: the metrics.csv columns :func:`interaction_metrics` fills (docs/metrics.md)
-INTERACTION_COLUMNS: tuple[str, ...] = (
-    "force_tracking_rmse_N", "recovery_time_s", "settling_time_s", "damping_ratio", "damping_ratio_method",
-    "damping_ratio_fit", "damping_ratio_design", "identified_M_kg", "identified_B_Ns_m", "identified_K_N_m",
-    "deviation_overshoot_pct", "energy_dissipated_J", "force_work_J", "peak_speed_m_s", "model_peak_speed_m_s",
-    "velocity_overshoot_pct", "peak_jerk_m_s3",
-)
+@dataclass
+class InteractionMetrics:
+    """The Table II per-trial metrics of one logged execution (docs/metrics.md; each field is a
+    metric of :mod:`sdlrun.metrics.definitions`, in ``metrics.csv`` order). nan: undefined for this
+    log (no pulse; a time never reached is censored)."""
+
+    force_tracking_rmse_N: float = NAN
+    recovery_time_s: float = NAN
+    settling_time_s: float = NAN
+    damping_ratio: float = NAN
+    damping_ratio_method: str = "n/a"
+    damping_ratio_fit: float = NAN
+    damping_ratio_design: float = NAN
+    identified_M_kg: float = NAN
+    identified_B_Ns_m: float = NAN
+    identified_K_N_m: float = NAN
+    deviation_overshoot_pct: float = NAN
+    energy_dissipated_J: float = NAN
+    force_work_J: float = NAN
+    peak_speed_m_s: float = NAN
+    model_peak_speed_m_s: float = NAN
+    velocity_overshoot_pct: float = NAN
+    peak_jerk_m_s3: float = NAN
+
+    def row(self) -> dict:
+        """The metrics as {name: value}, in field order."""
+        return asdict(self)
+
+
+@dataclass
+class ClosedForm(InteractionMetrics):
+    """:class:`InteractionMetrics` of the ideal target model's response, with the model's own peak
+    ‖Δx_model‖ (cm) and static deflection F_max / K along the force axis (cm)."""
+
+    max_deviation_cm: float = NAN
+    static_deflection_cm: float = NAN
+
+
+@dataclass
+class DeviationExtent:
+    """Peak and final ‖x − x_d‖ (cm) over the selected samples (nan when none is selected)."""
+
+    max_deviation_cm: float = NAN
+    final_deviation_cm: float = NAN
+
+    def row(self) -> dict:
+        return asdict(self)
+
+
+def deviation_extent(dev_m: np.ndarray, mask: np.ndarray | None = None) -> DeviationExtent:
+    """max and last of ‖Δ‖ (cm) over the rows where ``mask`` holds (every row without one); Δ (n, 3) m."""
+    norm = np.linalg.norm(np.asarray(dev_m, float).reshape(-1, 3), axis=1)
+    sel = norm if mask is None else norm[np.asarray(mask, bool)]
+    if sel.size == 0:
+        return DeviationExtent()
+    return DeviationExtent(100 * float(sel.max()), 100 * float(sel[-1]))
 
 
 def force_at_samples(F_N: np.ndarray) -> np.ndarray:
@@ -178,8 +228,9 @@ def _contiguous_span(mask: np.ndarray) -> slice:
     return slice(int(idx[0]), int(idx[-1]) + 1) if idx.size else slice(0, 0)
 
 
-def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: MetricSettings, mask=None) -> dict:
-    """The Table II per-trial metrics of one logged execution (keys :data:`INTERACTION_COLUMNS`).
+def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: MetricSettings,
+                        mask=None) -> InteractionMetrics:
+    """The Table II per-trial metrics of one logged execution (:class:`InteractionMetrics`).
 
     Inputs are the timeseries.csv columns: t_s (n,), x_m, xd_m, F_applied_N (ground-truth push),
     F_meas_N (sensor estimate, what the controller saw), each (n, 3), base frame; ``gains`` has
@@ -187,8 +238,7 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     (their contiguous span is used). Without a pulse every value is nan except the design ζ.
     """
     M, B, K = (np.asarray(v, float) for v in (gains.M, gains.B, gains.K))
-    out: dict = dict.fromkeys(INTERACTION_COLUMNS, NAN)
-    out["damping_ratio_method"] = "n/a"
+    out = InteractionMetrics()
     t = np.asarray(t_s, float)
     span = _contiguous_span(np.ones(t.size, bool) if mask is None else np.asarray(mask, bool))
     t, x, xd = t[span], np.asarray(x_m, float)[span], np.asarray(xd_m, float)[span]
@@ -198,7 +248,7 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     u0 = force_axis(Fa) if win else np.zeros(3)
     if not u0.any():
         u0 = np.array([0.0, -1.0, 0.0])
-    out["damping_ratio_design"] = damping_ratio_from_gains(*(float(u0**2 @ g) for g in (M, B, K)))
+    out.damping_ratio_design = damping_ratio_from_gains(*(float(u0**2 @ g) for g in (M, B, K)))
     if win is None:
         return out
     onset, release = win
@@ -207,53 +257,53 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     dx_s, dv, da = savgol_derivatives(dev, dt, s.savgol_window_s, s.savgol_polyorder, (0, 1, 2))
     v_x, jerk = savgol_derivatives(x, dt, s.savgol_window_s, s.savgol_polyorder, (1, 3))
     dnorm = np.linalg.norm(dev, axis=1)
-    out["recovery_time_s"] = settling_time_after(t, dnorm, release, s.recovery_band, s.band_floor_m)
+    out.recovery_time_s = settling_time_after(t, dnorm, release, s.recovery_band, s.band_floor_m)
     settle = settling_time_after(t, dnorm, release, s.settling_band, s.band_floor_m)
-    out["settling_time_s"] = settle
+    out.settling_time_s = settle
     end = release + settle if math.isfinite(settle) else t[-1]
     W = (t >= onset) & (t <= end + 1e-12)
     u = force_axis(Fa[W])
     Fm = force_at_samples(Fm)
-    out["force_tracking_rmse_N"] = force_tracking_rmse_N(Fm[W], dev[W], dv[W], da[W], M, B, K)
+    out.force_tracking_rmse_N = force_tracking_rmse_N(Fm[W], dev[W], dv[W], da[W], M, B, K)
     Fu, xu, vu, au = Fm @ u, dev @ u, dv @ u, da @ u
     half = int(round(s.savgol_window_s / dt)) // 2
     ok = W & _smooth_jumps_mask(Fu, half)
     Mi, Bi, Ki = identify_second_order(Fu[ok], xu[ok], vu[ok], au[ok])
-    out.update(identified_M_kg=Mi, identified_B_Ns_m=Bi, identified_K_N_m=Ki)
+    out.identified_M_kg, out.identified_B_Ns_m, out.identified_K_N_m = Mi, Bi, Ki
     z_fit = damping_ratio_from_gains(Mi, Bi, Ki)
     z_log = log_decrement_zeta(t[W], (dx_s @ u)[W], vu[W], release, s.band_floor_m)
-    out["damping_ratio_fit"] = z_fit
-    out["damping_ratio"], out["damping_ratio_method"] = (z_log, "log_decrement") if math.isfinite(z_log) \
+    out.damping_ratio_fit = z_fit
+    out.damping_ratio, out.damping_ratio_method = (z_log, "log_decrement") if math.isfinite(z_log) \
         else (z_fit, "fit")
-    out["deviation_overshoot_pct"] = deviation_overshoot_pct(xu[W], t[W], release)
-    out["energy_dissipated_J"] = energy_dissipated_J(t[W], dv[W], B)
-    out["force_work_J"] = force_work_J(t[W], Fa[W], v_x[W])
+    out.deviation_overshoot_pct = deviation_overshoot_pct(xu[W], t[W], release)
+    out.energy_dissipated_J = energy_dissipated_J(t[W], dv[W], B)
+    out.force_work_J = force_work_J(t[W], Fa[W], v_x[W])
     v_model = predict_response(M, B, K, t, Fa)[1]
-    out["peak_speed_m_s"] = float(np.max(np.abs(vu[W])))
-    out["model_peak_speed_m_s"] = float(np.max(np.abs((v_model @ u)[W])))
-    out["velocity_overshoot_pct"] = velocity_overshoot_pct(out["peak_speed_m_s"], out["model_peak_speed_m_s"])
-    out["peak_jerk_m_s3"] = float(np.max(np.linalg.norm(jerk[W], axis=1)))
+    out.peak_speed_m_s = float(np.max(np.abs(vu[W])))
+    out.model_peak_speed_m_s = float(np.max(np.abs((v_model @ u)[W])))
+    out.velocity_overshoot_pct = velocity_overshoot_pct(out.peak_speed_m_s, out.model_peak_speed_m_s)
+    out.peak_jerk_m_s3 = float(np.max(np.linalg.norm(jerk[W], axis=1)))
     return out
 
 
-def model_prediction(gains, t_s, F_N, settings: MetricSettings) -> dict:
+def model_prediction(gains, t_s, F_N, settings: MetricSettings) -> ClosedForm | None:
     """The closed-form column of Table II: the ideal target model (eq10, x_d fixed) driven by the
     force history F (n, 3), scored by the *same* estimator as a trial, :func:`interaction_metrics`
     applied to the model's exact response (so that estimator effects — the differentiator at the
     ramp corners in the force-tracking RMSE, jerk — appear in both columns alike).
 
-    Adds ``max_deviation_cm`` (peak ‖Δx_model‖), ``static_deflection_cm`` (F_max / K along the force
-    axis) and ``damping_ratio_design`` (B/(2√(KM)) along it); {} without a pulse."""
+    Adds the model's peak ‖Δx_model‖ and static deflection F_max / K along the force axis
+    (:class:`ClosedForm`); None without a pulse."""
     t = np.asarray(t_s, float)
     F = np.asarray(F_N, float)
     if pulse_window(t, F, settings.force_threshold_N) is None:
-        return {}
+        return None
     M, B, K = (np.asarray(v, float) for v in (gains.M, gains.B, gains.K))
     dev = predict_response(M, B, K, t, F)[0]
-    out = interaction_metrics(t, dev, np.zeros_like(dev), F, F, gains, settings)
+    scored = interaction_metrics(t, dev, np.zeros_like(dev), F, F, gains, settings)
     u = force_axis(F)
     k_u = float(u**2 @ K)
     fmax = float(np.max(np.linalg.norm(F, axis=1)))
-    out.update(max_deviation_cm=100 * float(np.linalg.norm(dev, axis=1).max()),
-               static_deflection_cm=100 * fmax / k_u if k_u > 0 else math.inf)
-    return out
+    return ClosedForm(**{f.name: getattr(scored, f.name) for f in fields(InteractionMetrics)},
+                      max_deviation_cm=100 * float(np.linalg.norm(dev, axis=1).max()),
+                      static_deflection_cm=100 * fmax / k_u if k_u > 0 else math.inf)

@@ -171,6 +171,10 @@ def main() -> None:
     (DOCS / "experiment.schema.json").write_text(schema_json())
     outputs = DOCS / "outputs.md"
     outputs.write_text(outputs_doc(outputs.read_text()))
+    from sdlrun.metrics.docs import replace_section
+
+    metrics = DOCS / "metrics.md"
+    metrics.write_text(replace_section(metrics.read_text()))
 
 
 if __name__ == "__main__":

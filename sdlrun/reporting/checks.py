@@ -5,8 +5,9 @@ A table is refused (one line naming the file, and the row where there is one) wh
 ends mid-row (sdlrun's writers end every file with a newline), has a row whose field count differs
 from the header's, lacks a required column, or holds a value its column's kind cannot take:
 ``int`` (whole numbers), ``num`` (numbers or empty), ``bool`` (True/False), ``outcome`` (an
-:class:`~sdlrun.choices.Outcome`). Columns named with a unit suffix (``_cm``, ``_N``, ``_s``: see
-:func:`sdlrun.core.units.unit_of`) are ``num`` unless said otherwise.
+:class:`~sdlrun.choices.Outcome`). A column that is a defined metric is checked as its kind says
+(:mod:`sdlrun.metrics.definitions`); another column named with a unit suffix (``_cm``, ``_N``,
+``_s``: the naming rule of :func:`sdlrun.core.units.unit_of`) is ``num`` unless said otherwise.
 """
 
 from __future__ import annotations
@@ -20,13 +21,17 @@ import pandas as pd
 
 from sdlrun.choices import Outcome
 from sdlrun.core.units import unit_of
+from sdlrun.metrics import is_known, lookup
+from sdlrun.metrics.registry import Kind
 
 __all__ = ["read_manifest_checked", "read_table", "text_columns"]
 
 _BOOLS = {"True", "False", "true", "false", "1", "0", ""}
 _OUTCOMES = {o.value for o in Outcome}
-#: metrics.csv columns that hold text although their names end like a unit
-TEXT_COLUMNS = {"reason", "outcome", "planner", "force_warnings", "damping_ratio_method", "template", "scene"}
+#: columns of the other tables (pairs.csv, frames.csv) that hold text although their names end like a unit
+TEXT_COLUMNS = {"template", "scene"}
+#: the check of each metric kind (text is not checked)
+_CHECK_KIND = {Kind.FLOAT: "num", Kind.INT: "num", Kind.BOOL: "bool", Kind.TEXT: "str", Kind.TEXT_LIST: "str"}
 
 
 def text_columns() -> set[str]:
@@ -108,7 +113,11 @@ def read_table(path: Path, problems: list[str], required: dict[str, str],
     kinds = dict(required)
     if unit_columns_numeric:
         for c in df.columns:
-            if c not in kinds and c not in TEXT_COLUMNS and unit_of(c):
+            if c in kinds:
+                continue
+            if is_known(c):  # a defined metric: its kind
+                kinds[c] = _CHECK_KIND[lookup(c).kind]
+            elif c not in TEXT_COLUMNS and unit_of(c):  # another column whose name carries a unit
                 kinds[c] = "num"
     for col, kind in kinds.items():
         if kind == "str":

@@ -15,6 +15,8 @@ from sdlrun.core.model import predict_deviation
 from sdlrun.experiment.settings.dynamics import admittance_gains
 from sdlrun.figures.style import draw_box, equal_3d, robust_ylim, shade_phases
 from sdlrun.figures.trial_plots import png_bytes
+from sdlrun.metrics.definitions import SWEEP_FIGURE
+from sdlrun.metrics.table import numeric, parse_bools
 from sdlrun.reporting.runs import SimRun, VisionRun
 from sdlrun.tasks.registry import task_spec
 
@@ -141,12 +143,15 @@ def path3d_figure(run: SimRun) -> dict[str, bytes] | None:
 def vision_figure(run: VisionRun) -> dict[str, bytes] | None:
     """Position and rotation error of detected positive frames vs the off-normal viewing angle."""
     f = run.frames
-    pos = f[f.object_present.astype(str).str.lower() == "true"]
+    def flag(frame, col):
+        return parse_bools(frame[col]).fillna(False).astype(bool)
+
+    pos = f[flag(f, "object_present")]
     if not len(pos) or "off_normal_deg" not in pos.columns:
         return None
-    det = pos.detected.astype(str).str.lower() == "true"
-    occ = pos.occluded.astype(str).str.lower() == "true" if "occluded" in pos.columns else det & False
-    ok = pos.correct.astype(str).str.lower() == "true"
+    det = flag(pos, "detected")
+    occ = flag(pos, "occluded") if "occluded" in pos.columns else det & False
+    ok = flag(pos, "correct")
     fig, axes = plt.subplots(1, 2, figsize=(9.5, 3.8))
     for ax, col, label in ((axes[0], "pos_error_cm", "position error (cm)"),
                            (axes[1], "rot_error_deg", "rotation error (deg)")):
@@ -168,10 +173,7 @@ def vision_figure(run: VisionRun) -> dict[str, bytes] | None:
     return _png(fig)
 
 
-SWEEP_METRICS = (("max_deviation_cm", "max deviation (cm)"), ("settling_time_s", "settling time (s)"),
-                 ("recovery_time_s", "recovery time (s)"), ("damping_ratio", "identified ζ"),
-                 ("force_tracking_rmse_N", "force-tracking RMSE (N)"), ("energy_dissipated_J", "energy (J)"),
-                 ("peak_jerk_m_s3", "peak jerk (m/s³)"), ("grasp_success", "grasp success"))
+SWEEP_METRICS = tuple((m.name, label) for m, label in SWEEP_FIGURE)
 
 
 def sweep_figure(sweep) -> dict[str, bytes] | None:
@@ -187,7 +189,7 @@ def sweep_figure(sweep) -> dict[str, bytes] | None:
         m = run.metrics
         for key, _ in SWEEP_METRICS:
             if key in m.columns:
-                v = np.asarray(m[key].astype(str).replace({"True": "1", "False": "0"}).astype(float))
+                v = np.asarray(numeric(key, m[key]), float)
                 v = v[np.isfinite(v)]
                 if v.size:
                     rows.append((key, prow[x_key], prow[g_key] if g_key else None, v.mean(),

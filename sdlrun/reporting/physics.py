@@ -12,6 +12,7 @@ get a sentence that says what the gains would have to be for the paper's figure.
 from __future__ import annotations
 
 import math
+from dataclasses import asdict
 
 import numpy as np
 
@@ -19,13 +20,17 @@ from sdlrun.core.metrics import model_prediction
 from sdlrun.experiment.schema import AdmittanceConfig
 from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.dynamics import admittance_gains, metric_settings
+from sdlrun.metrics import METRIC
 from sdlrun.reporting.tables import fmt
 
 __all__ = ["condition_of", "condition_prediction", "paper_vs_physics"]
 
 TOLERANCE = 0.25
 COLUMNS = ("simulation", "experiment")
-_KEYS = ("recovery_time_s", "settling_time_s", "energy_dissipated_J", "peak_jerk_m_s3", "force_tracking_rmse_N")
+#: the Table II figures compared with the closed form one by one (ζ and the peak deviation get their own sentence)
+_KEYS = tuple(m.name for m in (METRIC.recovery_time_s, METRIC.settling_time_s, METRIC.energy_dissipated_J,
+                               METRIC.peak_jerk_m_s3, METRIC.force_tracking_rmse_N))
+_PEAK, _ZETA = METRIC.max_deviation_cm.name, METRIC.damping_ratio.name
 #: the pushes of the closed form: 0.5 s of rest, the pulse, 8 s to settle; 50 ms ramps; 500 Hz
 _REST_S, _AFTER_S, _RAMP_S, _T = 0.5, 8.0, 0.05, 0.002
 
@@ -46,7 +51,7 @@ def condition_prediction(gains_cfg: dict, cond: dict) -> dict:
     mag[(tau < 0) | (tau >= D)] = 0.0
     F = np.zeros((t.size, 3))
     F[:, 1] = -mag
-    return model_prediction(g, t, F, metric_settings(defaults()))
+    return asdict(model_prediction(g, t, F, metric_settings(defaults())))
 
 
 def paper_vs_physics(ref: dict) -> list[str]:
@@ -65,19 +70,19 @@ def paper_vs_physics(ref: dict) -> list[str]:
 
     notes = []
     for col in COLUMNS:
-        base, cond = model("max_deviation_cm", col)
+        base, cond = model(_PEAK, col)
         lines = [f"**Paper, {col}** (M_d = {M:g}, B_d = {B:g}, K_d = {K:g}; {cond['text']}):"]
-        z, zp = base["damping_ratio_design"], float(t2["damping_ratio"][col])
+        z, zp = base[METRIC.damping_ratio_design.name], float(t2[_ZETA][col])
         if z >= 1.0 > zp:
             lines.append(f"- ζ = B/(2√(KM)) = {z:.3f} ≥ 1: the target model is overdamped and cannot show the "
                          f"paper's ζ = {zp:g}; that ζ would need B_d = {2 * zp * math.sqrt(K * M):.1f} N s/m with "
                          f"these M_d, K_d.")
         elif abs(zp / z - 1) > TOLERANCE:
             lines.append(f"- damping ratio: paper {zp:g} vs {z:.3f} = B/(2√(KM)) from the gains (×{zp / z:.2f}).")
-        xp = float(t2["max_deviation_cm"][col])
-        if xp < (1 - TOLERANCE) * base["max_deviation_cm"]:
+        xp = float(t2[_PEAK][col])
+        if xp < (1 - TOLERANCE) * base[_PEAK]:
             lines.append(f"- the ideal peak deviation under {fmt(cond['force_N'])} N for {fmt(cond['duration_s'])} s "
-                         f"is {base['max_deviation_cm']:.2f} cm (static F/K = {fmt(base['static_deflection_cm'])} "
+                         f"is {base[_PEAK]:.2f} cm (static F/K = {fmt(base['static_deflection_cm'])} "
                          f"cm); the paper's {xp:g} cm would need K_d ≳ F/x = {cond['force_N'] / (xp / 100):.0f} N/m.")
         for key in _KEYS:
             m, c = model(key, col)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 import re
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from functools import cached_property
 from pathlib import Path
 
@@ -22,6 +22,7 @@ from sdlrun.errors import InputProblems
 from sdlrun.experiment.loader import ConfigError, load_experiment
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.dynamics import admittance_gains, force_profile, metric_settings
+from sdlrun.metrics.table import parse_bools, typed
 from sdlrun.reporting.checks import read_manifest_checked, read_table
 from sdlrun.rundir.timeseries import check_parquet_log, find_log, read_log
 from sdlrun.tasks.scoring import log_model_metrics
@@ -87,13 +88,14 @@ class SimRun:
         logs, the configured absolute pulses over ``sim.max_duration_s``. {} without a pulse."""
         exp = self.exp
         gains, settings = admittance_gains(exp), metric_settings(exp)
-        per_trial = [m for m in (log_model_metrics(log, gains, settings) for log in self.timeseries) if m]
+        per_trial = [asdict(m) for m in (log_model_metrics(log, gains, settings) for log in self.timeseries) if m]
         if not per_trial:
             if self.timeseries or any(p.phase is not None for p in exp.forces):
                 return {}
             T = 1.0 / exp.controller.rate_hz
             t = np.arange(0.0, exp.sim.max_duration_s + T / 2, T)
-            return model_prediction(gains, t, force_profile(exp).sample(t), settings)
+            m = model_prediction(gains, t, force_profile(exp).sample(t), settings)
+            return asdict(m) if m is not None else {}
         keys = [k for k, v in per_trial[0].items() if isinstance(v, (int, float)) and not isinstance(v, bool)]
         return {k: _finite_mean([m.get(k, np.nan) for m in per_trial]) for k in keys}
 
@@ -123,8 +125,8 @@ class VisionRun:
     def problem_frames(self) -> set[int]:
         """Frames that failed (a positive not correct, a negative detected) or were occluded."""
         f = self.frames
-        s = {c: f[c].astype(str).str.lower() == "true" for c in ("object_present", "detected", "correct", "occluded",
-                                                                 "judged") if c in f.columns}
+        s = {c: parse_bools(f[c]).fillna(False).astype(bool) for c in ("object_present", "detected", "correct",
+                                                                       "occluded", "judged") if c in f.columns}
         judged = s.get("judged", pd.Series(True, index=f.index))
         bad = (s["object_present"] & ((judged & ~s["correct"]) | ~s["detected"])) | \
             (~s["object_present"] & s["detected"])
@@ -204,7 +206,7 @@ def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRu
         if (path / "effort.csv").is_file() else None
     if len(problems) > before:
         return None
-    return SimRun(path, exp, metrics, timing, effort, m)
+    return SimRun(path, exp, typed(metrics), timing, effort, m)
 
 
 def _load_one(path: Path, problems: list[str], depth: int = 0) -> SimRun | VisionRun | SweepRun | None:

@@ -15,6 +15,9 @@ import numpy as np
 import pandas as pd
 
 from sdlrun.core.stats import describe, reduction_pct, wilson_interval
+from sdlrun.metrics import METRIC, lookup
+from sdlrun.metrics.definitions import TABLE_I, TABLE_II
+from sdlrun.metrics.table import numeric
 from sdlrun.reporting.numbers import fmt, fmt_pm
 from sdlrun.reporting.runs import SimRun, VisionRun
 from sdlrun.tasks.registry import task_spec
@@ -83,15 +86,22 @@ class Row:
 
 
 def _rows(ref: dict, table: str) -> dict[str, Row]:
-    return {k: Row(table, k, v["label"], v["unit"], paper_simulation=float(v["simulation"]),
-                   paper_experiment=float(v["experiment"])) for k, v in ref[table].items()}
+    """One row per metric of the table, in the registry's order (:mod:`sdlrun.metrics.definitions`),
+    with the paper's figures beside it where the reference has them."""
+    metrics = TABLE_I if table == "table1" else TABLE_II
+    rows = {}
+    for m in metrics:
+        paper = ref[table].get(m.name, {})
+        rows[m.name] = Row(table, m.name, m.title, m.unit, paper_simulation=float(paper.get("simulation", NAN)),
+                           paper_experiment=float(paper.get("experiment", NAN)))
+    return rows
 
 
 def _column(runs: list[SimRun], col: str) -> list[float]:
     vals: list[float] = []
     for r in runs:
         if col in r.metrics.columns:
-            vals.extend(pd.to_numeric(r.metrics[col], errors="coerce").tolist())
+            vals.extend(numeric(col, r.metrics[col]).tolist())
     return vals
 
 
@@ -106,40 +116,39 @@ def _model_value(models: list[dict], key: str) -> tuple[float, str]:
 def table1(sims: list[SimRun], visions: list[VisionRun], ref: dict) -> list[Row]:
     rows = _rows(ref, "table1")
     grasp = [r for r in sims if task_spec(r.exp.task).grasps]
-    s = rows["grasp_success_pct"]
-    flags = [bool(v) for r in grasp if "grasp_success" in r.metrics.columns
-             for v in r.metrics["grasp_success"].astype(str).str.lower().eq("true")]
+    s = rows[METRIC.grasp_success_pct.name]
+    col = METRIC.grasp_success.name
+    flags = [bool(v) for r in grasp if col in r.metrics.columns for v in r.metrics[col].fillna(False)]
     if flags:
         k, n = sum(flags), len(flags)
         lo, hi = wilson_interval(k, n)
         s.mean, s.n, s.source = 100.0 * k / n, n, "simulate (task: grasp) trials"
         s.ours = f"{100 * k / n:.1f} ({k}/{n}; Wilson 95 %: {100 * lo:.1f}–{100 * hi:.1f})"
     else:
-        s.ours = "n/a: no grasp trials among the runs"
-    rot = Row("table1", "pose_error_deg", "Pose estimation error (rotation)", "deg")
+        s.ours = f"n/a: {METRIC.grasp_success_pct.missing}"
+    pos, rot = rows[METRIC.pose_error_cm.name], rows[METRIC.pose_error_deg.name]
     frames = pd.concat([v.frames for v in visions], ignore_index=True) if visions else None
     if frames is not None:
-        _vision_rows(rows, rot, frames)
+        _vision_rows(rows, frames)
     else:
-        rows["pose_error_cm"].fill(_column(grasp, "pose_error_cm"), "simulate (grasp) detections",
-                                   "no detections among the runs")
-        rot.fill(_column(grasp, "rot_error_deg"), "simulate (grasp) detections", "no detections among the runs")
-        lat = [v for r in grasp if r.timing is not None and "detection_latency_ms" in r.timing.columns
-               for v in r.timing.detection_latency_ms.dropna()]
+        pos.fill(_column(grasp, pos.key), "simulate (grasp) detections", "no detections among the runs")
+        rot.fill(_column(grasp, METRIC.rot_error_deg.name), "simulate (grasp) detections",
+                 "no detections among the runs")
+        key = METRIC.detection_latency_ms.name
+        lat = [v for r in grasp if r.timing is not None and key in r.timing.columns for v in r.timing[key].dropna()]
         _latency_rows(rows, lat, "simulate (grasp) detections, timing.csv")
-        for key in ("precision_pct", "recall_pct"):
-            rows[key].ours = "n/a: needs an evaluate-vision run (negative frames)"
-    out = list(rows.values())
-    out.insert(2, rot)
-    return out
+        for m in (METRIC.precision_pct, METRIC.recall_pct):
+            rows[m.name].ours = "n/a: needs an evaluate-vision run (negative frames)"
+    return list(rows.values())
 
 
-def _vision_rows(rows: dict[str, Row], rot: Row, frames: pd.DataFrame) -> None:
+def _vision_rows(rows: dict[str, Row], frames: pd.DataFrame) -> None:
     """Table I's vision rows from pooled frames.csv tables, through the one definition
     (:func:`~sdlrun.core.detection_metrics.detection_summary`, as evaluate-vision's summary.csv)."""
     s = frames_summary(frames)
     src = "evaluate-vision: every detected positive frame"
-    for row, key in ((rows["pose_error_cm"], "pos_error_cm"), (rot, "rot_error_deg")):
+    for row, key in ((rows[METRIC.pose_error_cm.name], "pos_error_cm"), (rows[METRIC.pose_error_deg.name],
+                                                                         "rot_error_deg")):
         row.mean, row.std, row.p95, row.n, row.source = (s[f"{key}_mean"], s[f"{key}_std"], s[f"{key}_p95"],
                                                          s["pose_errors_n"], src)
         none = (f"n/a: no true pose for the {s['detected_without_truth']} detected frame(s)"
@@ -147,8 +156,8 @@ def _vision_rows(rows: dict[str, Row], rot: Row, frames: pd.DataFrame) -> None:
         row.ours = f"{fmt_pm(row.mean, row.std)} (n={row.n})" if row.n > 1 else \
             (f"{fmt(row.mean)} (n=1)" if row.n else none)
     _latency_rows(rows, pd.to_numeric(frames.latency_ms, errors="coerce").dropna().tolist(), "evaluate-vision frames")
-    for key, num, den in (("precision_pct", "correct", "detected"), ("recall_pct", "correct", "positives")):
-        r = rows[key]
+    for m, num, den in ((METRIC.precision_pct, "correct", "detected"), (METRIC.recall_pct, "correct", "positives")):
+        key, r = m.name, rows[m.name]
         if s[den]:
             r.mean, r.n, r.source = 100.0 * s[key.removesuffix("_pct")], s[den], "evaluate-vision frames"
             r.ours = f"{r.mean:.1f} ({s[num]}/{s[den]})"
@@ -160,14 +169,14 @@ def _vision_rows(rows: dict[str, Row], rot: Row, frames: pd.DataFrame) -> None:
 
 
 def _latency_rows(rows: dict[str, Row], lat: list[float], src: str) -> None:
-    r_lat = rows["detection_latency_ms"].fill(lat, src + " (wall clock, varies)", "no detections timed")
+    r_lat = rows[METRIC.detection_latency_ms.name].fill(lat, src + " (wall clock, varies)", "no detections timed")
     if r_lat.n:
         r_lat.ours = f"median {fmt(float(np.median(lat)))}, p95 {fmt(r_lat.p95)} (n={r_lat.n})"
-        r_fps = rows["fps"]
+        r_fps = rows[METRIC.fps.name]
         r_fps.mean, r_fps.n, r_fps.source = 1000.0 / float(np.median(lat)), r_lat.n, "1000 / median latency"
         r_fps.ours = f"{fmt(r_fps.mean)} (detection only)"
     else:
-        rows["fps"].ours = "n/a: no detections timed"
+        rows[METRIC.fps.name].ours = f"n/a: {METRIC.fps.missing}"
 
 
 def _effort(sims: list[SimRun]) -> tuple[list[float], str]:
@@ -205,27 +214,21 @@ def table2(sims: list[SimRun], ref: dict) -> list[Row]:
     else:
         counts = pd.concat([r.metrics["outcome"] for r in pulsed]).value_counts().sort_index()
         reason = "no trial logged an interaction (outcomes: " + ", ".join(f"{k} ×{v}" for k, v in counts.items()) + ")"
-    interacted = int(np.isfinite(_column(pulsed, "max_deviation_cm")).sum()) if pulsed else 0
+    interacted = int(np.isfinite(_column(pulsed, METRIC.max_deviation_cm.name)).sum()) if pulsed else 0
     for key, row in rows.items():
-        if key == "effort_reduction_pct":
+        metric = lookup(key)
+        if metric.level == "run":  # the effort study (effort.csv), the only run-level Table II figure
             vals, note = _effort(sims)
-            row.fill(vals, "effort.csv (run level: admittance vs the stiff arm, equal displacement)",
-                     "no effort study among the runs (effort.enabled)")
+            row.fill(vals, "effort.csv (run level: admittance vs the stiff arm, equal displacement)", metric.missing)
             row.model_note = note
             continue
         row.fill(_column(pulsed, key), "metrics.csv (per trial)", reason)
         row.model, row.model_note = _model_value(models, key)
         missing = interacted - row.n
         if row.n and missing > 0:
-            short, why = _MISSING.get(key, ("without a value", "the metric was undefined"))
+            short = metric.censored or "without a value"
+            why = metric.missing.removeprefix("no pulse, or ").removesuffix(" (censored)") if metric.censored \
+                else "the metric was undefined"
             row.ours = f"{fmt_pm(row.mean, row.std)} (n={row.n} of {interacted}; {missing} {short})"
             row.model_note = "; ".join(filter(None, [row.model_note, f"{missing} of {interacted} trials: {why}"]))
     return list(rows.values())
-
-
-# Why a trial that logged an interaction can lack a metric (docs/metrics.md).
-_MISSING = {
-    "recovery_time_s": ("not recovered", "outside the recovery band at the end of the interaction window"),
-    "settling_time_s": ("not settled", "outside the settling band at the end of the interaction window "
-                        "(sensor noise, bias and drift move a compliant arm by F/K_d)"),
-}

@@ -9,6 +9,8 @@ import numpy as np
 
 from sdlrun.choices import Outcome
 from sdlrun.control.log import ControlLog
+from sdlrun.metrics import METRIC
+from sdlrun.metrics.table import parse_list
 
 
 def trial_seed(run_seed: int, trial_id: int) -> int:
@@ -40,6 +42,11 @@ class TrialResult:
 
     def row(self) -> dict:
         return {"trial": self.trial, "seed": self.seed, "outcome": self.outcome, "reason": self.reason, **self.metrics}
+
+    @property
+    def warnings(self) -> list[str]:
+        """The trial's warnings (a list: metric ``force_warnings``), e.g. a pulse that outlasted its phase."""
+        return parse_list(self.metrics.get(METRIC.force_warnings.name))
 
 
 class TrialFailed(Exception):

@@ -40,6 +40,7 @@ from sdlrun.core.trajectory import HoldPose
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.control import control_settings
 from sdlrun.experiment.settings.sim import world_spec
+from sdlrun.metrics import METRIC
 from sdlrun.robot.model import ArmModel
 from sdlrun.rundir.directory import write_csv_atomic
 from sdlrun.sim.world import World
@@ -154,7 +155,7 @@ def run_effort_study(exp: Experiment, out_dir: Path) -> dict:
     write_csv_atomic(out_dir / "effort.csv", pd.DataFrame(list(rows.values()), columns=list(EFFORT_COLUMNS)))
     e = {m: rows[m]["effort_N"] for m in MODES}
     out = {f"effort_{m}_N": e[m] for m in MODES}
-    out["effort_reduction_pct"] = reduction_pct(e["admittance"], e["stiff"])
+    out[METRIC.effort_reduction_pct.name] = reduction_pct(e["admittance"], e["stiff"])
     out["effort_reduction_vs_free_drive_pct"] = reduction_pct(e["admittance"], e["free_drive"])
     out["stiff_stiffness_N_m"] = rows["stiff"]["stiffness_N_m"]
     out["stiff_extrapolated"] = bool(rows["stiff"]["extrapolated"])

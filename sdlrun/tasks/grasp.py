@@ -345,7 +345,7 @@ def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plo
             tr.grasp(scene, targets)
         except TrialFailed as f:
             outcome, reason = f.outcome, f.reason
-    tr.metrics["force_warnings"] = "; ".join(tr.forces.outlasting({str(k): v for k, v in tr.phase_ends.items()}))
+    tr.metrics["force_warnings"] = tr.forces.outlasting({str(k): v for k, v in tr.phase_ends.items()})
     t_write = time.perf_counter()
     metrics = write_grasp_outputs(tr, trial_dir, outcome, plots, metric_settings(exp), targets)
     tr.timing["write_s"] = time.perf_counter() - t_write

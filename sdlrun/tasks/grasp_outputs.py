@@ -14,7 +14,7 @@ import numpy as np
 
 from sdlrun.choices import Outcome
 from sdlrun.control.log import INTERACTION_PHASES, ControlLog
-from sdlrun.core.metrics import MetricSettings
+from sdlrun.core.metrics import MetricSettings, deviation_extent
 from sdlrun.core.model import predict_deviation
 from sdlrun.rundir.directory import write_array_csv_atomic, write_atomic
 from sdlrun.tasks.common import write_log
@@ -24,7 +24,7 @@ NAN = float("nan")
 PLAN_COLUMNS = ("plan", "waypoint", *(f"q{j}_rad" for j in range(1, 7)))
 
 
-def _plan_metrics(plans) -> dict:
+def plan_metrics(plans) -> dict:
     if not plans:
         return {}
     first = plans[0]
@@ -61,13 +61,10 @@ def write_grasp_outputs(tr, trial_dir: Path, outcome: Outcome, plots: bool, metr
     for i, p in enumerate(tr.plans):  # every plan's record (wall-clock and counts): planner.log, timing
         tr.timing.setdefault("plans", []).append({"plan": i, **p.row()})
     m = {"grasp_success": outcome is Outcome.SUCCESS,
-         "pose_error_cm": NAN, "rot_error_deg": NAN, **tr.metrics, **_plan_metrics(tr.plans)}
+         "pose_error_cm": NAN, "rot_error_deg": NAN, **tr.metrics, **plan_metrics(tr.plans)}
     dev = log.deviation
-    norm = np.linalg.norm(dev, axis=1)
-    inter = log.in_phases(INTERACTION_PHASES)
-    m["max_deviation_cm"] = 100 * float(norm[inter].max()) if inter.any() else NAN
-    m["final_deviation_cm"] = 100 * float(norm[inter][-1]) if inter.any() else NAN
-    m.update(log_interaction_metrics(log, tr.settings.gains, metric_settings))
+    m.update(deviation_extent(dev, log.in_phases(INTERACTION_PHASES)).row())
+    m.update(log_interaction_metrics(log, tr.settings.gains, metric_settings).row())
     m["steps"] = len(log)
     if plots and len(log) > 1:
         from sdlrun.figures.trial_plots import displacement_plot, force_plot, path3d_plot

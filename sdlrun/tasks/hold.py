@@ -14,6 +14,7 @@ import numpy as np
 
 from sdlrun.control.log import ControlLog
 from sdlrun.control.loop import AdmittanceExecutor
+from sdlrun.core.metrics import deviation_extent
 from sdlrun.core.model import predict_deviation
 from sdlrun.core.trajectory import MinJerkLine
 from sdlrun.experiment.schema import Experiment
@@ -32,12 +33,10 @@ def deviation_metrics(log: ControlLog, gains) -> tuple[dict, np.ndarray, np.ndar
     t = log.t_s
     dev = log.deviation
     model = predict_deviation(gains.M, gains.B, gains.K, t, log.f_ext)
-    norm = np.linalg.norm(dev, axis=1)
     peak_model = float(np.linalg.norm(model, axis=1).max()) if len(t) else 0.0
     rmse = float(np.sqrt(np.mean(np.sum((dev - model) ** 2, axis=1)))) if len(t) else float("nan")
     m = {
-        "max_deviation_cm": 100 * float(norm.max()) if len(t) else float("nan"),
-        "final_deviation_cm": 100 * float(norm[-1]) if len(t) else float("nan"),
+        **deviation_extent(dev).row(),
         "model_peak_deviation_cm": 100 * peak_model,
         "model_rmse_cm": 100 * rmse,
         "model_rmse_pct_of_peak": 100 * rmse / peak_model if peak_model > 0 else float("nan"),
@@ -60,7 +59,7 @@ def run_hold_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plot
     t_exec = time.perf_counter() - t0 - t_build
     write_log(trial_dir / "timeseries.csv", res.log, exp.output.timeseries_format)
     metrics, dev, model = deviation_metrics(res.log, settings.gains)
-    metrics.update(log_interaction_metrics(res.log, settings.gains, metric_settings(exp)))
+    metrics.update(log_interaction_metrics(res.log, settings.gains, metric_settings(exp)).row())
     metrics["steps"] = res.steps
     if plots and res.steps > 1:
         from sdlrun.figures.trial_plots import displacement_plot, force_plot

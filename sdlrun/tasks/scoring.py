@@ -10,7 +10,8 @@ import numpy as np
 
 from sdlrun.control.log import INTERACTION_PHASES, ControlLog
 from sdlrun.core.detection_metrics import detection_summary
-from sdlrun.core.metrics import MetricSettings, interaction_metrics, model_prediction
+from sdlrun.core.metrics import ClosedForm, InteractionMetrics, MetricSettings, interaction_metrics, model_prediction
+from sdlrun.metrics.table import parse_bools
 
 __all__ = ["frames_summary", "interaction_span", "log_interaction_metrics", "log_model_metrics"]
 
@@ -21,15 +22,14 @@ def interaction_span(log: ControlLog) -> slice:
     return slice(int(idx[0]), int(idx[-1]) + 1) if idx.size else slice(0, 0)
 
 
-def log_interaction_metrics(log: ControlLog, gains, settings: MetricSettings) -> dict:
+def log_interaction_metrics(log: ControlLog, gains, settings: MetricSettings) -> InteractionMetrics:
     """The Table II per-trial metrics of a log (:func:`~sdlrun.core.metrics.interaction_metrics`)."""
     return interaction_metrics(log.t_s, log.x, log.x_d, log.f_ext, log.f_meas, gains, settings,
                                mask=log.in_phases(INTERACTION_PHASES))
 
 
 def _bools(values) -> np.ndarray:
-    a = np.asarray(values)
-    return a.astype(bool) if a.dtype == bool else np.char.lower(a.astype(str)) == "true"
+    return parse_bools(values).fillna(False).to_numpy(bool)
 
 
 def _floats(values) -> np.ndarray:
@@ -52,11 +52,11 @@ def frames_summary(frames) -> dict:
                              _floats(frames["latency_ms"]), judged)
 
 
-def log_model_metrics(log: ControlLog, gains, settings: MetricSettings) -> dict:
+def log_model_metrics(log: ControlLog, gains, settings: MetricSettings) -> ClosedForm | None:
     """The closed-form counterpart for the same trial: the ideal target model driven by the force
     the trial logged as applied over the same span, scored by the same estimator
-    (:func:`~sdlrun.core.metrics.model_prediction`); {} without a pulse."""
+    (:func:`~sdlrun.core.metrics.model_prediction`); None without a pulse."""
     span = interaction_span(log)
     if span.stop - span.start < 3:
-        return {}
+        return None
     return model_prediction(gains, log.t_s[span], log.f_ext[span], settings)

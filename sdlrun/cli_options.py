@@ -1,0 +1,76 @@
+"""The command line's arguments and options, each declared once as a type the commands annotate
+with (Typer reads them). No logic: parsing is Typer's, everything else is :mod:`sdlrun.api`'s."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from sdlrun.choices import Executor
+
+#: a flag's help shows no value placeholder
+FLAG = ""
+
+
+def _flag(name: str, text: str):
+    return Annotated[bool, typer.Option(name, metavar=FLAG, help=text)]
+
+
+def _path(name: str, metavar: str, text: str):
+    return Annotated[Path | None, typer.Option(name, metavar=metavar, help=text)]
+
+
+SetOpt = Annotated[list[str] | None, typer.Option(
+    "--set", metavar="KEY=VALUE",
+    help="Override a config value, e.g. --set controller.admittance.B_d=40 (repeatable).")]
+VisionSetOpt = Annotated[list[str] | None, typer.Option(
+    "--set", metavar="KEY=VALUE", help="Override a config value, e.g. --set vision.detector=orb (repeatable).")]
+RunOut = _path("--out", "DIR", "Run directory (default results/<name>/<time>).")
+
+# --- validate, schema -------------------------------------------------------------------------
+ConfigsArg = Annotated[list[Path], typer.Argument(
+    metavar="CONFIG_OR_DIR...", help="YAML files or directories (searched recursively).")]
+SchemaOut = Annotated[Path | None, typer.Option("-o", "--out", metavar="FILE",
+                                                help="Write the JSON Schema to this file.")]
+
+# --- simulate ---------------------------------------------------------------------------------
+SimConfigArg = Annotated[Path | None, typer.Argument(metavar="CONFIG",
+                                                     help="Experiment YAML file (omit with --resume).")]
+Trials = Annotated[int | None, typer.Option("--trials", min=1, metavar="N", help="Override trials.count.")]
+Seed = Annotated[int | None, typer.Option("--seed", min=0, metavar="S", help="Override the run seed.")]
+Gui = _flag("--gui", "Open the PyBullet GUI (needs a display).")
+Quiet = _flag("--quiet", "Print only the summary and the run directory.")
+Verbose = _flag("--verbose", "Also print one row per trial.")
+AsJson = _flag("--json", "Print the summary as JSON on stdout (everything else on stderr).")
+Workers = Annotated[int, typer.Option("--workers", min=1, metavar="N", help="Local worker processes.")]
+ExecutorOpt = Annotated[Executor, typer.Option("--executor", metavar="local|ray",
+                                               help="local (this process or a process pool) or ray.")]
+Address = Annotated[str | None, typer.Option("--address", metavar="HOST:PORT",
+                                             help="Ray cluster address (default: start a local one).")]
+Resume = _path("--resume", "RUN_DIR", "Complete an interrupted run directory.")
+Mlflow = Annotated[str | None, typer.Option(
+    "--mlflow", metavar="URI", help="Log the run to MLflow at this tracking URI (e.g. sqlite:///mlruns.db).")]
+Force = _flag("--force", "With --resume: resume even if config.resolved.yaml was edited since the start.")
+Sweep = Annotated[list[str] | None, typer.Option(
+    "--sweep", metavar="KEY=V1,V2",
+    help="Sweep a config path, e.g. --sweep controller.admittance.B_d=20,50,80 (repeatable: grid)")]
+
+# --- evaluate-vision --------------------------------------------------------------------------
+VisionConfigArg = Annotated[Path, typer.Argument(
+    metavar="CONFIG", help="Experiment YAML file (its vision, camera, object sections).")]
+Frames = Annotated[int | None, typer.Option("--frames", min=1, metavar="N", help="Override vision.frames.")]
+Pairs = _path("--pairs", "DIR", "Directory with pairs.csv (template, scene, H[, points]): stages 1-3 on real image "
+              "pairs.")
+AllowAbsolute = _flag("--allow-absolute-paths",
+                      "With --pairs or --recorded: let pairs.csv / frames.csv name files outside the directory.")
+Recorded = _path("--recorded", "DIR", "Recorded RGB-D frames (camera_info.yaml, frames.csv, colour, depth; "
+                 "docs/vision.md) instead of rendered ones.")
+SaveFrames = _path("--save-frames", "DIR", "Also write the rendered frames in the --recorded format.")
+
+# --- report -----------------------------------------------------------------------------------
+RunDirsArg = Annotated[list[Path], typer.Argument(
+    metavar="RUN_DIR...", help="Run directories of simulate and/or evaluate-vision.")]
+ReportOut = _path("--out", "DIR", "Output directory (default RUN_DIR/report for one run, else results/report/<time>).")
+Reference = _path("--reference", "FILE", "Paper figures YAML (default data/paper_reference.yaml).")

@@ -1,0 +1,264 @@
+"""Every metric sdlrun records or reports, defined once (:class:`~sdlrun.metrics.registry.Metric`).
+
+This module is where a metric's name is spelled; everything else refers to these records (or to
+the typed results of :mod:`sdlrun.core.metrics` whose fields carry the same names). The order of
+:data:`TABLE_II` is the order of the report's Table II. Definitions in prose: docs/metrics.md
+(its metric table is generated from here: ``python -m sdlrun.experiment.docgen``).
+"""
+
+from __future__ import annotations
+
+from sdlrun.metrics.registry import Better, Kind, Metric, MetricPattern, Table
+
+__all__ = ["ALL", "CONSOLE", "PATTERNS", "RECORD", "SWEEP", "SWEEP_FIGURE", "TABLE_I", "TABLE_II", "VERBOSE"]
+
+F, INT, B, T = Kind.FLOAT, Kind.INT, Kind.BOOL, Kind.TEXT
+LO, HI, NO = Better.LOWER, Better.HIGHER, Better.NONE
+_INTER = "sdlrun.core.metrics.interaction_metrics"
+_EXTENT = "sdlrun.core.metrics.deviation_extent"
+_LOOK = "sdlrun.tasks.grasp_look.observe"
+_TARGETS = "sdlrun.tasks.grasp.GraspTrial.targets"
+_GRASP = "sdlrun.tasks.grasp.GraspTrial.grasp"
+_PLAN = "sdlrun.tasks.grasp_outputs.plan_metrics"
+_HOLD = "sdlrun.tasks.hold.deviation_metrics"
+_NO_PULSE = "no force pulse was felt in the interaction phases (no window to score)"
+
+
+def _t2(name, unit, kind, better, doc, **kw) -> Metric:
+    return Metric(name, unit, Table.II, kind, better, kw.pop("by", _INTER), doc,
+                  missing=kw.pop("missing", _NO_PULSE), **kw)
+
+
+def _ix(name, unit, kind, better, doc, **kw) -> Metric:
+    """A companion of Table II computed by the same estimator (not a row of the paper's table)."""
+    return Metric(name, unit, Table.OTHER, kind, better, _INTER, doc, missing=kw.pop("missing", _NO_PULSE), **kw)
+
+
+def _o(name, unit, kind, better, by, doc, **kw) -> Metric:
+    return Metric(name, unit, Table.OTHER, kind, better, by, doc, **kw)
+
+
+# --- the trial record's own fields ------------------------------------------------------------
+RECORD = (
+    _o("trial", "", INT, NO, "sdlrun.campaign.trial.run_trial", "trial id"),
+    _o("seed", "", INT, NO, "sdlrun.tasks.common.trial_seed", "the trial's seed, from (run seed, trial id)"),
+    _o("outcome", "", T, NO, "sdlrun.campaign.trial.run_trial",
+       "ok, protective_stop, error (+ no_detection, ik_failed, plan_failed, grasp_failed, success: grasp)"),
+    _o("reason", "", T, NO, "sdlrun.campaign.trial.run_trial", "why the trial ended as it did"),
+)
+
+# --- Table II (per trial unless level="run"), in the paper's order ---------------------------
+TABLE_II = (
+    _t2("force_tracking_rmse_N", "N", F, LO,
+        "√(mean over the window of ‖F_m − (M_d Δẍ + B_d Δẋ + K_d Δx)‖²): how far the realised motion is from "
+        "the configured mass-spring-damper, in force units (sensitive to the differentiator at the pulse's "
+        "corners and to sensor noise; the closed-form column shows the estimator's own floor)",
+        label="Force tracking error (RMSE)"),
+    _t2("max_deviation_cm", "cm", F, LO,
+        "max ‖x − x_d‖ (whole trial for hold, the interaction phases for grasp)", by=_EXTENT,
+        missing="no interaction phase was executed (the trial ended before the transit)",
+        label="Maximum trajectory deviation"),
+    _t2("recovery_time_s", "s", F, LO,
+        "from release until ‖Δ‖ stays below max(recovery_band · peak‖Δ‖, band_floor_m) = max(5 %, 2 mm)",
+        censored="not recovered", label="Recovery time",
+        missing="no pulse, or outside the recovery band at the end of the interaction window (censored)"),
+    _t2("settling_time_s", "s", F, LO,
+        "as recovery_time_s with settling_band = 2 % (same floor); sensitive to any static offset after "
+        "the push (a tare error or drift of δ N leaves δ/K_d m)",
+        censored="not settled", label="Settling time",
+        missing="no pulse, or outside the settling band at the end of the interaction window (sensor "
+                "noise, bias and drift move a compliant arm by F/K_d) (censored)"),
+    _t2("damping_ratio", "", F, NO,
+        "identified ζ: the logarithmic decrement of the free response after release when it oscillates "
+        "(consecutive extrema above the floor on opposite sides of the equilibrium), else the least-squares "
+        "fit (damping_ratio_fit)", label="Damping ratio"),
+    _t2("energy_dissipated_J", "J", F, NO,
+        "∫ Σ_i B_d,i Δẋ_i² dt over the window (trapezoid): energy the target damper dissipates",
+        label="Energy dissipation"),
+    _t2("velocity_overshoot_pct", "%", F, LO,
+        "max(0, 100 (peak_speed_m_s / model_peak_speed_m_s − 1)): how much faster than the configured model "
+        "the tool moved", label="Velocity overshoot"),
+    _t2("peak_jerk_m_s3", "m/s³", F, LO,
+        "max ‖d³x/dt³‖ of the actual tool position over the window (Savitzky–Golay); a ramp of rise r gives "
+        "a model jerk ≈ F/(M r) at its corners", label="Peak jerk"),
+    _t2("effort_reduction_pct", "%", F, HI,
+        "100 (1 − E_admittance / E_stiff), E the operator's mean force over the pull distance (effort.csv)",
+        by="sdlrun.tasks.effort.run_effort_study", level="run", label="Human effort reduction",
+        missing="no effort study among the runs (effort.enabled)"),
+)
+
+# --- Table II's companions: the identification and the estimator's parts ---------------------
+# --- Table II (per trial unless level="run"), in the paper's order ---------------------------
+TABLE_II = (
+    _t2("force_tracking_rmse_N", "N", F, LO,
+        "√(mean over the window of ‖F_m − (M_d Δẍ + B_d Δẋ + K_d Δx)‖²): how far the realised motion is from "
+        "the configured mass-spring-damper, in force units (sensitive to the differentiator at the pulse's "
+        "corners and to sensor noise; the closed-form column shows the estimator's own floor)",
+        label="Force tracking error (RMSE)"),
+    _t2("max_deviation_cm", "cm", F, LO,
+        "max ‖x − x_d‖ (whole trial for hold, the interaction phases for grasp)", by=_EXTENT,
+        missing="no interaction phase was executed (the trial ended before the transit)",
+        label="Maximum trajectory deviation"),
+    _t2("recovery_time_s", "s", F, LO,
+        "from release until ‖Δ‖ stays below max(recovery_band · peak‖Δ‖, band_floor_m) = max(5 %, 2 mm)",
+        censored="not recovered", label="Recovery time",
+        missing="no pulse, or outside the recovery band at the end of the interaction window (censored)"),
+    _t2("settling_time_s", "s", F, LO,
+        "as recovery_time_s with settling_band = 2 % (same floor); sensitive to any static offset after "
+        "the push (a tare error or drift of δ N leaves δ/K_d m)",
+        censored="not settled", label="Settling time",
+        missing="no pulse, or outside the settling band at the end of the interaction window (sensor "
+                "noise, bias and drift move a compliant arm by F/K_d) (censored)"),
+    _t2("damping_ratio", "", F, NO,
+        "identified ζ: the logarithmic decrement of the free response after release when it oscillates "
+        "(consecutive extrema above the floor on opposite sides of the equilibrium), else the least-squares "
+        "fit (damping_ratio_fit)", label="Damping ratio"),
+    _t2("energy_dissipated_J", "J", F, NO,
+        "∫ Σ_i B_d,i Δẋ_i² dt over the window (trapezoid): energy the target damper dissipates",
+        label="Energy dissipation"),
+    _t2("velocity_overshoot_pct", "%", F, LO,
+        "max(0, 100 (peak_speed_m_s / model_peak_speed_m_s − 1)): how much faster than the configured model "
+        "the tool moved", label="Velocity overshoot"),
+    _t2("peak_jerk_m_s3", "m/s³", F, LO,
+        "max ‖d³x/dt³‖ of the actual tool position over the window (Savitzky–Golay); a ramp of rise r gives "
+        "a model jerk ≈ F/(M r) at its corners", label="Peak jerk"),
+    _t2("effort_reduction_pct", "%", F, HI,
+        "100 (1 − E_admittance / E_stiff), E the operator's mean force over the pull distance (effort.csv)",
+        by="sdlrun.tasks.effort.run_effort_study", level="run", label="Human effort reduction",
+        missing="no effort study among the runs (effort.enabled)"),
+)
+
+# --- Table II's companions: the identification and the estimator's parts ---------------------
+INTERACTION = (
+    _t2("damping_ratio_method", "", T, NO, "log_decrement, fit, or n/a (no pulse)"),
+    _t2("damping_ratio_fit", "", F, NO, "ζ = B̂ / (2√(K̂ M̂)) of the least-squares fit F_m·u = M̂ Δẍ_u + B̂ Δẋ_u + "
+        "K̂ Δx_u over the window (samples within half a filter window of a force jump excluded)"),
+    _t2("damping_ratio_design", "", F, NO, "B_d / (2√(K_d M_d)) along u: the configured value",
+        missing="never empty: the gains' value along the push axis (−y without a pulse)"),
+    _t2("identified_M_kg", "kg", F, NO, "the fitted M̂"),
+    _t2("identified_B_Ns_m", "N s/m", F, NO, "the fitted B̂"),
+    _t2("identified_K_N_m", "N/m", F, NO, "the fitted K̂"),
+    _t2("deviation_overshoot_pct", "%", F, LO,
+        "100 (max Δ_u before release / Δ_u at release − 1), ≥ 0: the step overshoot when the pulse lasts "
+        "until the response settles"),
+    _t2("force_work_J", "J", F, NO, "∫ F_a · ẋ dt over the window: work the push does on the tool"),
+    _t2("peak_speed_m_s", "m/s", F, NO, "max |Δẋ · u| over the window"),
+    _t2("model_peak_speed_m_s", "m/s", F, NO,
+        "the same for the closed-form model (eq10, x_d fixed) driven by the logged F_a"),
+)
+
+# --- Table I (run level: pooled over the report's runs) ---------------------------------------
+TABLE_I = (
+    Metric("grasp_success_pct", "%", Table.I, F, HI, "sdlrun.core.stats.wilson_interval",
+           "k/n over task: grasp trials (every outcome counts in n), with the Wilson 95 % interval",
+           missing="no grasp trials among the runs", label="Grasping success rate", level="run"),
+    Metric("pose_error_cm", "cm", Table.I, F, LO, "sdlrun.core.detection_metrics.detection_summary",
+           "position distance between the detected and the simulator's cover pose (every detected positive "
+           "frame; per grasp trial: the look that found the book)", missing="no detection (the trial's looks "
+           "all failed) or no true pose", label="Pose estimation error"),
+    Metric("pose_error_deg", "deg", Table.I, F, LO, "sdlrun.core.detection_metrics.detection_summary",
+           "geodesic angle between the detected and the true cover orientation, pooled as pose_error_cm",
+           missing="no detection", label="Pose estimation error (rotation)", level="run"),
+    Metric("detection_latency_ms", "ms", Table.I, F, LO, "sdlrun.core.detection_metrics.detection_summary",
+           "wall-clock ms of features + matching + homography + pose per frame (median and p95)",
+           missing="no detections timed", label="Detection latency", level="run"),
+    Metric("precision_pct", "%", Table.I, F, HI, "sdlrun.core.detection_metrics.detection_summary",
+           "correct / detected over judged evaluate-vision frames", label="Detection precision", level="run",
+           missing="needs an evaluate-vision run (negative frames)"),
+    Metric("recall_pct", "%", Table.I, F, HI, "sdlrun.core.detection_metrics.detection_summary",
+           "correct / frames with the book present, over judged evaluate-vision frames",
+           label="Detection recall", level="run", missing="needs an evaluate-vision run"),
+    Metric("fps", "FPS", Table.I, F, HI, "sdlrun.core.detection_metrics.detection_summary",
+           "1000 / median detection latency (detection only, rendering excluded)", label="Runtime performance",
+           level="run", missing="no detections timed"),
+)
+
+_G = "sdlrun.tasks.grasp"
+GRASP = (
+    _o("grasp_success", "", B, HI, _GRASP, "book raised ≥ grasp.success_lift_m and touching both fingers at "
+       "the end (physics)"),
+    _o("rot_error_deg", "deg", F, LO, _LOOK, "geodesic angle between the detected and the true cover "
+       "orientation", missing="no detection"),
+    _o("distractors", "", INT, NO, "sdlrun.tasks.grasp.GraspTrial.setup", "distractor objects on the table"),
+    _o("looks", "", INT, NO, _LOOK, "observations taken: 1 + the retries from vision.retry_viewpoints"),
+    _o("inliers", "", INT, HI, _LOOK, "RANSAC inliers of the last look's detection"),
+    _o("top_edge_offset_mm", "mm", F, NO, _TARGETS, "where the depth image puts the top edge, from the "
+       "detected one along the cover's up axis", missing="the depth image does not show the top edge"),
+    _o("grasp_refinement_mm", "mm", F, NO, _TARGETS, "correction applied to the grasp height from it (0 "
+       "within the ±2 mm deadband or beyond ±20 mm)"),
+    _o("grasp_candidates", "", INT, NO, _TARGETS, "grasp candidates that passed IK and clearance"),
+    _o("grasp_ik_margin_rad", "rad", F, HI, _TARGETS, "the chosen grasp's smallest distance of a joint to "
+       "its limit"),
+    _o("replans", "", INT, NO, f"{_G}.GraspTrial.transit", "replans after a release (on_release: replan)"),
+    _o("transit_duration_s", "s", F, NO, f"{_G}.GraspTrial.transit", "length of the transit phase (all its "
+       "segments, replans included), on the execution clock"),
+    _o("recovered_deviation_cm", "cm", F, LO, f"{_G}.GraspTrial.transit", "‖x − x_d‖ when the recover phase "
+       "ended (approach start)"),
+    _o("finger_axis_error_deg", "deg", F, LO, _GRASP, "angle between the fingers' closing axis and the true "
+       "book's thickness axis (lines)"),
+    _o("grasp_height_error_mm", "mm", F, NO, _GRASP, "planned grasp height − (true top edge − grasp.depth_m)"),
+    _o("approach_interruptions", "", INT, NO, _GRASP, "pushes that paused the descent"),
+    _o("contact_above_grasp_mm", "mm", F, NO, _GRASP, "height above the planned grasp at which the descent "
+       "stopped on contact", missing="the descent did not stop on contact"),
+    _o("book_lift_cm", "cm", F, HI, _GRASP, "the book's rise at the end of the hold (grasp judgement input)"),
+    _o("finger_contacts_left", "", INT, NO, _GRASP, "contact points of the left finger with the book at the end"),
+    _o("finger_contacts_right", "", INT, NO, _GRASP, "contact points of the right finger with the book at the end"),
+    _o("force_warnings", "", Kind.TEXT_LIST, NO, "sdlrun.core.forces.ForceProfile.outlasting",
+       "one entry per phase-tied pulse still acting when its phase ended; '; '-separated in metrics.csv",
+       missing="no warning"),
+    _o("planner", "", T, NO, _PLAN, "the first plan's planner"),
+    _o("plan_solved", "", B, HI, _PLAN, "the first plan was solved"),
+    _o("path_length_rad", "rad", F, LO, _PLAN, "returned (simplified) joint path length of the first plan"),
+    _o("path_length_first_rad", "rad", F, LO, _PLAN, "the first plan's length at its first solution"),
+    _o("path_length_raw_rad", "rad", F, LO, _PLAN, "the first plan's length before simplification"),
+    _o("plan_iterations", "", INT, NO, _PLAN, "planner iterations (deterministic)"),
+    _o("plan_iterations_to_first_solution", "", INT, NO, _PLAN, "iterations to the first solution"),
+    _o("plan_states", "", INT, NO, _PLAN, "states in the planner's tree"),
+    _o("plan_collision_checks", "", INT, NO, _PLAN, "state validity checks"),
+    _o("plan_hit_time_limit", "", B, NO, _PLAN, "the wall-clock cap ended a search (that plan then depends "
+       "on machine load)"),
+    _o("plans", "", INT, NO, _PLAN, "plans in the trial"),
+    _o("plan_attempts", "", INT, NO, _PLAN, "seeded searches over all plans (planner.attempts)"),
+)
+
+HOLD = (
+    _o("final_deviation_cm", "cm", F, LO, _EXTENT, "‖x − x_d‖ at the last sample (of the interaction phases "
+       "for grasp)"),
+    _o("model_peak_deviation_cm", "cm", F, NO, _HOLD, "max ‖Δx_model‖, the closed-form model driven by the "
+       "logged applied force"),
+    _o("model_rmse_cm", "cm", F, LO, _HOLD, "RMSE of (x − x_d) − Δx_model over the trial (3-D)"),
+    _o("model_rmse_pct_of_peak", "% of peak", F, LO, _HOLD, "model_rmse_cm / model_peak_deviation_cm × 100"),
+    _o("steps", "", INT, NO, "sdlrun.control.loop.AdmittanceExecutor", "control periods executed"),
+)
+
+PATTERNS = (
+    MetricPattern("force{i}_magnitude_N", "N", F, NO, "sdlrun.experiment.settings.dynamics.force_profile",
+                  "the push forces[i]'s magnitude as drawn for this trial"),
+    MetricPattern("force{i}_azimuth_deg", "deg", F, NO, "sdlrun.tasks.common.pulse_draws",
+                  "the push forces[i]'s heading in the base's x-y plane as drawn"),
+    MetricPattern("force{i}_start_s", "s", F, NO, "sdlrun.experiment.settings.dynamics.force_profile",
+                  "the push forces[i]'s start as drawn (from its phase's start when tied to one)"),
+)
+
+ALL: tuple[Metric, ...] = RECORD + TABLE_I + TABLE_II + INTERACTION + GRASP + HOLD
+_BY_NAME = {m.name: m for m in ALL}
+if len(_BY_NAME) != len(ALL):
+    raise RuntimeError("a metric is defined twice")
+
+#: the console summary's metrics, in order (when the run has them)
+CONSOLE = tuple(_BY_NAME[n] for n in (
+    "pose_error_cm", "rot_error_deg", "looks", "max_deviation_cm", "recovered_deviation_cm", "final_deviation_cm",
+    "model_rmse_pct_of_peak", "force_tracking_rmse_N", "recovery_time_s", "settling_time_s", "damping_ratio",
+    "energy_dissipated_J", "path_length_rad"))
+#: the per-trial columns ``simulate --verbose`` prints
+VERBOSE = tuple(_BY_NAME[n] for n in (
+    "trial", "outcome", "grasp_success", "pose_error_cm", "rot_error_deg", "path_length_rad", "max_deviation_cm",
+    "recovered_deviation_cm", "final_deviation_cm", "model_rmse_pct_of_peak"))
+#: the means in ``sweep.csv``
+SWEEP = tuple(_BY_NAME[n] for n in ("grasp_success", "max_deviation_cm", "settling_time_s", "damping_ratio"))
+#: the report's sweep figure: one panel per metric, with its axis label
+SWEEP_FIGURE = tuple((_BY_NAME[n], label) for n, label in (
+    ("max_deviation_cm", "max deviation (cm)"), ("settling_time_s", "settling time (s)"),
+    ("recovery_time_s", "recovery time (s)"), ("damping_ratio", "identified ζ"),
+    ("force_tracking_rmse_N", "force-tracking RMSE (N)"), ("energy_dissipated_J", "energy (J)"),
+    ("peak_jerk_m_s3", "peak jerk (m/s³)"), ("grasp_success", "grasp success")))
