@@ -15,7 +15,7 @@ def _filled(n: int = 5) -> tuple[ControlLog, dict[str, np.ndarray]]:
     log = ControlLog.zeros(n, Phase.APPROACH)
     values = {f.name: rng.normal(size=(n, len(f.columns))) for f in FIELDS if f.name != "phase"}
     for k in range(n):
-        log.record(k, values["t_s"][k, 0], *(values[f.name][k] for f in FIELDS[1:] if f.name != "phase"))
+        log.record(k, t_s=values["t_s"][k, 0], **{f.name: values[f.name][k] for f in FIELDS[1:] if f.name != "phase"})
     return log, values
 
 

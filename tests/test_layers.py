@@ -98,3 +98,31 @@ def test_settings_modules_import_only_their_own_layer():
         own = ok + ("sdlrun.experiment.schema", "sdlrun.experiment.settings")
         bad = sorted(d for d in deps if not d.startswith(own))
         assert not bad, f"settings.{layer} imports {bad}"
+
+
+def test_the_pybullet_world_implements_the_engine_boundary():
+    import typing
+
+    from sdlrun.experiment.settings import defaults
+    from sdlrun.experiment.settings.sim import world_spec
+    from sdlrun.sim.protocol import WorldLike
+    from sdlrun.sim.world import World
+
+    members = [n for n in dir(WorldLike) if not n.startswith("_")] + list(typing.get_type_hints(WorldLike))
+    assert {"read_arm", "step", "command_torques", "apply_tcp_force_local", "T_W_B"} <= set(members)
+    with World(world_spec(defaults())) as world:
+        missing = sorted(n for n in set(members) if not hasattr(world, n))
+        assert not missing, f"World lacks {missing}"
+        assert isinstance(world, WorldLike)
+
+
+def test_no_module_above_sim_imports_the_engine():
+    graph = _graph()
+    for m in sorted(graph):
+        if m.startswith(("sdlrun.control", "sdlrun.tasks", "sdlrun.campaign", "sdlrun.reporting", "sdlrun.metrics")):
+            src = (PKG.parent / (m.replace(".", "/") + ".py"))
+            src = src if src.exists() else PKG.parent / m.replace(".", "/") / "__init__.py"
+            tree = ast.parse(src.read_text())
+            names = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+            names |= {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
+            assert "pybullet" not in names and "sdlrun.sim.native" not in names, m

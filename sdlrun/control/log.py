@@ -158,9 +158,9 @@ class ControlLog:
                                  f"{' ...' if len(missing) > 5 else ''}")
         return cls(frame[list(COLUMNS)].to_numpy(float))
 
-    def record(self, k: int, t_s: float, x: np.ndarray, x_d: np.ndarray, x_cmd: np.ndarray, f_ext: np.ndarray,
+    def record(self, k: int, *, t_s: float, x: np.ndarray, x_d: np.ndarray, x_cmd: np.ndarray, f_ext: np.ndarray,
                f_meas: np.ndarray, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, dx_adm: np.ndarray) -> None:
-        """Write row k (the phase is the segment's, set at allocation)."""
+        """Write row k, every field by name (the phase is the segment's, set at allocation)."""
         row = self.data[k]
         row[_I_T], row[_I_X], row[_I_XD], row[_I_XCMD] = t_s, x, x_d, x_cmd
         row[_I_FEXT], row[_I_FMEAS] = f_ext, f_meas

@@ -40,15 +40,15 @@ from enum import StrEnum
 import numpy as np
 
 from sdlrun.choices import ControlMode, Discretisation
-from sdlrun.control.kernel import command
 from sdlrun.control.log import ControlLog, Phase
+from sdlrun.control.period import PeriodGains, PidState, ReferenceSample, control_period
 from sdlrun.control.protocols import ForceSource, Monitor, Reference
 from sdlrun.core.admittance import AdmittanceFilter, AdmittanceGains
 from sdlrun.core.constants import GRAVITY_WORLD_M_S2
 from sdlrun.core.ft_sensor import FTSensorModel, FTSensorSpec
 from sdlrun.core.wrench import WristForceEstimator
 from sdlrun.robot.model import ArmModel
-from sdlrun.sim.world import World
+from sdlrun.sim.protocol import WorldLike
 
 #: the wrist sensor's errors are drawn from SeedSequence([trial seed, FT_SENSOR_STREAM])
 FT_SENSOR_STREAM = 0xF7
@@ -107,14 +107,15 @@ WALL_CHECK_STEPS = 250
 
 
 class AdmittanceExecutor:
-    """Runs the loop above on a :class:`World` with an :class:`ArmModel` of the same URDF.
+    """Runs the loop above on any engine's world (:class:`~sdlrun.sim.protocol.WorldLike`) with an
+    :class:`ArmModel` of the same URDF.
 
     One control period is three steps, shared by :meth:`settle` and :meth:`run_segment`:
     :meth:`_sense` (state, kinematics, distal COM acceleration), :meth:`_command` (steps 3-5:
     twist, DLS, joint PID → τ) and :meth:`_actuate` (τ and the applied force for each physics step).
     """
 
-    def __init__(self, world: World, arm: ArmModel, settings: ControlSettings, seed: int):
+    def __init__(self, world: WorldLike, arm: ArmModel, settings: ControlSettings, seed: int):
         self.world, self.arm, self.s = world, arm, settings
         self.T = 1.0 / settings.rate_hz
         self.g_B = world.R_W_B.T @ np.asarray(GRAVITY_WORLD_M_S2)
@@ -129,11 +130,10 @@ class AdmittanceExecutor:
         self._pid = settings.mode is ControlMode.PID
         self._zero3 = np.zeros(3)
         s = settings
-        self._gains = np.array([s.task_gain_1_s, s.dls_damping**2, s.dls_damping_max**2, s.manipulability_threshold,
-                                s.kp, s.ki, s.kd, self.T])
-        self._inv_vlim = 1.0 / np.asarray(settings.velocity_limits_rad_s, float)
-        self._integral = np.zeros(6)
-        self._e_prev = np.zeros(6)
+        self._period = PeriodGains(s.task_gain_1_s, s.dls_damping, s.dls_damping_max, s.manipulability_threshold,
+                                   s.kp, s.ki, s.kd, self.T, s.velocity_limits_rad_s, s.torque_limits_Nm,
+                                   self._pid).packed()
+        self._pid_state = PidState()
         self._vc_prev: np.ndarray | None = None
         self._k = 0  # control steps logged so far (the clock is k T)
         #: time.monotonic() past which a segment ends as ERROR ("timeout: ..."); None: no guard
@@ -215,7 +215,8 @@ class AdmittanceExecutor:
                 dx, dxd = frozen, zero3
             sample = reference.sample(k * T)
             tau, sat, x_cmd = self._command(kin, r.qd, sample, dx, dxd)
-            log.record(k, t_abs, kin.p_base_tcp, sample[0], x_cmd, f_ext, f_meas, r.q, r.qd, tau, dx)
+            log.record(k, t_s=t_abs, x=kin.p_base_tcp, x_d=sample[0], x_cmd=x_cmd, f_ext=f_ext, f_meas=f_meas,
+                       q=r.q, qd=r.qd, tau=tau, dx_adm=dx)
             if not math.isfinite(tau.sum()):  # NaN in q or q̇ reaches τ through M(q) and h
                 outcome, reason, k_done = SegmentOutcome.ERROR, f"non-finite state or torque at t = {t_abs:.3f} s", k
                 break
@@ -271,15 +272,12 @@ class AdmittanceExecutor:
         return r, kin, a_c, f_S
 
     def _command(self, kin, qd: np.ndarray, sample, dx: np.ndarray, dxd: np.ndarray):
-        """Steps 3-5 for one period, in the compiled kernel (:func:`sdlrun.control.kernel.command`):
-        (τ (6,) N m after clipping, saturated?, x_cmd (3,) m)."""
-        p_d, v_d, R_d, w_d = sample
-        tau, qd_ref, sat, x_cmd = command(kin.J_tcp, kin.p_base_tcp, kin.R_base_tcp, qd, kin.M, kin.nle, p_d, v_d,
-                                          R_d, w_d, dx, dxd, self._integral, self._e_prev, self._gains,
-                                          self._inv_vlim, self.s.torque_limits_Nm, self._pid)
+        """Steps 3-5 for one period (:func:`sdlrun.control.period.control_period`, the compiled kernel
+        behind named inputs): (τ (6,) N m after clipping, saturated?, x_cmd (3,) m)."""
+        c = control_period(kin, qd, ReferenceSample(*sample), dx, dxd, self._pid_state, self._period, self._pid)
         if not self._pid:
-            self.world.command_velocities(qd_ref, self.s.torque_limits_Nm)
-        return tau, sat, x_cmd
+            self.world.command_velocities(c.qd_ref_rad_s, self.s.torque_limits_Nm)
+        return c.tau_Nm, c.saturated, c.x_cmd_m
 
     def _actuate(self, tau: np.ndarray, f_tcp_N: np.ndarray | None) -> None:
         """Send τ (PID mode) and the applied force (TCP link axes) before each physics step: PyBullet

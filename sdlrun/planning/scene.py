@@ -23,6 +23,7 @@ import numpy as np
 from sdlrun.core.frames import quat_xyzw_from_wxyz
 from sdlrun.core.planar_pose import quaternion_wxyz
 from sdlrun.robot.ur5e import ARM_JOINTS, FINGER_JOINTS
+from sdlrun.sim.bullet import CONTACT_DISTANCE, contact_points, joint_info
 from sdlrun.sim.native import pb
 
 #: link pairs that always touch by construction (names), excluded from self-collision
@@ -51,9 +52,9 @@ class CollisionScene:
                                  physicsClientId=c)
         names = {}
         for j in range(pb.getNumJoints(self.robot, physicsClientId=c)):
-            info = pb.getJointInfo(self.robot, j, physicsClientId=c)
-            names[info[1].decode()] = j
-            names[info[12].decode()] = j  # link index == joint index
+            info = joint_info(pb.getJointInfo(self.robot, j, physicsClientId=c))
+            names[info.joint_name] = j
+            names[info.link_name] = j  # link index == joint index
         self.link_names = {v: k for k, v in names.items() if not k.endswith("joint") and "-" not in k}
         self.arm = [names[n] for n in ARM_JOINTS]
         for n in FINGER_JOINTS:
@@ -102,9 +103,15 @@ class CollisionScene:
         self.checks += 1
         self.set_q(q)
         pb.performCollisionDetection(physicsClientId=self.cid)
-        return [(self.link_names.get(p[3], str(p[3])),
-                 self.link_names.get(p[4], str(p[4])) if p[2] == self.robot else self.boxes.get(p[2], str(p[2])), p[8])
-                for p in pb.getContactPoints(bodyA=self.robot, physicsClientId=self.cid) if p[8] < 0.0]
+        name, points = self.link_names, pb.getContactPoints(bodyA=self.robot, physicsClientId=self.cid)
+
+        def other(p) -> str:
+            if p.body_b == self.robot:
+                return name.get(p.link_b, str(p.link_b))
+            return self.boxes.get(p.body_b, str(p.body_b))
+
+        return [(name.get(p.link_a, str(p.link_a)), other(p), p.distance_m) for p in contact_points(points)
+                if p.distance_m < 0.0]
 
     def valid(self, q) -> bool:
         """True when q is collision-free (with the margin unless inside ``exact()``)."""
@@ -112,7 +119,7 @@ class CollisionScene:
         self.set_q(q)
         pb.performCollisionDetection(physicsClientId=self.cid)
         for p in pb.getContactPoints(bodyA=self.robot, physicsClientId=self.cid):
-            if p[8] < 0.0:
+            if p[CONTACT_DISTANCE] < 0.0:  # hot: ~10k checks/s, no tuple per point
                 return False
         return True
 

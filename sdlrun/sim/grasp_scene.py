@@ -14,6 +14,7 @@ from sdlrun.core.frames import inverse, quat_to_matrix, quat_wxyz_from_xyzw, qua
 from sdlrun.core.grasp import HolderGeometry, book_centre_in_holder, holder_boxes
 from sdlrun.core.planar_pose import quaternion_wxyz
 from sdlrun.sim.book import add_book
+from sdlrun.sim.bullet import contact_points
 from sdlrun.sim.native import pb
 from sdlrun.sim.world import World
 
@@ -71,6 +72,6 @@ def finger_contacts(world: World, scene: BookScene) -> tuple[int, int]:
     c = world.cid
     out = []
     for j in world.finger_idx:
-        pts = pb.getContactPoints(world.robot, scene.book, j, -1, physicsClientId=c)
-        out.append(sum(1 for p in pts if p[8] <= 5e-4))
+        pts = contact_points(pb.getContactPoints(world.robot, scene.book, j, -1, physicsClientId=c))
+        out.append(sum(1 for p in pts if p.distance_m <= 5e-4))
     return out[0], out[1]

@@ -17,6 +17,7 @@ from sdlrun.core.constants import GRAVITY_WORLD_M_S2
 from sdlrun.core.frames import rot_z, transform
 from sdlrun.robot.description import GripperSpec, build_robot_urdf
 from sdlrun.robot.ur5e import ARM_JOINTS, FINGER_JOINTS, SENSOR_JOINT, TCP_JOINT
+from sdlrun.sim.bullet import JOINT_POSITION, JOINT_REACTION, JOINT_VELOCITY, joint_info, link_frame
 from sdlrun.sim.native import pb
 
 
@@ -65,7 +66,7 @@ class World:
         q_base = pb.getQuaternionFromEuler((0.0, 0.0, spec.base_yaw_rad))
         self.robot = pb.loadURDF(str(self.urdf), self.T_W_B[:3, 3].tolist(), q_base, useFixedBase=True,
                                  flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
-        names = {pb.getJointInfo(self.robot, j, physicsClientId=c)[1].decode(): j
+        names = {joint_info(pb.getJointInfo(self.robot, j, physicsClientId=c)).joint_name: j
                  for j in range(pb.getNumJoints(self.robot, physicsClientId=c))}
         self.arm_idx = [names[n] for n in ARM_JOINTS]
         self.finger_idx = [names[n] for n in FINGER_JOINTS]
@@ -133,15 +134,16 @@ class World:
 
     def read_arm(self) -> ArmReading:
         s = pb.getJointStates(self.robot, self._read_idx, physicsClientId=self.cid)
-        q = np.array([s[0][0], s[1][0], s[2][0], s[3][0], s[4][0], s[5][0]])  # unrolled: ~2x faster than fromiter
-        qd = np.array([s[0][1], s[1][1], s[2][1], s[3][1], s[4][1], s[5][1]])
-        return ArmReading(q, qd, np.array(s[6][2]))
+        P, V = JOINT_POSITION, JOINT_VELOCITY  # unrolled: ~2x faster than fromiter (the hot path)
+        q = np.array([s[0][P], s[1][P], s[2][P], s[3][P], s[4][P], s[5][P]])
+        qd = np.array([s[0][V], s[1][V], s[2][V], s[3][V], s[4][V], s[5][V]])
+        return ArmReading(q, qd, np.array(s[6][JOINT_REACTION]))  # the flange's F/T reading
 
     def tcp_pose_base(self) -> tuple[np.ndarray, np.ndarray]:
         """(p_B_tcp, R_B_tcp) from PyBullet's own forward kinematics."""
-        ls = pb.getLinkState(self.robot, self.tcp_idx, computeForwardKinematics=True, physicsClientId=self.cid)
-        p_w = np.asarray(ls[4])
-        R_w = np.asarray(pb.getMatrixFromQuaternion(ls[5]), float).reshape(3, 3)
+        p_w, q_w = link_frame(pb.getLinkState(self.robot, self.tcp_idx, computeForwardKinematics=True,
+                                              physicsClientId=self.cid))
+        R_w = np.asarray(pb.getMatrixFromQuaternion(q_w), float).reshape(3, 3)
         return self.R_W_B.T @ (p_w - self.T_W_B[:3, 3]), self.R_W_B.T @ R_w
 
     # --- actuation -------------------------------------------------------------------------

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from sdlrun.choices import CameraMount, ForcePhase, OnRelease, Outcome
-from sdlrun.control.log import ControlLog, Phase
+from sdlrun.control.log import Phase
 from sdlrun.control.loop import AdmittanceExecutor, ExecutionResult, SegmentOutcome
 from sdlrun.control.reference import JointPathReference
 from sdlrun.core.joint_trajectory import JointTrajectory
@@ -40,7 +40,7 @@ from sdlrun.experiment.settings.planning import ik_settings, planner_settings
 from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.planning.ik import solve_ik
-from sdlrun.planning.rrt import PlanResult, plan_with_restarts
+from sdlrun.planning.rrt import plan_with_restarts
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.robot.model import ArmModel
 from sdlrun.sim.book import cover_template
@@ -52,6 +52,7 @@ from sdlrun.tasks.common import TrialFailed, TrialResult, pulse_draws
 from sdlrun.tasks.grasp_look import Observation, observe
 from sdlrun.tasks.grasp_monitor import DescentMonitor, RecoveryMonitor, ReleaseMonitor
 from sdlrun.tasks.grasp_outputs import write_grasp_outputs
+from sdlrun.tasks.grasp_record import GraspFiles, GraspRecord
 from sdlrun.tasks.grasp_targets import GraspTargets, NoGrasp, choose_grasp, measure_top_edge, refinement
 from sdlrun.vision.features import Template
 from sdlrun.vision.pipeline import Detector, DetectorSettings
@@ -92,7 +93,10 @@ class GraspScene:
 
 class GraspTrial:
     """One grasp trial's stages, each returning what the next needs; what a stage measured goes into
-    ``metrics`` (deterministic), ``timing`` (wall clock), ``vision``, ``logs`` and ``plans``."""
+    the typed ``record`` (deterministic: the metrics row), ``files`` (logs, plans, the vision record,
+    the true boxes) and ``timing`` (wall clock). Its public motion stages (:meth:`joints`,
+    :meth:`solve_ik`, :meth:`plan`, :meth:`execute`) are what a look uses
+    (:class:`~sdlrun.tasks.grasp_look.LookContext`)."""
 
     def __init__(self, exp: Experiment, seed: int, world: World):
         self.exp, self.seed, self.world = exp, seed, world
@@ -105,17 +109,14 @@ class GraspTrial:
         self.detector = cover_detector(o.texture, o.size_m[1], o.size_m[2], detector_settings(exp))
         self.executor = AdmittanceExecutor(world, self.arm, self.settings, seed=seed)
         self.executor.start_deadline(exp.sim.trial_timeout_s)
-        self.logs: list[ControlLog] = []
+        self.record = GraspRecord(pulse_draws=pulse_draws(exp, self.forces))
+        self.files = GraspFiles()
         self.phase_ends: dict[ForcePhase, float] = {}  # execution clock at the end of each phase
-        self.plans: list[PlanResult] = []
-        self.metrics: dict = {}
-        self.timing: dict = {}
-        self.vision: dict = {}
-        self.scene: list[dict] = []  # scene.json: the true boxes (grasp_setup.scene_record)
+        self.timing: dict = {}  # wall clock (timing.csv), never in metrics.csv
         self.lo, self.hi = self.arm.lower, self.arm.upper
 
     # --- helpers ---------------------------------------------------------------------------
-    def _exec(self, reference, duration_s: float, phase: Phase, admittance: bool = True, monitor=None,
+    def execute(self, reference, duration_s: float, phase: Phase, admittance: bool = True, monitor=None,
               stop_N: float | None = None) -> ExecutionResult:
         """One segment, within what is left of the trial's simulated time (``sim.max_duration_s``)."""
         budget = self.exp.sim.max_duration_s - self.executor.t_s
@@ -125,7 +126,7 @@ class GraspTrial:
         t0 = time.perf_counter()
         res = self.executor.run_segment(reference, self.forces, duration_s, admittance, monitor, phase, stop_N)
         self.timing["execute_s"] = self.timing.get("execute_s", 0.0) + time.perf_counter() - t0
-        self.logs.append(res.log)
+        self.files.logs.append(res.log)
         if res.outcome in _SEGMENT_FAILURES:
             raise TrialFailed(_SEGMENT_FAILURES[res.outcome], res.reason)
         if clipped and res.outcome is SegmentOutcome.OK:
@@ -134,10 +135,11 @@ class GraspTrial:
                                                     f"{phase.name.lower()} phase")
         return res
 
-    def _q(self) -> np.ndarray:
+    def joints(self) -> np.ndarray:
+        """The measured joint angles (rad)."""
         return self.world.read_arm().q
 
-    def _ik(self, T: np.ndarray, q_near: np.ndarray, frame: str, what: str, collision_free=None) -> np.ndarray:
+    def solve_ik(self, T: np.ndarray, q_near: np.ndarray, frame: str, what: str, collision_free=None) -> np.ndarray:
         """Joint angles nearest ``q_near`` putting ``frame`` at T (among collision-free ones, when
         ``collision_free`` is given)."""
         t0 = time.perf_counter()
@@ -148,13 +150,13 @@ class GraspTrial:
             raise TrialFailed(Outcome.IK_FAILED, f"{what}: {r.reason}")
         return r.q
 
-    def _plan(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray) -> JointPathReference:
+    def plan(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray) -> JointPathReference:
         t0 = time.perf_counter()
-        seed = self.seed + PLAN_SEED_STRIDE * len(self.plans)
+        seed = self.seed + PLAN_SEED_STRIDE * len(self.files.plans)
         res = plan_with_restarts(scene, q_from, q_to, self.lo, self.hi, planner_settings(self.exp), seed,
                                  self.exp.planner.attempts)
         self.timing["plan_wall_s"] = self.timing.get("plan_wall_s", 0.0) + time.perf_counter() - t0
-        self.plans.append(res)
+        self.files.plans.append(res)
         if not res.solved:
             raise TrialFailed(Outcome.PLAN_FAILED, res.reason)
         p = self.exp.planner
@@ -182,12 +184,12 @@ class GraspTrial:
         book = add_book_in_holder(w, w.T_W_B @ T_B_holder, o.size_m, self.template, o.mass_kg, o.friction)
         holder_half = float(np.hypot(o.size_m[0] / 2 + 0.013, o.size_m[1] / 2 + 0.01))
         distractors = tuple(place_distractors(w, o.distractors, T_B_holder, holder_half, self.rng))
-        self.metrics["distractors"] = len(distractors)
+        self.record.distractors = len(distractors)
         light = gs.sample_light(exp, self.rng)
         couple_fingers(w)
         q_start = np.asarray(exp.robot.start_joints_rad, float)
         if exp.camera.mount is CameraMount.EYE_IN_HAND:
-            q_start = self._ik(gs.observation_tool0(exp), q_start, "tool0", "observation pose")
+            q_start = self.solve_ik(gs.observation_tool0(exp), q_start, "tool0", "observation pose")
         w.reset_arm(q_start)
         w.hold_fingers(exp.gripper.stroke_m, exp.gripper.force_N)
         p0, R0 = self.arm.fk(q_start)
@@ -198,7 +200,15 @@ class GraspTrial:
 
     def observe(self, scene: GraspScene) -> Observation:
         """The detected book (:func:`sdlrun.tasks.grasp_look.observe`: looks again when needed)."""
-        return observe(self, scene)
+        obs, look, why = observe(self, scene)
+        self.record.take_look(look)
+        self.files.vision = look.vision
+        self.timing["render_s"] = self.timing.get("render_s", 0.0) + look.render_s
+        if look.detection_latency_ms is not None:
+            self.timing["detection_latency_ms"] = look.detection_latency_ms
+        if obs is None:
+            raise TrialFailed(Outcome.NO_DETECTION, why)
+        return obs
 
     def targets(self, obs: Observation, planning_scene: CollisionScene) -> GraspTargets:
         """The ranked grasp (:func:`sdlrun.tasks.grasp_targets.choose_grasp`), its top edge refined
@@ -207,21 +217,21 @@ class GraspTrial:
         measured = measure_top_edge(obs.frame, obs.T_B_cam, obs.T_B_cover, exp.object.size_m) \
             if exp.grasp.refine_from_depth else None
         dz = refinement(measured)
-        self.metrics["top_edge_offset_mm"] = float("nan") if measured is None else 1000 * measured
-        self.metrics["grasp_refinement_mm"] = 1000 * dz
+        self.record.top_edge_offset_mm = float("nan") if measured is None else 1000 * measured
+        self.record.grasp_refinement_mm = 1000 * dz
 
         def ik(T, q_near, what):
             try:
-                return self._ik(T, q_near, "tcp", what)
+                return self.solve_ik(T, q_near, "tcp", what)
             except TrialFailed as e:
                 raise NoGrasp(e.outcome, e.reason) from None
 
         try:
-            t = choose_grasp(obs.T_B_book, exp.object.size_m, exp.grasp, self._q(), _UP, dz, ik,
+            t = choose_grasp(obs.T_B_book, exp.object.size_m, exp.grasp, self.joints(), _UP, dz, ik,
                              planning_scene, self.lo, self.hi)
         except NoGrasp as e:
             raise TrialFailed(e.outcome, e.reason) from None
-        self.metrics.update(grasp_candidates=t.candidates, grasp_ik_margin_rad=t.margin_rad)
+        self.record.grasp_candidates, self.record.grasp_ik_margin_rad = t.candidates, t.margin_rad
         return t
 
     def transit(self, scene: CollisionScene, targets: GraspTargets) -> None:
@@ -229,29 +239,30 @@ class GraspTrial:
         configured), then recover at the pre-grasp."""
         exp = self.exp
         replan = exp.controller.on_release is OnRelease.REPLAN
-        ref = self._plan(scene, self._q(), targets.q_pre)
+        ref = self.plan(scene, self.joints(), targets.q_pre)
         replans = 0
         with self._phase(ForcePhase.TRANSIT):
             while True:
                 mon = ReleaseMonitor(exp.grasp, self.settings.rate_hz) \
                     if replan and replans < exp.planner.max_replans else None
-                res = self._exec(ref, ref.duration_s, Phase.TRANSIT, monitor=mon)
+                res = self.execute(ref, ref.duration_s, Phase.TRANSIT, monitor=mon)
                 if res.outcome is not SegmentOutcome.STOPPED:
                     break
                 replans += 1
                 self.executor.adm.reset()
-                ref = self._plan(scene, self._q(), targets.q_pre)
-        self.metrics["replans"] = replans
-        self.metrics["transit_duration_s"] = self.phase_ends[ForcePhase.TRANSIT] - self.forces.phase_starts["transit"]
+                ref = self.plan(scene, self.joints(), targets.q_pre)
+        self.record.replans = replans
+        self.record.transit_duration_s = self.phase_ends[ForcePhase.TRANSIT] - self.forces.phase_starts["transit"]
         with self._phase(ForcePhase.RECOVER):
             self._recover(HoldPose(targets.T_pre[:3, 3], targets.T_pre[:3, :3]))
 
     def _recover(self, hold: HoldPose) -> None:
         """Hold until no push is felt and the tool is back on the plan (``recover`` phase)."""
         g = self.exp.grasp
-        res = self._exec(hold, g.recovery_timeout_s, Phase.RECOVER, monitor=RecoveryMonitor(g, self.settings.rate_hz))
-        dev = self.logs[-1].deviation[-1] if len(self.logs[-1]) else np.full(3, np.nan)
-        self.metrics["recovered_deviation_cm"] = 100 * float(np.linalg.norm(dev))
+        res = self.execute(hold, g.recovery_timeout_s, Phase.RECOVER, monitor=RecoveryMonitor(g, self.settings.rate_hz))
+        last = self.files.logs[-1]
+        dev = last.deviation[-1] if len(last) else np.full(3, np.nan)
+        self.record.recovered_deviation_cm = 100 * float(np.linalg.norm(dev))
         if res.outcome is not SegmentOutcome.STOPPED:
             raise TrialFailed(Outcome.GRASP_FAILED, f"tool not back within {g.recovery_tolerance_m * 1e3:g} mm "
                                                     f"of the plan after {g.recovery_timeout_s:g} s")
@@ -261,28 +272,28 @@ class GraspTrial:
         within ``contact_window_m`` of the grasp ends it where it is; further up it is a collision.
         Returns the TCP position the grasp closes at."""
         g = self.exp.grasp
-        self.metrics.update(approach_interruptions=0, contact_above_grasp_mm=float("nan"))
+        self.record.approach_interruptions, self.record.contact_above_grasp_mm = 0, float("nan")
         for _ in range(MAX_APPROACH_INTERRUPTIONS + 1):
             down = p_grasp - p_from
             t_down = max(MIN_DESCENT_S, float(np.linalg.norm(down)) / g.approach_speed_m_s)
             mon = DescentMonitor(g, self.settings.rate_hz, -_UP)
-            res = self._exec(MinJerkLine(p_from, R, down, 0.0, t_down), t_down + DESCENT_SETTLE_S, Phase.APPROACH,
+            res = self.execute(MinJerkLine(p_from, R, down, 0.0, t_down), t_down + DESCENT_SETTLE_S, Phase.APPROACH,
                              monitor=mon, stop_N=g.contact_stop_N)
             if res.outcome is not SegmentOutcome.STOPPED:
                 return p_grasp
-            here = self.logs[-1].x_d[-1].copy()
+            here = self.files.logs[-1].x_d[-1].copy()
             if mon.contact:
                 # close where the tool is (x_d ran on into the contact; the joint loop would press
                 # it there once the admittance is frozen), backed off a little
-                here = self.logs[-1].x[-1] + CONTACT_BACKOFF_M * _UP
+                here = self.files.logs[-1].x[-1] + CONTACT_BACKOFF_M * _UP
                 above = float((here - p_grasp) @ _UP)
-                self.metrics["contact_above_grasp_mm"] = 1000 * above
+                self.record.contact_above_grasp_mm = 1000 * above
                 if above > g.contact_window_m:
                     raise TrialFailed(Outcome.PROTECTIVE_STOP, f"unexpected contact {100 * above:.1f} cm above the "
                                                                f"grasp during the descent ({res.reason})")
                 return here
             p_from = here
-            self.metrics["approach_interruptions"] += 1
+            self.record.approach_interruptions += 1
             self._recover(HoldPose(p_from, R))
         raise TrialFailed(Outcome.GRASP_FAILED, f"approach interrupted more than {MAX_APPROACH_INTERRUPTIONS} times")
 
@@ -292,11 +303,11 @@ class GraspTrial:
         R = targets.T_pre[:3, :3]
         # the finger closing axis (TCP x) against the true book's thickness axis, as lines
         cos = abs(float(R[:, 0] @ scene.T_B_book0[:3, 0]))
-        self.metrics["finger_axis_error_deg"] = float(np.degrees(np.arccos(min(1.0, cos))))
+        self.record.finger_axis_error_deg = float(np.degrees(np.arccos(min(1.0, cos))))
         # the planned grasp height against the true top edge less grasp.depth_m
         T0, h = scene.T_B_book0, self.exp.object.size_m[2]
         top_true = float(T0[2, 3] + T0[2, 2] * h / 2)
-        self.metrics["grasp_height_error_mm"] = 1000 * (float(targets.T_grasp[2, 3]) - (top_true - g.depth_m))
+        self.record.grasp_height_error_mm = 1000 * (float(targets.T_grasp[2, 3]) - (top_true - g.depth_m))
         with self._phase(ForcePhase.DESCENT):
             p_grasp = self._descend(targets.T_grasp[:3, 3], R, targets.T_pre[:3, 3])
         # The admittance is frozen from here on (the payload would read as a push). Its state is reset
@@ -308,18 +319,19 @@ class GraspTrial:
         self.executor.adm.reset()
         up = g.lift_m * _UP
         with self._phase(ForcePhase.CLOSE):
-            self._exec(HoldPose(p_grasp, R), CLOSE_SETTLE_S, Phase.CLOSE, admittance=False, stop_N=g.contact_stop_N)
+            self.execute(HoldPose(p_grasp, R), CLOSE_SETTLE_S, Phase.CLOSE, admittance=False, stop_N=g.contact_stop_N)
             w.hold_fingers(0.0, self.exp.gripper.force_N)  # position-controlled, force-limited at gripper.force_N
-            self._exec(HoldPose(p_grasp, R), g.close_s, Phase.CLOSE, admittance=False, stop_N=g.contact_stop_N)
+            self.execute(HoldPose(p_grasp, R), g.close_s, Phase.CLOSE, admittance=False, stop_N=g.contact_stop_N)
         with self._phase(ForcePhase.LIFT):
-            self._exec(MinJerkLine(p_grasp, R, up, 0.0, g.lift_s), g.lift_s, Phase.LIFT, admittance=False,
+            self.execute(MinJerkLine(p_grasp, R, up, 0.0, g.lift_s), g.lift_s, Phase.LIFT, admittance=False,
                        stop_N=g.contact_stop_N)
         with self._phase(ForcePhase.GRASP_HOLD):
-            self._exec(HoldPose(p_grasp + up, R), g.hold_s, Phase.GRASP_HOLD, admittance=False,
+            self.execute(HoldPose(p_grasp + up, R), g.hold_s, Phase.GRASP_HOLD, admittance=False,
                        stop_N=g.contact_stop_N)
         lift = float(book_pose_base(w, scene.book)[2, 3] - scene.T_B_book0[2, 3])
         left, right = finger_contacts(w, scene.book)
-        self.metrics.update(book_lift_cm=100 * lift, finger_contacts_left=left, finger_contacts_right=right)
+        r = self.record
+        r.book_lift_cm, r.finger_contacts_left, r.finger_contacts_right = 100 * lift, left, right
         if lift < g.success_lift_m or not (left and right):
             raise TrialFailed(Outcome.GRASP_FAILED, f"book lifted {lift * 100:.1f} cm (need "
                                                     f"{g.success_lift_m * 100:g}), finger contacts {left}/{right}")
@@ -331,10 +343,9 @@ def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plo
     targets: GraspTargets | None = None
     with World(world_spec(exp)) as world:
         tr = GraspTrial(exp, seed, world)
-        tr.metrics.update(pulse_draws(exp, tr.forces))
         try:
             scene = tr.setup()
-            tr.scene = gs.scene_record(world, scene.T_B_book0, exp.object.size_m, scene.distractors)
+            tr.files.scene = gs.scene_record(world, scene.T_B_book0, exp.object.size_m, scene.distractors)
             tr.timing["setup_s"] = time.perf_counter() - t0
             obs = tr.observe(scene)
             with CollisionScene(world.urdf, gs.planning_boxes(world, obs.T_B_book, exp.object.size_m,
@@ -345,9 +356,13 @@ def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plo
             tr.grasp(scene, targets)
         except TrialFailed as f:
             outcome, reason = f.outcome, f.reason
-    tr.metrics["force_warnings"] = tr.forces.outlasting({str(k): v for k, v in tr.phase_ends.items()})
+    tr.record.force_warnings = tr.forces.outlasting({str(k): v for k, v in tr.phase_ends.items()})
+    tr.record.grasp_success = outcome is Outcome.SUCCESS
     t_write = time.perf_counter()
-    metrics = write_grasp_outputs(tr, trial_dir, outcome, plots, metric_settings(exp), targets)
+    metrics = write_grasp_outputs(trial_dir, tr.record, tr.files, tr.settings.gains, exp.output.timeseries_format,
+                                  plots, metric_settings(exp), targets)
+    if tr.files.plans:  # every plan's record (wall clock and counts): planner.log, timing.csv
+        tr.timing["plans"] = [{"plan": i, **p.row()} for i, p in enumerate(tr.files.plans)]
     tr.timing["write_s"] = time.perf_counter() - t_write
     tr.timing["trial_wall_s"] = time.perf_counter() - t0
     return TrialResult(trial, seed, outcome, reason, metrics, tr.timing)

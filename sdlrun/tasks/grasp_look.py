@@ -9,6 +9,8 @@ IK for tool0, a plan (straight line first, RRT* otherwise) through what the robo
 has found the book — the static world, the known distractors and a keep-out box over the placement
 region — executed under admittance (phase ``look``), then held still for LOOK_SETTLE_S.
 The trial ends as ``no_detection`` when every viewpoint has failed, with every look's reason.
+A look reads its trial only through :class:`LookContext` and returns what it measured (a
+:class:`~sdlrun.tasks.grasp_record.LookRecord`).
 """
 
 from __future__ import annotations
@@ -16,22 +18,29 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
-from sdlrun.choices import Outcome
 from sdlrun.control.log import Phase
+from sdlrun.control.loop import ExecutionResult
+from sdlrun.control.reference import JointPathReference
 from sdlrun.core.frames import geodesic_angle_rad, inverse, transform
 from sdlrun.core.grasp import book_from_cover
 from sdlrun.core.trajectory import HoldPose
+from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.sim import camera_spec
 from sdlrun.planning.scene import CollisionScene
+from sdlrun.robot.model import ArmModel
 from sdlrun.sim.book import T_W_cover
 from sdlrun.sim.camera import Frame, render
+from sdlrun.sim.world import World
 from sdlrun.tasks import grasp_setup as gs
 from sdlrun.tasks.common import TrialFailed
+from sdlrun.tasks.grasp_record import LookRecord
+from sdlrun.vision.pipeline import Detector
 
-__all__ = ["LOOK_SETTLE_S", "Observation", "implausible", "observe"]
+__all__ = ["LOOK_SETTLE_S", "LookContext", "Observation", "implausible", "observe"]
 
 #: the camera is held still this long after a move before the next look (s)
 LOOK_SETTLE_S = 0.3
@@ -61,56 +70,78 @@ def implausible(T_B_book: np.ndarray, exp) -> str | None:
     return None
 
 
-def _look(tr, scene) -> tuple[object, Frame, np.ndarray]:
-    exp, w = tr.exp, tr.world
-    p, R = tr.arm.fk(tr._q(), "tool0")
+class LookContext(Protocol):
+    """What a look needs of its trial: the experiment and world, the arm and the trial's random
+    stream, the cover detector, and the trial's motion stages (each raises
+    :class:`~sdlrun.tasks.common.TrialFailed` with its outcome)."""
+
+    exp: Experiment
+    world: World
+    arm: ArmModel
+    rng: np.random.Generator
+    detector: Detector
+
+    def joints(self) -> np.ndarray: ...
+
+    def solve_ik(self, T: np.ndarray, q_near: np.ndarray, frame: str, what: str, collision_free=None
+                 ) -> np.ndarray: ...
+
+    def plan(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray) -> JointPathReference: ...
+
+    def execute(self, reference, duration_s: float, phase: Phase) -> ExecutionResult: ...
+
+
+def _look(ctx: LookContext, scene, record: LookRecord) -> tuple[object, Frame, np.ndarray]:
+    exp, w = ctx.exp, ctx.world
+    p, R = ctx.arm.fk(ctx.joints(), "tool0")
     T_B_cam = gs.T_base_cam(exp, transform(R, p), w)
     t0 = time.perf_counter()
-    frame = render(w.cid, camera_spec(exp), w.T_W_B @ T_B_cam, tr.rng, scene.light)
-    tr.timing["render_s"] = tr.timing.get("render_s", 0.0) + time.perf_counter() - t0
-    det = tr.detector(frame.rgb, frame.depth_m, frame.K, T_B_cam)
-    tr.timing["detection_latency_ms"] = det.timings_ms.get("total", float("nan"))
+    frame = render(w.cid, camera_spec(exp), w.T_W_B @ T_B_cam, ctx.rng, scene.light)
+    record.render_s += time.perf_counter() - t0
+    det = ctx.detector(frame.rgb, frame.depth_m, frame.K, T_B_cam)
+    record.detection_latency_ms = det.timings_ms.get("total", float("nan"))
     return det, frame, T_B_cam
 
 
-def _move_camera(tr, scene, eye_m, target_m) -> str | None:
+def _move_camera(ctx: LookContext, scene, eye_m, target_m) -> str | None:
     """Take the camera to a viewpoint; a reason when it cannot go there (the next one is tried)."""
-    exp, w = tr.exp, tr.world
+    exp, w = ctx.exp, ctx.world
     boxes = gs.known_boxes(w, scene.distractors) + [gs.placement_region(exp, w, 0.03)]
     with CollisionScene(w.urdf, boxes, exp.planner.collision_margin_m, exp.gripper.stroke_m) as ps:
         try:
-            q_goal = tr._ik(gs.observation_tool0(exp, eye_m, target_m), tr._q(), "tool0", "viewpoint",
-                            collision_free=ps.valid)
+            q_goal = ctx.solve_ik(gs.observation_tool0(exp, eye_m, target_m), ctx.joints(), "tool0", "viewpoint",
+                                  collision_free=ps.valid)
         except TrialFailed as e:
             return f"viewpoint out of reach ({e.reason})"
         try:
-            ref = tr._plan(ps, tr._q(), q_goal)
+            ref = ctx.plan(ps, ctx.joints(), q_goal)
         except TrialFailed as e:
             return f"no path to the viewpoint ({e.reason})"
-    tr._exec(ref, ref.duration_s, Phase.LOOK)
-    p, R = tr.arm.fk(q_goal)
-    tr._exec(HoldPose(p, R), LOOK_SETTLE_S, Phase.LOOK)
+    ctx.execute(ref, ref.duration_s, Phase.LOOK)
+    p, R = ctx.arm.fk(q_goal)
+    ctx.execute(HoldPose(p, R), LOOK_SETTLE_S, Phase.LOOK)
     return None
 
 
-def observe(tr, scene) -> Observation:
-    """Look (and look again) until a plausible detection; records ``looks``, the last look's
-    detection record (``tr.vision``) and pose errors against the simulator's truth."""
-    exp, w = tr.exp, tr.world
+def observe(ctx: LookContext, scene) -> tuple[Observation | None, LookRecord, str]:
+    """Look (and look again) until a plausible detection: (the observation or None when every
+    viewpoint failed, what the looks measured — ``looks``, the last look's detection record and the
+    pose errors against the simulator's truth —, every failed look's reason joined)."""
+    exp, w = ctx.exp, ctx.world
     truth = inverse(w.T_W_B) @ T_W_cover(w.T_W_B @ scene.T_B_book0, exp.object.size_m)
-    reasons = []
+    record, reasons = LookRecord(), []
     for k, (eye, target) in enumerate(gs.viewpoints(exp)):
-        tr.metrics["looks"] = k + 1
+        record.looks = k + 1
         if k > 0:
-            why = _move_camera(tr, scene, eye, target)
+            why = _move_camera(ctx, scene, eye, target)
             if why:
                 reasons.append(f"look {k + 1}: {why}")
                 continue
-        det, frame, T_B_cam = _look(tr, scene)
-        tr.vision = {"found": det.found, "reason": det.reason, "inliers": det.inliers, "look": k + 1,
-                     "T_base_cam": T_B_cam.tolist(), "T_base_cover_true": truth.tolist(), "timings_ms": det.timings_ms}
-        tr.metrics["inliers"] = det.inliers
-        tr.vision["failed_looks"] = list(reasons)
+        det, frame, T_B_cam = _look(ctx, scene, record)
+        record.vision = {"found": det.found, "reason": det.reason, "inliers": det.inliers, "look": k + 1,
+                         "T_base_cam": T_B_cam.tolist(), "T_base_cover_true": truth.tolist(),
+                         "timings_ms": det.timings_ms, "failed_looks": list(reasons)}
+        record.inliers = det.inliers
         if not det.found:
             reasons.append(f"look {k + 1}: {det.reason}")
             continue
@@ -119,9 +150,9 @@ def observe(tr, scene) -> Observation:
         if why:
             reasons.append(f"look {k + 1}: {why}")
             continue
-        tr.vision.update(T_base_cover=det.T_base_obj.tolist(), euler_zyx_rad=det.euler_zyx_rad.tolist(),
-                         euler_eq6_rad=det.euler_eq6_rad.tolist(), quaternion_wxyz=det.quaternion_wxyz.tolist())
-        tr.metrics["pose_error_cm"] = 100 * float(np.linalg.norm(det.T_base_obj[:3, 3] - truth[:3, 3]))
-        tr.metrics["rot_error_deg"] = float(np.degrees(geodesic_angle_rad(det.T_base_obj[:3, :3], truth[:3, :3])))
-        return Observation(T_B_book, det.T_base_obj, frame, T_B_cam, k + 1)
-    raise TrialFailed(Outcome.NO_DETECTION, "; ".join(reasons))
+        record.vision.update(T_base_cover=det.T_base_obj.tolist(), euler_zyx_rad=det.euler_zyx_rad.tolist(),
+                             euler_eq6_rad=det.euler_eq6_rad.tolist(), quaternion_wxyz=det.quaternion_wxyz.tolist())
+        record.pose_error_cm = 100 * float(np.linalg.norm(det.T_base_obj[:3, 3] - truth[:3, 3]))
+        record.rot_error_deg = float(np.degrees(geodesic_angle_rad(det.T_base_obj[:3, :3], truth[:3, :3])))
+        return Observation(T_B_book, det.T_base_obj, frame, T_B_cam, k + 1), record, ""
+    return None, record, "; ".join(reasons)

@@ -12,15 +12,14 @@ from pathlib import Path
 
 import numpy as np
 
-from sdlrun.choices import Outcome
 from sdlrun.control.log import INTERACTION_PHASES, ControlLog
 from sdlrun.core.metrics import MetricSettings, deviation_extent
 from sdlrun.core.model import predict_deviation
 from sdlrun.rundir.directory import write_array_csv_atomic, write_atomic
 from sdlrun.tasks.common import write_log
+from sdlrun.tasks.grasp_record import GraspFiles, GraspRecord
 from sdlrun.tasks.scoring import log_interaction_metrics
 
-NAN = float("nan")
 PLAN_COLUMNS = ("plan", "waypoint", *(f"q{j}_rad" for j in range(1, 7)))
 
 
@@ -45,34 +44,30 @@ def plan_metrics(plans) -> dict:
     return out
 
 
-def write_grasp_outputs(tr, trial_dir: Path, outcome: Outcome, plots: bool, metric_settings: MetricSettings,
-                        targets=None) -> dict:
-    """Write the trial's files; return its metrics row (``trial``/``seed``/``outcome`` added by the caller).
-
-    ``tr`` is the :class:`~sdlrun.tasks.grasp.GraspTrial` (its logs, plans, metrics, vision record);
-    ``targets`` its :class:`~sdlrun.tasks.grasp.GraspTargets`, None when the trial ended before them."""
-    log = ControlLog.concat(tr.logs)
-    write_log(trial_dir / "timeseries.csv", log, tr.exp.output.timeseries_format)
-    rows = [[i, k, *q] for i, p in enumerate(tr.plans) for k, q in enumerate(p.waypoints)]
+def write_grasp_outputs(trial_dir: Path, record: GraspRecord, files: GraspFiles, gains, timeseries_format,
+                        plots: bool, metric_settings: MetricSettings, targets=None) -> dict:
+    """Write the trial's files; return its metrics row (``trial``/``seed``/``outcome`` added by the caller):
+    the stages' ``record``, the first plan's figures, the deviation extent and Table II over the
+    interaction phases. ``targets`` the trial's :class:`~sdlrun.tasks.grasp_targets.GraspTargets`,
+    None when the trial ended before them."""
+    log = ControlLog.concat(files.logs)
+    write_log(trial_dir / "timeseries.csv", log, timeseries_format)
+    rows = [[i, k, *q] for i, p in enumerate(files.plans) for k, q in enumerate(p.waypoints)]
     write_array_csv_atomic(trial_dir / "plan.csv", PLAN_COLUMNS, np.asarray(rows, float).reshape(-1, 8))
-    write_atomic(trial_dir / "vision.json", json.dumps(tr.vision, indent=2, default=float) + "\n")
-    if tr.scene:
-        write_atomic(trial_dir / "scene.json", json.dumps({"boxes": tr.scene}, indent=1) + "\n")
-    for i, p in enumerate(tr.plans):  # every plan's record (wall-clock and counts): planner.log, timing
-        tr.timing.setdefault("plans", []).append({"plan": i, **p.row()})
-    m = {"grasp_success": outcome is Outcome.SUCCESS,
-         "pose_error_cm": NAN, "rot_error_deg": NAN, **tr.metrics, **plan_metrics(tr.plans)}
+    write_atomic(trial_dir / "vision.json", json.dumps(files.vision, indent=2, default=float) + "\n")
+    if files.scene:
+        write_atomic(trial_dir / "scene.json", json.dumps({"boxes": files.scene}, indent=1) + "\n")
+    m = {**record.row(), **plan_metrics(files.plans)}
     dev = log.deviation
     m.update(deviation_extent(dev, log.in_phases(INTERACTION_PHASES)).row())
-    m.update(log_interaction_metrics(log, tr.settings.gains, metric_settings).row())
+    m.update(log_interaction_metrics(log, gains, metric_settings).row())
     m["steps"] = len(log)
     if plots and len(log) > 1:
         from sdlrun.figures.trial_plots import displacement_plot, force_plot, path3d_plot
 
-        g = tr.settings.gains
-        model = predict_deviation(g.M, g.B, g.K, log.t_s, log.f_ext)
+        model = predict_deviation(gains.M, gains.B, gains.K, log.t_s, log.f_ext)
         force_plot(log.t_s, log.f_ext, log.f_meas, trial_dir / "force.png", log.phase)
         displacement_plot(log.t_s, dev, model, trial_dir / "displacement.png", log.phase)
         marks = {} if targets is None else {"pre-grasp": targets.T_pre[:3, 3], "grasp": targets.T_grasp[:3, 3]}
-        path3d_plot(log.x, log.x_d, trial_dir / "path3d.png", marks, tr.scene, log.f_ext)
+        path3d_plot(log.x, log.x_d, trial_dir / "path3d.png", marks, files.scene, log.f_ext)
     return m

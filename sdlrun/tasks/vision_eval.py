@@ -18,14 +18,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sdlrun.core.frames import geodesic_angle_rad, inverse, rot_z, transform
+from sdlrun.core.frames import geodesic_angle_rad, inverse
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.sim import camera_spec
 from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.rundir.directory import RunDir, write_atomic, write_csv_atomic
-from sdlrun.sim.book import T_W_cover, add_book, cover_template
+from sdlrun.sim.book import cover_template
 from sdlrun.sim.camera import Frame, Light, look_at, render
-from sdlrun.sim.native import pb
+from sdlrun.sim.vision_scene import VisionScene
 from sdlrun.tasks.common import trial_seed
 from sdlrun.tasks.scoring import frames_summary
 from sdlrun.vision.features import Template
@@ -52,23 +52,14 @@ def sample_frames(exp: Experiment, frames: int) -> Iterator[SampledFrame]:
     """Seeded frames: viewpoint (distance, angle off the cover normal), lighting, an occluding bar
     in a share of positive frames, and negatives showing the distractor cover (seed: (run seed, frame))."""
     v, o = exp.vision, exp.object
-    cid = pb.connect(pb.DIRECT)
-    try:
-        tpl_img = cover_template(o.texture, o.size_m[1], o.size_m[2])
-        T_book = transform(rot_z(math.radians(o.yaw_deg)), np.array([0.8, 0.0, 0.5]))
-        target = add_book(cid, o.size_m, T_book, tpl_img)
-        distractor = add_book(cid, o.size_m, transform(np.eye(3), np.array([0.8, 5.0, 0.5])),
-                              cover_template(v.distractor_texture, o.size_m[1], o.size_m[2]))
-        T_cov = T_W_cover(T_book, o.size_m)
-        q_book = pb.getQuaternionFromEuler((0.0, 0.0, math.radians(o.yaw_deg)))
-        place, away = T_book[:3, 3].tolist(), [0.8, 5.0, 0.5]
+    with VisionScene(o.size_m, math.radians(o.yaw_deg), cover_template(o.texture, o.size_m[1], o.size_m[2]),
+                     cover_template(v.distractor_texture, o.size_m[1], o.size_m[2])) as scene:
+        T_cov = scene.T_W_cover
         spec = camera_spec(exp)
         for f in range(frames):
             rng = np.random.default_rng(trial_seed(exp.seed, f))
             present = bool(rng.random() >= v.negative_share)
-            # swap the books for a negative frame (same place, same viewpoint distribution)
-            pb.resetBasePositionAndOrientation(target, place if present else away, q_book, physicsClientId=cid)
-            pb.resetBasePositionAndOrientation(distractor, away if present else place, q_book, physicsClientId=cid)
+            scene.show(present)  # a negative frame: the distractor in the same place, same viewpoints
             dist = rng.uniform(*v.distance_range_m)
             ang = math.radians(rng.uniform(*v.off_normal_range_deg)) * rng.choice([-1.0, 1.0])
             eye = T_cov[:3, 3] + dist * (math.cos(ang) * T_cov[:3, 2] + math.sin(ang) * T_cov[:3, 0])
@@ -77,27 +68,15 @@ def sample_frames(exp: Experiment, frames: int) -> Iterator[SampledFrame]:
             light = Light(tuple(rng.normal(size=3) * [1, 1, 0.3] + [0, 0, 1]), rng.uniform(*v.light_ambient_range),
                           rng.uniform(*v.light_diffuse_range))
             occluded = present and bool(rng.random() < v.occlusion_share)
-            bar = _add_bar(cid, T_cov, o.size_m, rng, v.occlusion_width_range, q_book) if occluded else None
+            if occluded:  # a finger over a random share of the cover's width
+                width = rng.uniform(*v.occlusion_width_range) * o.size_m[1]
+                scene.occlude(width, rng.uniform(-o.size_m[1] / 3, o.size_m[1] / 3))
             t0 = time.perf_counter()
-            fr = render(cid, spec, T_cam, rng, light)
+            fr = render(scene.cid, spec, T_cam, rng, light)
             render_ms = 1e3 * (time.perf_counter() - t0)
-            if bar is not None:
-                pb.removeBody(bar, physicsClientId=cid)
+            scene.clear_occlusion()
             yield SampledFrame(f, present, fr, inverse(T_cam) @ T_cov, dist, math.degrees(abs(ang)), occluded, light,
                                render_ms)
-    finally:
-        pb.disconnect(cid)
-
-
-def _add_bar(cid, T_cov, size_m, rng, width_range, q_book) -> int:
-    """A dark vertical bar 2 cm in front of the cover over a random share of its width (a finger);
-    returns its body id (removed after the frame)."""
-    w = rng.uniform(*width_range) * size_m[1]
-    offset = rng.uniform(-size_m[1] / 3, size_m[1] / 3)
-    pos = T_cov[:3, 3] + 0.02 * T_cov[:3, 2] + offset * T_cov[:3, 0]
-    vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[0.005, w / 2, 0.6 * size_m[2]],
-                               rgbaColor=[0.25, 0.25, 0.28, 1], physicsClientId=cid)
-    return pb.createMultiBody(0, -1, vis, pos.tolist(), q_book, physicsClientId=cid)
 
 
 def score_detection(det: Detection, frame: int, present: bool, truth: np.ndarray | None, v) -> dict:

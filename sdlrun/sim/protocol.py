@@ -1,0 +1,67 @@
+"""The engine boundary: what the control loop, the tasks and the planning scene ask of a simulated
+world. :class:`sdlrun.sim.world.World` (PyBullet) implements it; a second engine (MuJoCo) implements
+the same members and nothing above ``sim/`` changes. A test checks that the PyBullet world has
+every member.
+
+Frames: world W (the engine's), robot base B (``T_W_B``, the base only yaws); positions in m,
+angles in rad, forces in N, torques in N m. The wrist F/T reading is the engine's raw joint
+reaction at the flange (force the parent exerts on the child, sensor frame) before any sensor model.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from sdlrun.sim.world import ArmReading, WorldSpec
+
+__all__ = ["WorldLike"]
+
+
+@runtime_checkable
+class WorldLike(Protocol):
+    """One simulated workcell: the UR5e with its gripper on a base, a table, scene bodies."""
+
+    spec: WorldSpec
+    urdf: Path  # the robot description the kinematic model (pinocchio) and planning scene load
+    T_W_B: np.ndarray  # (4, 4) the robot base in the world
+    R_W_B: np.ndarray  # (3, 3)
+    table_top_z_world_m: float
+    static_boxes: list  # (name, half extents (3,) m, T_W (4, 4)) of the static world, for planning and figures
+
+    # --- state ---------------------------------------------------------------------------------
+    def read_arm(self) -> ArmReading:
+        """Joint angles q (6,) rad, velocities q̇ (6,) rad/s, the flange's raw F/T reading (6,)."""
+        ...
+
+    def tcp_pose_base(self) -> tuple[np.ndarray, np.ndarray]:
+        """(p_B_tcp (3,) m, R_B_tcp (3, 3)) from the engine's own forward kinematics."""
+        ...
+
+    def reset_arm(self, q: np.ndarray) -> None:
+        """Teleport the arm to q (rad), at rest."""
+        ...
+
+    # --- actuation (cleared by the engine after every step: re-send before each) ---------------
+    def set_torque_mode(self) -> None: ...
+
+    def command_torques(self, tau_Nm: np.ndarray) -> None: ...
+
+    def command_velocities(self, qd_rad_s: np.ndarray, max_torque_Nm: np.ndarray) -> None: ...
+
+    def apply_tcp_force_local(self, f_tcp_N: np.ndarray) -> None:
+        """The person's push at the TCP (N, TCP axes) for the next physics step."""
+        ...
+
+    def hold_fingers(self, opening_m: float, force_N: float = 100.0) -> None:
+        """Position-control the fingers to a total opening, force-limited (persists)."""
+        ...
+
+    # --- time ----------------------------------------------------------------------------------
+    def step(self) -> None:
+        """Advance one physics step of ``spec.dt_s``."""
+        ...
+
+    def close(self) -> None: ...
