@@ -13,9 +13,10 @@ import pytest
 
 from sdlrun.core.metrics import ClosedForm, DeviationExtent, InteractionMetrics, deviation_extent
 from sdlrun.core.units import unit_of
+from sdlrun.experiment.docgen import metrics_doc
 from sdlrun.metrics import METRIC, UnknownMetric, lookup
 from sdlrun.metrics.definitions import ALL, CONSOLE, PATTERNS, TABLE_I, TABLE_II
-from sdlrun.metrics.docs import metrics_markdown, replace_section
+from sdlrun.metrics.docs import metrics_markdown
 from sdlrun.metrics.registry import Kind, Table
 from sdlrun.metrics.table import metrics_frame, numeric, parse_bools, parse_list, typed
 from sdlrun.reporting.tables import load_reference
@@ -138,6 +139,6 @@ def test_deviation_extent_against_a_closed_form_path():
 def test_console_metrics_are_defined_once_and_docs_are_generated():
     assert len({m.name for m in CONSOLE}) == len(CONSOLE)
     text = (ROOT / "docs" / "metrics.md").read_text()
-    assert text == replace_section(text), "run: python -m sdlrun.experiment.docgen"
+    assert text == metrics_doc(text), "run: python -m sdlrun.experiment.docgen"
     table = metrics_markdown()
     assert all(f"`{m.name}`" in table for m in ALL)

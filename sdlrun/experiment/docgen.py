@@ -155,15 +155,27 @@ TIMESERIES_BEGIN = ("<!-- BEGIN generated: timeseries columns (sdlrun.control.lo
 TIMESERIES_END = "<!-- END generated: timeseries columns -->"
 
 
+def _replace_marked(current: str, begin: str, end: str, body: str, doc: str) -> str:
+    """``current`` with the text between the markers ``begin`` and ``end`` replaced by ``body``."""
+    head, sep, rest = current.partition(begin)
+    _, sep2, tail = rest.partition(end)
+    if not sep or not sep2:
+        raise ValueError(f"{doc} lacks the markers {begin!r} ... {end!r}")
+    return f"{head}{begin}\n{body}\n{end}{tail}"
+
+
 def outputs_doc(current: str) -> str:
     """docs/outputs.md with its generated timeseries table replaced from the log's FIELDS."""
     from sdlrun.control.log import columns_markdown
 
-    head, sep, rest = current.partition(TIMESERIES_BEGIN)
-    _, sep2, tail = rest.partition(TIMESERIES_END)
-    if not sep or not sep2:
-        raise ValueError(f"docs/outputs.md lacks the markers {TIMESERIES_BEGIN!r} ... {TIMESERIES_END!r}")
-    return f"{head}{TIMESERIES_BEGIN}\n{columns_markdown()}\n{TIMESERIES_END}{tail}"
+    return _replace_marked(current, TIMESERIES_BEGIN, TIMESERIES_END, columns_markdown(), "docs/outputs.md")
+
+
+def metrics_doc(current: str) -> str:
+    """docs/metrics.md with its generated metric table replaced from the registry."""
+    from sdlrun.metrics.docs import BEGIN, END, metrics_markdown
+
+    return _replace_marked(current, BEGIN, END, metrics_markdown(), "docs/metrics.md")
 
 
 def main() -> None:
@@ -171,10 +183,8 @@ def main() -> None:
     (DOCS / "experiment.schema.json").write_text(schema_json())
     outputs = DOCS / "outputs.md"
     outputs.write_text(outputs_doc(outputs.read_text()))
-    from sdlrun.metrics.docs import replace_section
-
     metrics = DOCS / "metrics.md"
-    metrics.write_text(replace_section(metrics.read_text()))
+    metrics.write_text(metrics_doc(metrics.read_text()))
 
 
 if __name__ == "__main__":

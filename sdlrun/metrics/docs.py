@@ -5,9 +5,10 @@ from __future__ import annotations
 from sdlrun.metrics.definitions import ALL, PATTERNS
 from sdlrun.metrics.registry import Table
 
-__all__ = ["BEGIN", "END", "metrics_markdown", "replace_section"]
+__all__ = ["BEGIN", "END", "metrics_markdown"]
 
-BEGIN = "<!-- BEGIN generated: metric registry (sdlrun/metrics/definitions.py; python -m sdlrun.experiment.docgen) -->"
+BEGIN = ("<!-- BEGIN generated: metric registry (sdlrun/metrics/definitions.py; "
+         "python -m sdlrun.experiment.docgen) -->")
 END = "<!-- END generated: metric registry -->"
 _TABLE_TITLE = {Table.I: "Table I", Table.II: "Table II", Table.OTHER: "—"}
 
@@ -28,12 +29,3 @@ def metrics_markdown() -> str:
         lines.append(f"| `{p.pattern}` | {p.unit} | — | {p.kind} | {p.better} | trial | `{p.computed_by}` "
                      f"| {_cell(p.doc)} | {_cell(p.missing)} |")
     return "\n".join(lines)
-
-
-def replace_section(current: str) -> str:
-    """``docs/metrics.md`` with its generated section replaced."""
-    head, sep, rest = current.partition(BEGIN)
-    _, sep2, tail = rest.partition(END)
-    if not sep or not sep2:
-        raise ValueError(f"docs/metrics.md lacks the markers {BEGIN!r} ... {END!r}")
-    return f"{head}{BEGIN}\n{metrics_markdown()}\n{END}{tail}"

@@ -17,7 +17,7 @@ import pandas as pd
 from sdlrun.core.stats import describe, reduction_pct, wilson_interval
 from sdlrun.metrics import METRIC, lookup
 from sdlrun.metrics.definitions import TABLE_I, TABLE_II
-from sdlrun.metrics.table import numeric
+from sdlrun.metrics.table import numeric, parse_bools
 from sdlrun.reporting.numbers import fmt, fmt_pm
 from sdlrun.reporting.runs import SimRun, VisionRun
 from sdlrun.tasks.registry import task_spec
@@ -193,7 +193,7 @@ def _effort(sims: list[SimRun]) -> tuple[list[float], str]:
         vals.append(reduction_pct(adm, float(e.loc["stiff", "effort_N"])))
         d = 100 * r.exp.effort.pull_distance_m
         note = f"mean force over {d:g} cm: admittance {fmt(adm)} N, stiff {fmt(float(e.loc['stiff', 'effort_N']))} N"
-        if str(e.loc["stiff", "extrapolated"]).lower() == "true":
+        if bool(parse_bools([e.loc["stiff", "extrapolated"]]).fillna(False).iloc[0]):
             note += (f" (extrapolated from its fitted stiffness {fmt(float(e.loc['stiff', 'stiffness_N_m']))} N/m: "
                      f"the hand moved it {1000 * float(e.loc['stiff', 'distance_m']):.2f} mm)")
         if "free_drive" in e.index:

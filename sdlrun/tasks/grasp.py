@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import time
 from contextlib import contextmanager
-from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
@@ -44,7 +43,7 @@ from sdlrun.planning.rrt import plan_with_restarts
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.robot.model import ArmModel
 from sdlrun.sim.book import cover_template
-from sdlrun.sim.distractors import PlacedDistractor, place_distractors
+from sdlrun.sim.distractors import place_distractors
 from sdlrun.sim.grasp_scene import add_book_in_holder, book_pose_base, couple_fingers, finger_contacts
 from sdlrun.sim.world import World
 from sdlrun.tasks import grasp_setup as gs
@@ -52,7 +51,7 @@ from sdlrun.tasks.common import TrialFailed, TrialResult, pulse_draws
 from sdlrun.tasks.grasp_look import Observation, observe
 from sdlrun.tasks.grasp_monitor import DescentMonitor, RecoveryMonitor, ReleaseMonitor
 from sdlrun.tasks.grasp_outputs import write_grasp_outputs
-from sdlrun.tasks.grasp_record import GraspFiles, GraspRecord
+from sdlrun.tasks.grasp_record import GraspFiles, GraspJudgement, GraspRecord, GraspScene
 from sdlrun.tasks.grasp_targets import GraspTargets, NoGrasp, choose_grasp, measure_top_edge, refinement
 from sdlrun.vision.features import Template
 from sdlrun.vision.pipeline import Detector, DetectorSettings
@@ -78,17 +77,6 @@ def cover_detector(texture: str, width_m: float, height_m: float, settings: Dete
     """The cover's detector, made once per process (its template features and matcher index are the
     costly part; a detection depends on its frame only: see :meth:`Detector.homography`)."""
     return Detector(Template(cover_template(texture, width_m, height_m)), settings)
-
-
-@dataclass(frozen=True)
-class GraspScene:
-    """What :meth:`GraspTrial.setup` built: the book's body and its true pose (judging only), the
-    distractors and the trial's light."""
-
-    book: int  # PyBullet body id
-    T_B_book0: np.ndarray  # (4, 4) the simulator's book pose after settling, base frame
-    distractors: tuple[PlacedDistractor, ...]
-    light: object  # sdlrun.sim.camera.Light or None
 
 
 class GraspTrial:
@@ -297,8 +285,9 @@ class GraspTrial:
             self._recover(HoldPose(p_from, R))
         raise TrialFailed(Outcome.GRASP_FAILED, f"approach interrupted more than {MAX_APPROACH_INTERRUPTIONS} times")
 
-    def grasp(self, scene: GraspScene, targets: GraspTargets) -> None:
-        """Descend, close, lift and hold; judge the grasp from the physics."""
+    def grasp(self, scene: GraspScene, targets: GraspTargets) -> GraspJudgement:
+        """Descend, close, lift and hold; judge the grasp from the physics (a failed judgement ends
+        the trial as ``grasp_failed``)."""
         g, w = self.exp.grasp, self.world
         R = targets.T_pre[:3, :3]
         # the finger closing axis (TCP x) against the true book's thickness axis, as lines
@@ -328,13 +317,19 @@ class GraspTrial:
         with self._phase(ForcePhase.GRASP_HOLD):
             self.execute(HoldPose(p_grasp + up, R), g.hold_s, Phase.GRASP_HOLD, admittance=False,
                        stop_N=g.contact_stop_N)
-        lift = float(book_pose_base(w, scene.book)[2, 3] - scene.T_B_book0[2, 3])
-        left, right = finger_contacts(w, scene.book)
+        j = self.judge(scene)
         r = self.record
-        r.book_lift_cm, r.finger_contacts_left, r.finger_contacts_right = 100 * lift, left, right
-        if lift < g.success_lift_m or not (left and right):
-            raise TrialFailed(Outcome.GRASP_FAILED, f"book lifted {lift * 100:.1f} cm (need "
-                                                    f"{g.success_lift_m * 100:g}), finger contacts {left}/{right}")
+        r.book_lift_cm, r.finger_contacts_left, r.finger_contacts_right = 100 * j.lift_m, j.contacts_left, \
+            j.contacts_right
+        if not j.success:
+            raise TrialFailed(Outcome.GRASP_FAILED, j.reason)
+        return j
+
+    def judge(self, scene: GraspScene) -> GraspJudgement:
+        """The grasp judged from the physics: the book's rise since the start and the fingers' contacts."""
+        lift = float(book_pose_base(self.world, scene.book)[2, 3] - scene.T_B_book0[2, 3])
+        left, right = finger_contacts(self.world, scene.book)
+        return GraspJudgement(lift, left, right, self.exp.grasp.success_lift_m)
 
 
 def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plots: bool = True) -> TrialResult:

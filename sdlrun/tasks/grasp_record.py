@@ -1,6 +1,8 @@
-"""The typed record of one grasp trial: what each stage measured, as fields the stages fill in turn
-(look → targets → transit → grasp), and the trial's files' raw material (logs, plans, vision record,
-scene boxes). Each field is a metric of :mod:`sdlrun.metrics.definitions` under the same name.
+"""The typed values of one grasp trial: what the stages hand on (:class:`GraspScene` from the setup,
+:class:`GraspJudgement` from the grasp), the record of what each stage measured, as fields the
+stages fill in turn (look → targets → transit → grasp), and the trial's files' raw material (logs,
+plans, vision record, scene boxes). Each record field is a metric of
+:mod:`sdlrun.metrics.definitions` under the same name.
 
 A field left ``None`` was never reached (the trial ended before that stage): :meth:`GraspRecord.row`
 leaves it out, so ``metrics.csv`` holds it empty, and its order is the order of ``metrics.csv``.
@@ -11,11 +13,15 @@ from __future__ import annotations
 from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING
 
+import numpy as np
+
+from sdlrun.sim.distractors import PlacedDistractor
+
 if TYPE_CHECKING:
     from sdlrun.control.log import ControlLog
     from sdlrun.planning.rrt import PlanResult
 
-__all__ = ["GraspFiles", "GraspRecord", "LookRecord"]
+__all__ = ["GraspFiles", "GraspJudgement", "GraspRecord", "GraspScene", "LookRecord"]
 
 
 @dataclass
@@ -84,3 +90,34 @@ class GraspFiles:
     plans: list[PlanResult] = field(default_factory=list)
     vision: dict = field(default_factory=dict)
     scene: list[dict] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class GraspScene:
+    """What :meth:`GraspTrial.setup` built: the book's body and its true pose (judging only), the
+    distractors and the trial's light."""
+
+    book: int  # PyBullet body id
+    T_B_book0: np.ndarray  # (4, 4) the simulator's book pose after settling, base frame
+    distractors: tuple[PlacedDistractor, ...]
+    light: object  # sdlrun.sim.camera.Light or None
+
+
+@dataclass(frozen=True)
+class GraspJudgement:
+    """The end of a grasp, from the physics: the book's rise (m) and each finger's contact points with
+    it; a success when it rose at least ``required_lift_m`` and both fingers touch it."""
+
+    lift_m: float
+    contacts_left: int
+    contacts_right: int
+    required_lift_m: float
+
+    @property
+    def success(self) -> bool:
+        return self.lift_m >= self.required_lift_m and bool(self.contacts_left and self.contacts_right)
+
+    @property
+    def reason(self) -> str:
+        return (f"book lifted {self.lift_m * 100:.1f} cm (need {self.required_lift_m * 100:g}), finger contacts "
+                f"{self.contacts_left}/{self.contacts_right}")
