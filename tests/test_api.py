@@ -77,3 +77,22 @@ def test_report_refuses_an_unreadable_reference_before_writing(hold_run, tmp_pat
         sdlrun.report([hold_run.run_dir], out=tmp_path / "rep", reference=bad)
     assert e.value.problems[0].startswith(f"{bad}: cannot read the paper's figures")
     assert not (tmp_path / "rep").exists()
+
+
+def test_simulate_runs_a_sweep_and_resumes_like_the_command(hold_run, tmp_path):
+    run = sdlrun.simulate(str(HOLD), trials=1, out=tmp_path / "sw", sweep=["forces.0.magnitude_N=3,6"],
+                          overrides=["output.plots=none"])
+    table = run.result.points
+    assert list(table["forces.0.magnitude_N"]) == [3, 6] and run.failed_runs == 0
+    # the deviation follows the push (x ≈ F/K at K = 100 N/m): the 6 N point deviates about twice as far
+    d3, d6 = table.max_deviation_cm_mean
+    assert 1.6 < d6 / d3 < 2.4
+    again = sdlrun.simulate(None, resume=run.run_dir)  # resumes as the sweep it was, nothing left to run
+    assert (again.run_dir / "sweep.csv").read_bytes() == (run.run_dir / "sweep.csv").read_bytes()
+    with pytest.raises(InputProblems) as e:
+        sdlrun.simulate(str(HOLD), resume=run.run_dir)
+    assert e.value.problems == ["--resume takes only the run directory (its config.resolved.yaml); drop CONFIG, "
+                                "--set, --trials, --seed, --sweep"]
+    with pytest.raises(InputProblems) as e:
+        sdlrun.simulate(None)
+    assert e.value.problems == ["missing CONFIG (or --resume RUN_DIR)"]

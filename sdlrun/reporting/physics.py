@@ -20,7 +20,7 @@ from sdlrun.core.metrics import model_prediction
 from sdlrun.experiment.schema import AdmittanceConfig
 from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.dynamics import admittance_gains, metric_settings
-from sdlrun.metrics import METRIC
+from sdlrun.metrics import METRIC, lookup
 from sdlrun.reporting.tables import fmt
 
 __all__ = ["condition_of", "condition_prediction", "paper_vs_physics"]
@@ -88,8 +88,9 @@ def paper_vs_physics(ref: dict) -> list[str]:
             m, c = model(key, col)
             p, v = float(t2[key][col]), m.get(key, math.nan)
             if math.isfinite(v) and v > 0 and abs(p / v - 1) > TOLERANCE:
-                unit = f" {t2[key]['unit']}" if t2[key]["unit"] else ""
-                lines.append(f"- {t2[key]['label'].lower()}: paper {p:g}{unit} vs {fmt(v)}{unit} from the gains for "
+                metric = lookup(key)
+                unit = f" {metric.unit}" if metric.unit else ""
+                lines.append(f"- {metric.title.lower()}: paper {p:g}{unit} vs {fmt(v)}{unit} from the gains for "
                              f"{fmt(c['force_N'])} N, {fmt(c['duration_s'])} s (×{p / v:.2f}).")
         if len(lines) == 1:
             lines.append(f"- every checked figure is within ±{100 * TOLERANCE:.0f} % of the closed form.")

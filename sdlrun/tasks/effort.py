@@ -34,7 +34,6 @@ import pandas as pd
 
 from sdlrun.control.log import ControlLog
 from sdlrun.control.loop import AdmittanceExecutor, SegmentOutcome
-from sdlrun.core.admittance import AdmittanceGains
 from sdlrun.core.stats import reduction_pct
 from sdlrun.core.trajectory import HoldPose
 from sdlrun.experiment.schema import Experiment
@@ -113,7 +112,7 @@ def _settings(exp: Experiment, mode: str):
     if mode == "stiff":
         return replace(s, admittance_enabled=False)
     if mode == "free_drive":
-        return replace(s, gains=AdmittanceGains(s.gains.M, s.gains.B, np.zeros(3)))
+        return replace(s, gains=replace(s.gains, K=np.zeros(3)))  # free drive: the same M_d, B_d, K_d = 0
     return s
 
 
