@@ -63,6 +63,8 @@ def test_table_ii_in_the_paper_order_and_every_paper_figure_has_a_metric():
     assert [m.name for m in TABLE_II] == list(ref["table2"])
     assert set(ref["table1"]) <= {m.name for m in TABLE_I}
     assert all(m.table is Table.II for m in TABLE_II) and all(m.table is Table.I for m in TABLE_I)
+    assert {m.name for m in ALL if m.table is Table.II} == {m.name for m in TABLE_II}  # companions are not rows
+    assert {m.name for m in ALL if m.table is Table.I} == {m.name for m in TABLE_I}
 
 
 def test_every_computing_function_exists():

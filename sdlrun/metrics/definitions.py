@@ -88,62 +88,21 @@ TABLE_II = (
 )
 
 # --- Table II's companions: the identification and the estimator's parts ---------------------
-# --- Table II (per trial unless level="run"), in the paper's order ---------------------------
-TABLE_II = (
-    _t2("force_tracking_rmse_N", "N", F, LO,
-        "√(mean over the window of ‖F_m − (M_d Δẍ + B_d Δẋ + K_d Δx)‖²): how far the realised motion is from "
-        "the configured mass-spring-damper, in force units (sensitive to the differentiator at the pulse's "
-        "corners and to sensor noise; the closed-form column shows the estimator's own floor)",
-        label="Force tracking error (RMSE)"),
-    _t2("max_deviation_cm", "cm", F, LO,
-        "max ‖x − x_d‖ (whole trial for hold, the interaction phases for grasp)", by=_EXTENT,
-        missing="no interaction phase was executed (the trial ended before the transit)",
-        label="Maximum trajectory deviation"),
-    _t2("recovery_time_s", "s", F, LO,
-        "from release until ‖Δ‖ stays below max(recovery_band · peak‖Δ‖, band_floor_m) = max(5 %, 2 mm)",
-        censored="not recovered", label="Recovery time",
-        missing="no pulse, or outside the recovery band at the end of the interaction window (censored)"),
-    _t2("settling_time_s", "s", F, LO,
-        "as recovery_time_s with settling_band = 2 % (same floor); sensitive to any static offset after "
-        "the push (a tare error or drift of δ N leaves δ/K_d m)",
-        censored="not settled", label="Settling time",
-        missing="no pulse, or outside the settling band at the end of the interaction window (sensor "
-                "noise, bias and drift move a compliant arm by F/K_d) (censored)"),
-    _t2("damping_ratio", "", F, NO,
-        "identified ζ: the logarithmic decrement of the free response after release when it oscillates "
-        "(consecutive extrema above the floor on opposite sides of the equilibrium), else the least-squares "
-        "fit (damping_ratio_fit)", label="Damping ratio"),
-    _t2("energy_dissipated_J", "J", F, NO,
-        "∫ Σ_i B_d,i Δẋ_i² dt over the window (trapezoid): energy the target damper dissipates",
-        label="Energy dissipation"),
-    _t2("velocity_overshoot_pct", "%", F, LO,
-        "max(0, 100 (peak_speed_m_s / model_peak_speed_m_s − 1)): how much faster than the configured model "
-        "the tool moved", label="Velocity overshoot"),
-    _t2("peak_jerk_m_s3", "m/s³", F, LO,
-        "max ‖d³x/dt³‖ of the actual tool position over the window (Savitzky–Golay); a ramp of rise r gives "
-        "a model jerk ≈ F/(M r) at its corners", label="Peak jerk"),
-    _t2("effort_reduction_pct", "%", F, HI,
-        "100 (1 − E_admittance / E_stiff), E the operator's mean force over the pull distance (effort.csv)",
-        by="sdlrun.tasks.effort.run_effort_study", level="run", label="Human effort reduction",
-        missing="no effort study among the runs (effort.enabled)"),
-)
-
-# --- Table II's companions: the identification and the estimator's parts ---------------------
 INTERACTION = (
-    _t2("damping_ratio_method", "", T, NO, "log_decrement, fit, or n/a (no pulse)"),
-    _t2("damping_ratio_fit", "", F, NO, "ζ = B̂ / (2√(K̂ M̂)) of the least-squares fit F_m·u = M̂ Δẍ_u + B̂ Δẋ_u + "
+    _ix("damping_ratio_method", "", T, NO, "log_decrement, fit, or n/a (no pulse)"),
+    _ix("damping_ratio_fit", "", F, NO, "ζ = B̂ / (2√(K̂ M̂)) of the least-squares fit F_m·u = M̂ Δẍ_u + B̂ Δẋ_u + "
         "K̂ Δx_u over the window (samples within half a filter window of a force jump excluded)"),
-    _t2("damping_ratio_design", "", F, NO, "B_d / (2√(K_d M_d)) along u: the configured value",
+    _ix("damping_ratio_design", "", F, NO, "B_d / (2√(K_d M_d)) along u: the configured value",
         missing="never empty: the gains' value along the push axis (−y without a pulse)"),
-    _t2("identified_M_kg", "kg", F, NO, "the fitted M̂"),
-    _t2("identified_B_Ns_m", "N s/m", F, NO, "the fitted B̂"),
-    _t2("identified_K_N_m", "N/m", F, NO, "the fitted K̂"),
-    _t2("deviation_overshoot_pct", "%", F, LO,
+    _ix("identified_M_kg", "kg", F, NO, "the fitted M̂"),
+    _ix("identified_B_Ns_m", "N s/m", F, NO, "the fitted B̂"),
+    _ix("identified_K_N_m", "N/m", F, NO, "the fitted K̂"),
+    _ix("deviation_overshoot_pct", "%", F, LO,
         "100 (max Δ_u before release / Δ_u at release − 1), ≥ 0: the step overshoot when the pulse lasts "
         "until the response settles"),
-    _t2("force_work_J", "J", F, NO, "∫ F_a · ẋ dt over the window: work the push does on the tool"),
-    _t2("peak_speed_m_s", "m/s", F, NO, "max |Δẋ · u| over the window"),
-    _t2("model_peak_speed_m_s", "m/s", F, NO,
+    _ix("force_work_J", "J", F, NO, "∫ F_a · ẋ dt over the window: work the push does on the tool"),
+    _ix("peak_speed_m_s", "m/s", F, NO, "max |Δẋ · u| over the window"),
+    _ix("model_peak_speed_m_s", "m/s", F, NO,
         "the same for the closed-form model (eq10, x_d fixed) driven by the logged F_a"),
 )
 
