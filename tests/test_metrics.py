@@ -137,7 +137,7 @@ def test_log_decrement_and_overshoot_helpers():
     assert log_decrement_zeta(t, x, v, 0.0, 1e-4) == pytest.approx(zeta, rel=0.02)
     assert math.isnan(log_decrement_zeta(t, np.exp(-t), -np.exp(-t), 0.0, 1e-4))  # no oscillation
     assert deviation_overshoot_pct(np.array([0, 1.2, 1.0]), np.array([0, 1, 2]), 2.5) == pytest.approx(20)
-    assert velocity_overshoot_pct(0.9, 1.0) == 0.0
+    assert velocity_overshoot_pct(0.9, 1.0) == pytest.approx(-10.0)  # signed: slower than the model
 
 
 def test_no_pulse_gives_nan_with_design_zeta():

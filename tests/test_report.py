@@ -253,5 +253,6 @@ def test_table2_says_how_many_interacting_trials_lack_a_settling_time(tmp_path):
                       "settling_time_s": [1.5, np.nan, 1.7], "recovery_time_s": [1.2, 1.3, 1.25]})
     rows = {r.key: r for r in table2([SimRun(tmp_path, exp, m, None, None)], load_reference())}
     assert rows["settling_time_s"].ours == "1.60 ± 0.14 (n=2 of 3; 1 not settled)"
-    assert "1 of 3 trials: outside the settling band" in rows["settling_time_s"].model_note
+    note = rows["settling_time_s"].model_note
+    assert "1 of 3 trials: still moving beyond the settling band at the end of the log" in note
     assert rows["recovery_time_s"].ours == "1.250 ± 0.050 (n=3)"

@@ -14,8 +14,9 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
+from sdlrun.core.identify import identify_integral
 from sdlrun.core.model import predict_response, settling_time_after
-from sdlrun.core.signals import savgol_derivatives
+from sdlrun.core.segments import piece_starts, piecewise_derivatives
 
 __all__ = ["ClosedForm", "DeviationExtent", "InteractionMetrics", "MetricSettings", "damping_ratio_from_gains",
            "deviation_extent", "deviation_overshoot_pct", "energy_dissipated_J",
@@ -36,6 +37,8 @@ class MetricSettings:
     settling_band: float
     band_floor_m: float
     force_threshold_N: float
+    noise_band_sigmas: float  # the settling band is at least this many σ of the deviation at rest
+    final_window_s: float  # the final value: the median deviation over this last stretch of the window
 
 
 def pulse_window(t_s: np.ndarray, F_N: np.ndarray, threshold_N: float) -> tuple[float, float] | None:
@@ -125,10 +128,11 @@ def force_work_J(t_s, F_N, v_m_s) -> float:
 
 
 def velocity_overshoot_pct(peak_speed_m_s: float, model_peak_speed_m_s: float) -> float:
-    """max(0, 100 (v_peak / v_model − 1)): how much faster than the closed-form model the tool moved."""
-    if not model_peak_speed_m_s > 0:
+    """100 (v_peak / v_model − 1), signed: how much faster (> 0) or slower (< 0) than the closed-form
+    model the tool moved (never clipped: a clip at zero turns noise scatter into a bias)."""
+    if not model_peak_speed_m_s > 0 or not math.isfinite(peak_speed_m_s):
         return NAN
-    return max(0.0, 100.0 * (peak_speed_m_s / model_peak_speed_m_s - 1.0))
+    return 100.0 * (peak_speed_m_s / model_peak_speed_m_s - 1.0)
 
 
 def deviation_overshoot_pct(x_u_m, t_s, t_release_s: float) -> float:
@@ -142,15 +146,6 @@ def deviation_overshoot_pct(x_u_m, t_s, t_release_s: float) -> float:
     if abs(level) < 1e-9:
         return NAN
     return max(0.0, 100.0 * (float(np.max(xb * np.sign(level))) / abs(level) - 1.0))
-
-
-def _smooth_jumps_mask(F_u: np.ndarray, half_window: int) -> np.ndarray:
-    """False within half a filter window of a force jump (> 10 % of peak in one sample)."""
-    ok = np.ones(F_u.size, bool)
-    peak = float(np.max(np.abs(F_u))) if F_u.size else 0.0
-    for j in np.nonzero(np.abs(np.diff(F_u)) > 0.1 * peak)[0]:
-        ok[max(0, j - half_window):j + half_window + 2] = False
-    return ok
 
 
 @dataclass
@@ -176,6 +171,9 @@ class InteractionMetrics:
     model_peak_speed_m_s: float = NAN
     velocity_overshoot_pct: float = NAN
     peak_jerk_m_s3: float = NAN
+    jerk_noise_floor_m_s3: float = NAN
+    tool_tracking_error_mm: float = NAN
+    settling_band_mm: float = NAN
 
     def row(self) -> dict:
         """The metrics as {name: value}, in field order."""
@@ -228,14 +226,59 @@ def _contiguous_span(mask: np.ndarray) -> slice:
     return slice(int(idx[0]), int(idx[-1]) + 1) if idx.size else slice(0, 0)
 
 
+def settling_from_final(t_s, dev_m, valid, t_release_s: float, band_m: float, final_window_s: float) -> float:
+    """Settling time after release relative to the final value (python-control's ``step_info`` and
+    MATLAB's convention): with Δ_f the median of the (filtered) deviation Δ (n, 3) over the last
+    ``final_window_s`` of the valid samples, the time from release after which ‖Δ − Δ_f‖ ≤ band
+    holds to the end (s). nan (censored: not settled within the log) when the final stretch itself
+    spreads beyond the band, or when the last valid sample is outside it."""
+    t, d = np.asarray(t_s, float), np.asarray(dev_m, float)
+    ok = np.asarray(valid, bool) & np.all(np.isfinite(d), axis=1)
+    idx = np.nonzero(ok)[0]
+    if idx.size < 2:
+        return NAN
+    tail = idx[t[idx] >= t[idx[-1]] - final_window_s]
+    final = np.median(d[tail], axis=0)
+    e = np.linalg.norm(d - final, axis=1)
+    if float(np.max(e[tail])) > band_m:
+        return NAN
+    outside = idx[(t[idx] >= t_release_s) & (e[idx] > band_m)]
+    if outside.size == 0:
+        return 0.0
+    nxt = idx[idx > outside[-1]]
+    return float(t[nxt[0]] - t_release_s) if nxt.size else NAN
+
+
+def rest_spread_m(dev_m: np.ndarray) -> float:
+    """σ of the deviation at rest: the RMS distance √(mean ‖Δ − Δ̄‖²) of the samples (n, 3) from their mean
+    (m); for isotropic noise of σ per axis, √3 σ."""
+    d = np.asarray(dev_m, float)
+    return float(np.sqrt(np.mean(np.sum((d - d.mean(axis=0)) ** 2, axis=1)))) if len(d) else 0.0
+
+
+def pooled_spread_m(groups: list[np.ndarray]) -> float:
+    """:func:`rest_spread_m` pooled over groups of samples (each about its own mean; groups of ≤ 10
+    samples ignored): √(Σ nᵢ σᵢ² / Σ nᵢ); 0 without any group."""
+    groups = [g for g in groups if len(g) > 10]
+    n = sum(len(g) for g in groups)
+    return math.sqrt(sum(len(g) * rest_spread_m(g) ** 2 for g in groups) / n) if n else 0.0
+
+
+def _rms(r: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.sum(r * r, axis=1)))) if len(r) else NAN
+
+
 def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: MetricSettings,
-                        mask=None) -> InteractionMetrics:
-    """The Table II per-trial metrics of one logged execution (:class:`InteractionMetrics`).
+                        mask=None, breaks=None, xcmd_m=None) -> InteractionMetrics:
+    """The Table II per-trial metrics of one logged execution (:class:`InteractionMetrics`;
+    definitions in docs/metrics.md).
 
     Inputs are the timeseries.csv columns: t_s (n,), x_m, xd_m, F_applied_N (ground-truth push),
-    F_meas_N (sensor estimate, what the controller saw), each (n, 3), base frame; ``gains`` has
-    diagonal M, B, K (3,). ``mask`` (n,) bool selects the samples where the admittance was live
-    (their contiguous span is used). Without a pulse every value is nan except the design ζ.
+    F_meas_N (sensor estimate, what the controller saw), xcmd_m (the commanded position, optional),
+    each (n, 3), base frame; ``gains`` has diagonal M, B, K (3,). ``mask`` (n,) bool selects the
+    samples where the admittance was live (their contiguous span is used); ``breaks`` (n,) bool marks
+    samples that start a new segment. Derivatives never cross a segment start or a jump of x_d
+    (:mod:`sdlrun.core.segments`). Without a pulse every value is nan except the design ζ.
     """
     M, B, K = (np.asarray(v, float) for v in (gains.M, gains.B, gains.K))
     out = InteractionMetrics()
@@ -254,35 +297,58 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     onset, release = win
     dt = float(np.median(np.diff(t)))
     dev = x - xd
-    dx_s, dv, da = savgol_derivatives(dev, dt, s.savgol_window_s, s.savgol_polyorder, (0, 1, 2))
-    v_x, jerk = savgol_derivatives(x, dt, s.savgol_window_s, s.savgol_polyorder, (1, 3))
+    starts = piece_starts(xd, None if breaks is None else np.asarray(breaks, bool)[span])
+    (dx_s, dv, da, dj), ok = piecewise_derivatives(dev, dt, s.savgol_window_s, s.savgol_polyorder, (0, 1, 2, 3),
+                                                   starts)
+    Fm_at = force_at_samples(Fm)
+    (Fm_s,), _ = piecewise_derivatives(Fm_at, dt, s.savgol_window_s, s.savgol_polyorder, (0,), starts)
     dnorm = np.linalg.norm(dev, axis=1)
     out.recovery_time_s = settling_time_after(t, dnorm, release, s.recovery_band, s.band_floor_m)
-    settle = settling_time_after(t, dnorm, release, s.settling_band, s.band_floor_m)
+    # at rest: before the push, less a filter window (whose fits already see the push's start), and the
+    # final stretch when it lies after the release (pooled: each about its own mean)
+    rest = ok & (t < onset - s.savgol_window_s)
+    # the final stretch: final_window_s, at most the last third of what follows the release (a log that
+    # ends soon after the push keeps a stretch that has settled)
+    tail_s = min(s.final_window_s, (t[-1] - release) / 3.0)
+    tail = ok & (t >= t[-1] - tail_s) & (t > release)
+    sigma = pooled_spread_m([dx_s[rest], dx_s[tail]])
+    peak = float(np.nanmax(np.linalg.norm(dx_s[ok], axis=1))) if ok.any() else 0.0
+    band = max(s.settling_band * peak, s.noise_band_sigmas * sigma, s.band_floor_m)
+    out.settling_band_mm = 1000 * band
+    settle = settling_from_final(t, dx_s, ok, release, band, tail_s)
     out.settling_time_s = settle
     end = release + settle if math.isfinite(settle) else t[-1]
     W = (t >= onset) & (t <= end + 1e-12)
+    Wok = W & ok
     u = force_axis(Fa[W])
-    Fm = force_at_samples(Fm)
-    out.force_tracking_rmse_N = force_tracking_rmse_N(Fm[W], dev[W], dv[W], da[W], M, B, K)
-    Fu, xu, vu, au = Fm @ u, dev @ u, dv @ u, da @ u
-    half = int(round(s.savgol_window_s / dt)) // 2
-    ok = W & _smooth_jumps_mask(Fu, half)
-    Mi, Bi, Ki = identify_second_order(Fu[ok], xu[ok], vu[ok], au[ok])
+    out.force_tracking_rmse_N = force_tracking_rmse_N(Fm_s[Wok], dx_s[Wok], dv[Wok], da[Wok], M, B, K)
+    if xcmd_m is not None:
+        out.tool_tracking_error_mm = 1000 * _rms((x - np.asarray(xcmd_m, float)[span])[W])
+    # identification over the window, on the stretch between reference jumps that holds the onset
+    # (no derivative: core.identify)
+    bounds = np.r_[0, piece_starts(xd), t.size]  # the model holds across a segment change, not across a jump
+    j = int(np.searchsorted(bounds, int(np.argmax(t >= onset)), side="right")) - 1
+    k = np.arange(t.size)
+    P = W & (k >= bounds[j]) & (k < bounds[j + 1])
+    Mi, Bi, Ki = identify_integral(t[P], (Fm @ u)[P], (dev @ u)[P])
     out.identified_M_kg, out.identified_B_Ns_m, out.identified_K_N_m = Mi, Bi, Ki
     z_fit = damping_ratio_from_gains(Mi, Bi, Ki)
-    z_log = log_decrement_zeta(t[W], (dx_s @ u)[W], vu[W], release, s.band_floor_m)
+    vu = dv @ u
+    z_log = log_decrement_zeta(t[Wok], (dx_s @ u)[Wok], vu[Wok], release, s.band_floor_m)
     out.damping_ratio_fit = z_fit
     out.damping_ratio, out.damping_ratio_method = (z_log, "log_decrement") if math.isfinite(z_log) \
         else (z_fit, "fit")
-    out.deviation_overshoot_pct = deviation_overshoot_pct(xu[W], t[W], release)
-    out.energy_dissipated_J = energy_dissipated_J(t[W], dv[W], B)
-    out.force_work_J = force_work_J(t[W], Fa[W], v_x[W])
+    out.deviation_overshoot_pct = deviation_overshoot_pct((dev @ u)[W], t[W], release)
+    out.energy_dissipated_J = energy_dissipated_J(t[W], np.where(ok[:, None], dv, 0.0)[W], B)
+    (v_x,), _ = piecewise_derivatives(x, dt, s.savgol_window_s, s.savgol_polyorder, (1,), starts)
+    out.force_work_J = force_work_J(t[W], Fa[W], np.where(ok[:, None], v_x, 0.0)[W])
     v_model = predict_response(M, B, K, t, Fa)[1]
-    out.peak_speed_m_s = float(np.max(np.abs(vu[W])))
+    out.peak_speed_m_s = float(np.max(np.abs(vu[Wok]))) if Wok.any() else NAN
     out.model_peak_speed_m_s = float(np.max(np.abs((v_model @ u)[W])))
     out.velocity_overshoot_pct = velocity_overshoot_pct(out.peak_speed_m_s, out.model_peak_speed_m_s)
-    out.peak_jerk_m_s3 = float(np.max(np.linalg.norm(jerk[W], axis=1)))
+    jn = np.linalg.norm(dj, axis=1)
+    out.peak_jerk_m_s3 = float(np.max(jn[Wok])) if Wok.any() else NAN
+    out.jerk_noise_floor_m_s3 = float(np.max(jn[rest])) if rest.sum() > 10 else NAN  # before the push
     return out
 
 

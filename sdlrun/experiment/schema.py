@@ -607,6 +607,12 @@ class MetricsConfig(_Model):
     settling_band: float = Field(0.02, gt=0.0, lt=1.0, description="settling: the same with this share")
     band_floor_m: NonNegFloat = Field(0.002, description="absolute floor of both bands")
     force_threshold_N: PosFloat = Field(0.5, description="pulse onset and release: applied force above this")
+    noise_band_sigmas: NonNegFloat = Field(
+        3.0, le=100.0, description="settling band at least this many σ of the filtered deviation at rest (before "
+        "the push and over the final stretch: sensor noise and drift)")
+    final_window_s: PosFloat = Field(
+        2.0, le=60.0, description="settling's final value: the median deviation over this last stretch of the "
+        "interaction window (s; at most the last third after the release), whose spread joins the rest's")
 
 
 

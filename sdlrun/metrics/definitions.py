@@ -15,6 +15,7 @@ __all__ = ["ALL", "CONSOLE", "PATTERNS", "RECORD", "SWEEP", "SWEEP_FIGURE", "TAB
 F, INT, B, T = Kind.FLOAT, Kind.INT, Kind.BOOL, Kind.TEXT
 LO, HI, NO = Better.LOWER, Better.HIGHER, Better.NONE
 _INTER = "sdlrun.core.metrics.interaction_metrics"
+_IDENT = "sdlrun.core.identify.identify_integral"
 _EXTENT = "sdlrun.core.metrics.deviation_extent"
 _LOOK = "sdlrun.tasks.grasp_look.observe"
 _TARGETS = "sdlrun.tasks.grasp.GraspTrial.targets"
@@ -29,9 +30,9 @@ def _t2(name, unit, kind, better, doc, **kw) -> Metric:
                   missing=kw.pop("missing", _NO_PULSE), **kw)
 
 
-def _ix(name, unit, kind, better, doc, **kw) -> Metric:
+def _ix(name, unit, kind, better, doc, by=_INTER, missing=_NO_PULSE) -> Metric:
     """A companion of Table II computed by the same estimator (not a row of the paper's table)."""
-    return Metric(name, unit, Table.OTHER, kind, better, _INTER, doc, missing=kw.pop("missing", _NO_PULSE), **kw)
+    return Metric(name, unit, Table.OTHER, kind, better, by, doc, missing=missing)
 
 
 def _o(name, unit, kind, better, by, doc, **kw) -> Metric:
@@ -50,9 +51,10 @@ RECORD = (
 # --- Table II (per trial unless level="run"), in the paper's order ---------------------------
 TABLE_II = (
     _t2("force_tracking_rmse_N", "N", F, LO,
-        "√(mean over the window of ‖F_m − (M_d Δẍ + B_d Δẋ + K_d Δx)‖²): how far the realised motion is from "
-        "the configured mass-spring-damper, in force units (sensitive to the differentiator at the pulse's "
-        "corners and to sensor noise; the closed-form column shows the estimator's own floor)",
+        "√(mean over the window of ‖F̃_m − (M_d Δẍ + B_d Δẋ + K_d Δx̃)‖²), F̃_m the measured force through the "
+        "same Savitzky–Golay filter as the derivatives: the admittance model's force residual, how far the "
+        "realised motion is from the configured mass-spring-damper in force units (no force reference is "
+        "tracked; the closed-form column shows the estimator's own floor)",
         label="Force tracking error (RMSE)"),
     _t2("max_deviation_cm", "cm", F, LO,
         "max ‖x − x_d‖ (whole trial for hold, the interaction phases for grasp)", by=_EXTENT,
@@ -63,24 +65,26 @@ TABLE_II = (
         censored="not recovered", label="Recovery time",
         missing="no pulse, or outside the recovery band at the end of the interaction window (censored)"),
     _t2("settling_time_s", "s", F, LO,
-        "as recovery_time_s with settling_band = 2 % (same floor); sensitive to any static offset after "
-        "the push (a tare error or drift of δ N leaves δ/K_d m)",
+        "from release until the filtered deviation stays within settling_band_mm of its final value (the "
+        "median over the last metrics.final_window_s), the band max(2 % of the peak, noise_band_sigmas · σ "
+        "at rest before the push, band_floor_m) (python-control's step_info convention)",
         censored="not settled", label="Settling time",
-        missing="no pulse, or outside the settling band at the end of the interaction window (sensor "
-                "noise, bias and drift move a compliant arm by F/K_d) (censored)"),
+        missing="no pulse, or still moving beyond the settling band at the end of the log (censored)"),
     _t2("damping_ratio", "", F, NO,
         "identified ζ: the logarithmic decrement of the free response after release when it oscillates "
-        "(consecutive extrema above the floor on opposite sides of the equilibrium), else the least-squares "
-        "fit (damping_ratio_fit)", label="Damping ratio"),
+        "(consecutive extrema above the floor on opposite sides of the equilibrium), else B̂/(2√(K̂M̂)) of the "
+        "identified model (damping_ratio_fit)", label="Damping ratio"),
     _t2("energy_dissipated_J", "J", F, NO,
         "∫ Σ_i B_d,i Δẋ_i² dt over the window (trapezoid): energy the target damper dissipates",
         label="Energy dissipation"),
-    _t2("velocity_overshoot_pct", "%", F, LO,
-        "max(0, 100 (peak_speed_m_s / model_peak_speed_m_s − 1)): how much faster than the configured model "
-        "the tool moved", label="Velocity overshoot"),
+    _t2("velocity_overshoot_pct", "%", F, NO,
+        "100 (peak_speed_m_s / model_peak_speed_m_s − 1), signed (never clipped): how much faster (> 0) or "
+        "slower than the configured model the tool moved", label="Velocity overshoot"),
     _t2("peak_jerk_m_s3", "m/s³", F, LO,
-        "max ‖d³x/dt³‖ of the actual tool position over the window (Savitzky–Golay); a ramp of rise r gives "
-        "a model jerk ≈ F/(M r) at its corners", label="Peak jerk"),
+        "max ‖d³Δ/dt³‖ of the deviation from the current reference over the window (Savitzky–Golay, piece by "
+        "piece: never across a reference jump or a segment change; the plan's own motion excluded); a ramp "
+        "of rise r gives a model jerk ≈ F/(M r) at its corners; beside it jerk_noise_floor_m_s3",
+        label="Peak jerk"),
     _t2("effort_reduction_pct", "%", F, HI,
         "100 (1 − E_admittance / E_stiff), E the operator's mean force over the pull distance (effort.csv)",
         by="sdlrun.tasks.effort.run_effort_study", level="run", label="Human effort reduction",
@@ -90,13 +94,14 @@ TABLE_II = (
 # --- Table II's companions: the identification and the estimator's parts ---------------------
 INTERACTION = (
     _ix("damping_ratio_method", "", T, NO, "log_decrement, fit, or n/a (no pulse)"),
-    _ix("damping_ratio_fit", "", F, NO, "ζ = B̂ / (2√(K̂ M̂)) of the least-squares fit F_m·u = M̂ Δẍ_u + B̂ Δẋ_u + "
-        "K̂ Δx_u over the window (samples within half a filter window of a force jump excluded)"),
+    _ix("damping_ratio_fit", "", F, NO, "ζ = B̂ / (2√(K̂ M̂)) of the identified model (identified_M_kg, ...)"),
     _ix("damping_ratio_design", "", F, NO, "B_d / (2√(K_d M_d)) along u: the configured value",
         missing="never empty: the gains' value along the push axis (−y without a pulse)"),
-    _ix("identified_M_kg", "kg", F, NO, "the fitted M̂"),
-    _ix("identified_B_Ns_m", "N s/m", F, NO, "the fitted B̂"),
-    _ix("identified_K_N_m", "N/m", F, NO, "the fitted K̂"),
+    _ix("identified_M_kg", "kg", F, NO, "M̂ of the least-squares fit of the twice-integrated model ∫∫F_m·u = "
+        "M̂ Δ_u + B̂ ∫Δ_u + K̂ ∫∫Δ_u + c₀ + c₁t over the window, between reference jumps (no derivative: "
+        "unbiased at ζ ≫ 1)", by=_IDENT),
+    _ix("identified_B_Ns_m", "N s/m", F, NO, "the fitted B̂ (as identified_M_kg)", by=_IDENT),
+    _ix("identified_K_N_m", "N/m", F, NO, "the fitted K̂ (as identified_M_kg)", by=_IDENT),
     _ix("deviation_overshoot_pct", "%", F, LO,
         "100 (max Δ_u before release / Δ_u at release − 1), ≥ 0: the step overshoot when the pulse lasts "
         "until the response settles"),
@@ -104,6 +109,13 @@ INTERACTION = (
     _ix("peak_speed_m_s", "m/s", F, NO, "max |Δẋ · u| over the window"),
     _ix("model_peak_speed_m_s", "m/s", F, NO,
         "the same for the closed-form model (eq10, x_d fixed) driven by the logged F_a"),
+    _ix("jerk_noise_floor_m_s3", "m/s³", F, NO, "the same jerk estimate over the samples at rest before the "
+        "push: what noise alone gives", missing="fewer than 10 samples at rest before the push"),
+    _ix("tool_tracking_error_mm", "mm", F, LO, "√(mean over the window of ‖x − x_cmd‖²): how far the tool was "
+        "from the commanded position x_cmd = x_d + Δx_adm (eq13)",
+        missing="no pulse, or no commanded position logged"),
+    _ix("settling_band_mm", "mm", F, NO, "the settling band used: max(settling_band · peak ‖Δ̃‖, "
+        "noise_band_sigmas · σ at rest, band_floor_m)"),
 )
 
 # --- Table I (run level: pooled over the report's runs) ---------------------------------------

@@ -24,8 +24,10 @@ def interaction_span(log: ControlLog) -> slice:
 
 def log_interaction_metrics(log: ControlLog, gains, settings: MetricSettings) -> InteractionMetrics:
     """The Table II per-trial metrics of a log (:func:`~sdlrun.core.metrics.interaction_metrics`)."""
+    phase = log.phase
+    breaks = np.r_[False, phase[1:] != phase[:-1]]  # a segment of another phase starts
     return interaction_metrics(log.t_s, log.x, log.x_d, log.f_ext, log.f_meas, gains, settings,
-                               mask=log.in_phases(INTERACTION_PHASES))
+                               mask=log.in_phases(INTERACTION_PHASES), breaks=breaks, xcmd_m=log.x_cmd)
 
 
 def _bools(values) -> np.ndarray:

@@ -72,4 +72,5 @@ def metric_settings(exp: Experiment) -> MetricSettings:
     m = exp.metrics
     return MetricSettings(savgol_window_s=m.savgol_window_s, savgol_polyorder=m.savgol_polyorder,
                           recovery_band=m.recovery_band, settling_band=m.settling_band, band_floor_m=m.band_floor_m,
-                          force_threshold_N=m.force_threshold_N)
+                          force_threshold_N=m.force_threshold_N, noise_band_sigmas=m.noise_band_sigmas,
+                          final_window_s=m.final_window_s)
