@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-__all__ = ["identify_integral"]
+__all__ = ["identify_integral", "scaled_lstsq"]
 
 NAN = math.nan
 
@@ -42,12 +42,18 @@ def identify_integral(t_s, F_N, x_m) -> tuple[float, float, float]:
     I2 = _cumtrapz(I1, t)  # I1 is piecewise linear under ZOH: exact
     X1 = _cumtrapz(x, t)
     X2 = _cumtrapz(X1, t)
-    A = np.column_stack([x, X1, X2, np.ones_like(t), t])
+    theta = scaled_lstsq(np.column_stack([x, X1, X2, np.ones_like(t), t]), I2)
+    if theta is None:
+        return (NAN, NAN, NAN)
+    M, B, K = theta[:3]
+    return float(M), float(B), float(K)
+
+
+def scaled_lstsq(A: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+    """argmin ‖A θ − b‖₂ with A's columns scaled to unit norm for conditioning; None when a column is
+    zero or A is rank-deficient."""
     scale = np.linalg.norm(A, axis=0)
     if np.any(scale == 0):
-        return (NAN, NAN, NAN)
-    theta, _, rank, _ = np.linalg.lstsq(A / scale, I2, rcond=None)
-    if rank < 5:
-        return (NAN, NAN, NAN)
-    M, B, K = (theta / scale)[:3]
-    return float(M), float(B), float(K)
+        return None
+    theta, _, rank, _ = np.linalg.lstsq(A / scale, b, rcond=None)
+    return theta / scale if rank == A.shape[1] else None

@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
-from sdlrun.core.identify import identify_integral
+from sdlrun.core.identify import identify_integral, scaled_lstsq
 from sdlrun.core.model import predict_response, settling_time_after
 from sdlrun.core.segments import piece_starts, piecewise_derivatives
 
@@ -74,13 +74,10 @@ def identify_second_order(F_N, x_m, v_m_s, a_m_s2) -> tuple[float, float, float]
     f = np.asarray(F_N, float)
     if A.shape[0] < 3 or not np.all(np.isfinite(A)):
         return (NAN, NAN, NAN)
-    scale = np.linalg.norm(A, axis=0)
-    if np.any(scale == 0):
+    theta = scaled_lstsq(A, f)
+    if theta is None:
         return (NAN, NAN, NAN)
-    theta, _, rank, _ = np.linalg.lstsq(A / scale, f, rcond=None)
-    if rank < 3:
-        return (NAN, NAN, NAN)
-    M, B, K = theta / scale
+    M, B, K = theta
     return float(M), float(B), float(K)
 
 
