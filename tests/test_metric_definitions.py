@@ -145,3 +145,25 @@ def test_jerk_noise_floor_is_zero_at_a_clean_rest_and_velocity_overshoot_is_sign
     assert m.jerk_noise_floor_m_s3 < 1e-6
     slow = interaction_metrics(t, 0.9 * x, np.zeros_like(x), F, F, g, replace(SETTINGS))
     assert slow.velocity_overshoot_pct == pytest.approx(-10.0, abs=0.5)
+
+
+def test_window_mean_factor_corrects_the_spread_of_correlated_motion():
+    from sdlrun.core.metrics import slow_time_constant_s, window_mean_factor
+
+    assert window_mean_factor(1.0, 0.0) == 1.0 and window_mean_factor(1.0, math.inf) == 1.0
+    assert window_mean_factor(100.0, 0.36) == pytest.approx(1 - 2 * 0.36 / 100, rel=1e-3)  # long window: 1 − 2τ/L
+    assert slow_time_constant_s(5.0, 50.0, 100.0) == pytest.approx(1 / 2.7639, rel=1e-3)  # poles −2.764, −7.236
+    assert slow_time_constant_s(5.0, 10.0, 100.0) == pytest.approx(1 / 1.0, rel=1e-6)  # ζω_n = B/2M
+    # an AR(1) process of σ = 1 mm and τ_c = 0.36 s seen through 1 s windows: s² keeps ~52 %; corrected, ~σ
+    rng = np.random.default_rng(2)
+    a = math.exp(-T / 0.36)
+    n, reps = int(1.0 / T), 400
+    e = rng.normal(0.0, 1e-3 * math.sqrt(1 - a * a), (reps, n + 2000, 3))
+    x = np.zeros_like(e)
+    for k in range(1, x.shape[1]):
+        x[:, k] = a * x[:, k - 1] + e[:, k]
+    windows = x[:, -n:]
+    raw = math.sqrt(np.mean([rest_spread_m(w) ** 2 for w in windows]))
+    fixed = math.sqrt(np.mean([pooled_spread_m([w], T, 0.36) ** 2 for w in windows]))
+    assert raw < 0.8 * math.sqrt(3) * 1e-3
+    assert fixed == pytest.approx(math.sqrt(3) * 1e-3, rel=0.1)

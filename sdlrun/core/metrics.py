@@ -253,12 +253,43 @@ def rest_spread_m(dev_m: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.sum((d - d.mean(axis=0)) ** 2, axis=1)))) if len(d) else 0.0
 
 
-def pooled_spread_m(groups: list[np.ndarray]) -> float:
+def window_mean_factor(window_s: float, correlation_s: float) -> float:
+    """The share of a stationary process's variance that its sample variance about the window mean
+    keeps, for an exponential autocorrelation ρ(τ) = e^{−|τ|/τ_c} sampled densely over a window L:
+
+        E[s²] / σ² = 1 − g(L/τ_c),   g(r) = (2/r) (1 − (1 − e^{−r}) / r)
+
+    (1 for white noise, τ_c → 0; → 0 as the window shrinks to a correlation time). Clamped to
+    [0.2, 1] so a short window never inflates an estimate more than √5 times."""
+    if not correlation_s > 0 or not math.isfinite(correlation_s):
+        return 1.0
+    r = window_s / correlation_s
+    if r <= 0:
+        return 0.2
+    g = (2.0 / r) * (1.0 - (1.0 - math.exp(-r)) / r)
+    return min(1.0, max(0.2, 1.0 - g))
+
+
+def pooled_spread_m(groups: list[np.ndarray], dt_s: float = 0.0, correlation_s: float = 0.0) -> float:
     """:func:`rest_spread_m` pooled over groups of samples (each about its own mean; groups of ≤ 10
-    samples ignored): √(Σ nᵢ σᵢ² / Σ nᵢ); 0 without any group."""
+    samples ignored): √(Σ nᵢ σᵢ² / cᵢ / Σ nᵢ), cᵢ = :func:`window_mean_factor` of the group's
+    duration nᵢ·dt_s and the motion's correlation time (1: no correction); 0 without any group."""
     groups = [g for g in groups if len(g) > 10]
     n = sum(len(g) for g in groups)
-    return math.sqrt(sum(len(g) * rest_spread_m(g) ** 2 for g in groups) / n) if n else 0.0
+    if not n:
+        return 0.0
+    var = sum(len(g) * rest_spread_m(g) ** 2 / window_mean_factor(len(g) * dt_s, correlation_s) for g in groups)
+    return math.sqrt(var / n)
+
+
+def slow_time_constant_s(M: float, B: float, K: float) -> float:
+    """1 / the slowest decay rate of M s² + B s + K (s): the correlation time of the noise-driven
+    motion of the target dynamics (the slow real pole when overdamped, 1/(ζ ω_n) when not); inf
+    without a spring."""
+    if not (M > 0 and K > 0):
+        return math.inf
+    rate = min(abs(r.real) for r in np.roots([M, B, K]))
+    return 1.0 / rate if rate > 0 else math.inf
 
 
 def _rms(r: np.ndarray) -> float:
@@ -308,7 +339,9 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     # ends soon after the push keeps a stretch that has settled)
     tail_s = min(s.final_window_s, (t[-1] - release) / 3.0)
     tail = ok & (t >= t[-1] - tail_s) & (t > release)
-    sigma = pooled_spread_m([dx_s[rest], dx_s[tail]])
+    # σ from stretches of a few correlation times is biased low: corrected with the target's slow pole
+    tau_c = slow_time_constant_s(*(float(u0**2 @ g) for g in (M, B, K)))
+    sigma = pooled_spread_m([dx_s[rest], dx_s[tail]], dt, tau_c)
     peak = float(np.nanmax(np.linalg.norm(dx_s[ok], axis=1))) if ok.any() else 0.0
     band = max(s.settling_band * peak, s.noise_band_sigmas * sigma, s.band_floor_m)
     out.settling_band_mm = 1000 * band
