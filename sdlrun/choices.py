@@ -31,6 +31,7 @@ class Outcome(StrEnum):
     IK_FAILED = "ik_failed"
     PLAN_FAILED = "plan_failed"
     PROTECTIVE_STOP = "protective_stop"
+    UNSTABLE = "unstable"  #: the stability guard ended the execution (a growing or sustained oscillation)
     GRASP_FAILED = "grasp_failed"
     ERROR = "error"  #: the trial's software raised (exit code 1)
 

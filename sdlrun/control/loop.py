@@ -46,6 +46,7 @@ from sdlrun.control.protocols import ForceSource, Monitor, Reference
 from sdlrun.core.admittance import AdmittanceFilter, AdmittanceGains
 from sdlrun.core.constants import GRAVITY_WORLD_M_S2
 from sdlrun.core.ft_sensor import FTSensorModel, FTSensorSpec
+from sdlrun.core.oscillation import OscillationGuard
 from sdlrun.core.wrench import WristForceEstimator
 from sdlrun.robot.model import ArmModel
 from sdlrun.sim.protocol import WorldLike
@@ -82,6 +83,8 @@ class ControlSettings:
     latency_s: float  # actuation latency
     settle_s: float
     tare_s: float
+    stability_amplitude_N: float | None  # the stability guard's threshold (None: no guard)
+    stability_min_frequency_hz: float
 
 
 class SegmentOutcome(StrEnum):
@@ -90,6 +93,7 @@ class SegmentOutcome(StrEnum):
     OK = "ok"  #: ran its full duration
     STOPPED = "stopped"  #: its monitor ended it (the reason says why)
     PROTECTIVE_STOP = "protective_stop"  #: force, torque or velocity limit
+    UNSTABLE = "unstable"  #: the stability guard saw a growing or sustained oscillation
     ERROR = "error"  #: a non-finite state or torque
 
 
@@ -135,6 +139,9 @@ class AdmittanceExecutor:
                                    self._pid).packed()
         self._pid_state = PidState()
         self._vc_prev: np.ndarray | None = None
+        #: the stability guard (None: off), fed where the admittance is live
+        self.guard = None if settings.stability_amplitude_N is None else OscillationGuard(
+            self.T, settings.stability_amplitude_N, settings.stability_min_frequency_hz)
         self._k = 0  # control steps logged so far (the clock is k T)
         #: time.monotonic() past which a segment ends as ERROR ("timeout: ..."); None: no guard
         self.deadline_monotonic: float | None = None
@@ -201,6 +208,9 @@ class AdmittanceExecutor:
         stop_N = s.protective_stop_N if stop_N is None else stop_N
         stop2 = stop_N**2
         frozen = self.adm.dx_m.copy()
+        guard = self.guard if admittance else None
+        if self.guard is not None and not admittance:
+            self.guard.reset()  # a frozen segment's contact forces never count as an oscillation
         k0 = self._k
         outcome, reason, k_done = SegmentOutcome.OK, "completed", n
         for k in range(n):
@@ -233,6 +243,11 @@ class AdmittanceExecutor:
                           f"({phase.name.lower()})")
                 k_done = k + 1
                 break
+            if guard is not None:
+                why = guard.update(t_abs, f_meas)
+                if why:
+                    outcome, reason, k_done = SegmentOutcome.UNSTABLE, f"{why} ({phase.name.lower()})", k + 1
+                    break
             if k % WALL_CHECK_STEPS == 0 and self._past_deadline():
                 outcome, reason, k_done = SegmentOutcome.ERROR, self._timeout_reason(t_abs), k + 1
                 break

@@ -35,6 +35,7 @@ from sdlrun.choices import (
     TimeseriesFormat,
 )
 from sdlrun.core.admittance import AdmittanceGains, check_discrete_stability, eq14_violation
+from sdlrun.core.joint_loop import joint_loop_radius
 from sdlrun.experiment.profiles import DEPTH_PROFILES, FT_PROFILES
 from sdlrun.robot import ur5e
 
@@ -475,6 +476,18 @@ class PIDConfig(_Model):
     kd: NonNegFloat = Field(0.0, description="derivative gain (dimensionless; times M(q))")
 
 
+class StabilityGuardConfig(_Model):
+    """The online stability guard: a growing or sustained oscillation of the measured force ends the
+    trial as ``unstable`` before the force limit (sdlrun/core/oscillation.py)."""
+
+    enabled: bool = Field(True, description="watch the measured force where the admittance is live")
+    amplitude_N: PosFloat = Field(
+        5.0, le=1000.0, description="an oscillation counts from this half-cycle amplitude (N; above sensor noise)")
+    min_frequency_hz: PosFloat = Field(
+        5.0, le=1000.0, description="only oscillations faster than this count (a push and the target's own "
+        "response are slower; Hz)")
+
+
 class ControllerConfig(_Model):
     """Admittance + DLS + joint PID loop (see docs/admittance.md)."""
 
@@ -503,6 +516,7 @@ class ControllerConfig(_Model):
         0.8, le=60.0, description="before execution: hold the start pose with the admittance off")
     tare_s: PosFloat = Field(0.5, description="the force sensor is tared over the last tare_s of the settle phase "
                              "(the offset's error is sigma/sqrt(n) of the sensor's noise)")
+    stability_guard: StabilityGuardConfig = StabilityGuardConfig()
 
     @model_validator(mode="after")
     def _tare_in_settle(self) -> ControllerConfig:
@@ -741,6 +755,16 @@ class Experiment(_Model):
         )
         if not ok:
             raise LocatedError(("controller", "rate_hz"), why)
+        c = self.controller
+        T = 1.0 / c.rate_hz
+        delay = int(round(c.latency_s * c.rate_hz))
+        if c.mode is ControlMode.PID:
+            rho = joint_loop_radius(c.pid.kp, c.pid.ki, T, delay)
+            if rho >= 1.0:
+                raise LocatedError(("controller", "pid", "kp"), (
+                    f"the joint velocity loop is unstable at {c.rate_hz:g} Hz with {delay} control period(s) of "
+                    f"actuation latency (spectral radius {rho:.3f} >= 1; kp*T = {c.pid.kp * T:.2f}): lower kp and ki, "
+                    "raise rate_hz or reduce controller.latency_s"))
         return self
 
     @property

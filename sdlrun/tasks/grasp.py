@@ -68,7 +68,8 @@ CLOSE_SETTLE_S = 0.2
 #: m the grasp closes above the point where the descent felt contact
 CONTACT_BACKOFF_M = 0.002
 #: the trial outcome of a segment that ended the trial
-_SEGMENT_FAILURES = {SegmentOutcome.PROTECTIVE_STOP: Outcome.PROTECTIVE_STOP, SegmentOutcome.ERROR: Outcome.ERROR}
+_SEGMENT_FAILURES = {SegmentOutcome.PROTECTIVE_STOP: Outcome.PROTECTIVE_STOP, SegmentOutcome.UNSTABLE: Outcome.UNSTABLE,
+                     SegmentOutcome.ERROR: Outcome.ERROR}
 _UP = np.array([0.0, 0.0, 1.0])  # the base frame's vertical (the base only yaws)
 
 

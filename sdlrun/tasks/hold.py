@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sdlrun.choices import Outcome
 from sdlrun.control.log import ControlLog
 from sdlrun.control.loop import AdmittanceExecutor
 from sdlrun.core.metrics import deviation_extent
@@ -68,4 +69,4 @@ def run_hold_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plot
         displacement_plot(res.log.t_s, dev, model, trial_dir / "displacement.png", res.log.phase)
     sim_s = res.steps / settings.rate_hz
     timing = {"build_s": t_build, "execute_s": t_exec, "real_time_factor": sim_s / t_exec if t_exec > 0 else None}
-    return TrialResult(trial, seed, res.outcome, res.reason, metrics, timing)
+    return TrialResult(trial, seed, Outcome(str(res.outcome)), res.reason, metrics, timing)

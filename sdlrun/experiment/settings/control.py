@@ -37,4 +37,6 @@ def control_settings(exp: Experiment) -> ControlSettings:
         latency_s=c.latency_s,
         settle_s=c.settle_s,
         tare_s=c.tare_s,
+        stability_amplitude_N=c.stability_guard.amplitude_N if c.stability_guard.enabled else None,
+        stability_min_frequency_hz=c.stability_guard.min_frequency_hz,
     )

@@ -1,0 +1,126 @@
+"""An online detector of a growing or sustained oscillation of the measured force: the signature of
+an admittance loop gone unstable (a sensor delay the inertia compensation cannot follow, a joint
+loop with too little margin), recognised before the force limit is reached. Pure Python, per
+control period: O(1) work per axis.
+
+Per base axis, the measured force F (N) is high-passed by subtracting its exponential moving average
+(time constant ``1 / (2π f_min)``), h = F − F̄. Between sign changes of h a *half-cycle* keeps its
+extremum p and its duration. Only half-cycles shorter than ``1 / (2 f_min)`` count (a push, its
+release and the target's own response are far slower). The loop is declared unstable when
+
+* *fast growth*: ``FAST_HALF_CYCLES`` (4) consecutive counted half-cycles, each |pₖ| ≥ 1.5 |pₖ₋₁|,
+  the last ≥ A, or
+* *sustained*: ``SUSTAINED_HALF_CYCLES`` (6) consecutive counted half-cycles, each |pₖ| ≥ 0.9 |pₖ₋₁|,
+  all ≥ A/2 and the last ≥ A,
+
+and in both the half-cycles last alike (the longest at most ``REGULARITY`` = 1.5 times the
+shortest: a periodic oscillation, where the spike of a push's onset or of an impact lasts far
+longer than the noise half-cycles before it). A is the amplitude threshold (``amplitude_N``, well
+above the sensor's noise). A decaying ringing (|pₖ| < 0.9 |pₖ₋₁|) never qualifies. The reason names
+the axis, the frequency (1 / (2 · mean half duration)), the growth per half-cycle and the amplitude.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+
+__all__ = ["FAST_GROWTH", "FAST_HALF_CYCLES", "REGULARITY", "SUSTAINED_HALF_CYCLES", "OscillationGuard"]
+
+#: consecutive half-cycles, each at least FAST_GROWTH times its predecessor, that make fast growth
+FAST_HALF_CYCLES = 4
+FAST_GROWTH = 1.5
+#: an oscillation's half-cycles last alike: the longest at most this many times the shortest
+REGULARITY = 1.5
+#: consecutive non-decaying half-cycles that make a sustained oscillation
+SUSTAINED_HALF_CYCLES = 6
+#: a half-cycle at least this share of its predecessor does not decay
+NOT_DECAYING = 0.9
+#: a sustained oscillation growing at least this much per half-cycle is called growing
+GROWING = 1.05
+_AXES = "xyz"
+
+
+def _regular(halves: list[tuple[float, float]]) -> bool:
+    """The half-cycles last alike (a periodic oscillation, not noise around a step or an impact)."""
+    d = [h for _, h in halves]
+    return min(d) > 0 and max(d) <= REGULARITY * min(d)
+
+
+class _Axis:
+    __slots__ = ("mean", "sign", "peak", "start_s", "halves")
+
+    def __init__(self):
+        self.mean = 0.0
+        self.sign = 0
+        self.peak = 0.0
+        self.start_s = 0.0
+        self.halves: deque[tuple[float, float]] = deque(maxlen=SUSTAINED_HALF_CYCLES)  # (|peak| N, duration s)
+
+
+class OscillationGuard:
+    """Feed it every control period's measured force (:meth:`update`); it returns why the loop is
+    unstable, or None. ``period_s`` the control period, ``amplitude_N`` A, ``min_frequency_hz`` f_min."""
+
+    def __init__(self, period_s: float, amplitude_N: float, min_frequency_hz: float):
+        self.T = float(period_s)
+        self.A = float(amplitude_N)
+        self.max_half_s = 0.5 / float(min_frequency_hz)
+        self.alpha = 1.0 - math.exp(-self.T * 2.0 * math.pi * float(min_frequency_hz))
+        self.axes = [_Axis(), _Axis(), _Axis()]
+
+    def reset(self) -> None:
+        self.axes = [_Axis(), _Axis(), _Axis()]
+
+    def update(self, t_s: float, f_N) -> str | None:
+        """One period: t (s) and the measured force (3,) N, base axes."""
+        for i in range(3):
+            why = self._axis(i, t_s, float(f_N[i]))
+            if why:
+                return why
+        return None
+
+    def _axis(self, i: int, t: float, f: float) -> str | None:
+        a = self.axes[i]
+        a.mean += self.alpha * (f - a.mean)
+        h = f - a.mean
+        s = 1 if h > 0 else -1 if h < 0 else 0
+        if s == 0:
+            return None
+        if s != a.sign:
+            why = None
+            if a.sign != 0:
+                duration = t - a.start_s
+                if duration <= self.max_half_s:
+                    a.halves.append((abs(a.peak), duration))
+                    why = self._judge(i, t)
+                else:
+                    a.halves.clear()
+            a.sign, a.peak, a.start_s = s, h, t
+            return why
+        if abs(h) > abs(a.peak):
+            a.peak = h
+        return None
+
+    def _judge(self, i: int, t: float) -> str | None:
+        halves = list(self.axes[i].halves)
+        fast = halves[-FAST_HALF_CYCLES:]
+        if len(fast) == FAST_HALF_CYCLES and _regular(fast):
+            ps = [p for p, _ in fast]
+            if ps[-1] >= self.A and all(b >= FAST_GROWTH * a for a, b in zip(ps[:-1], ps[1:], strict=True)):
+                return self._reason(i, t, fast, "growing")
+        if len(halves) == SUSTAINED_HALF_CYCLES and _regular(halves):
+            ps = [p for p, _ in halves]
+            steady = all(b >= NOT_DECAYING * a for a, b in zip(ps[:-1], ps[1:], strict=True))
+            if ps[-1] >= self.A and min(ps) >= 0.5 * self.A and steady:
+                return self._reason(i, t, halves, None)
+        return None
+
+    def _reason(self, i: int, t: float, halves: list[tuple[float, float]], kind: str | None) -> str:
+        """The reason; ``kind`` None: growing from GROWING per half-cycle, else sustained."""
+        ps = [p for p, _ in halves][-3:]  # the growth of the last half-cycles (the first may be the filter's warm-up)
+        freq = 1.0 / (2.0 * sum(d for _, d in halves) / len(halves))
+        growth = (ps[-1] / ps[0]) ** (1.0 / (len(ps) - 1)) if ps[0] > 0 else math.inf
+        kind = kind or ("growing" if growth >= GROWING else "sustained")
+        return (f"unstable: a {kind} {freq:.1f} Hz oscillation of the measured force along {_AXES[i]} "
+                f"(×{growth:.2f} per half-cycle, {ps[-1]:.1f} N) at t = {t:.3f} s")
