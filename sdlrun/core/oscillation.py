@@ -73,34 +73,36 @@ class OscillationGuard:
         self.axes = [_Axis(), _Axis(), _Axis()]
 
     def update(self, t_s: float, f_N) -> str | None:
-        """One period: t (s) and the measured force (3,) N, base axes."""
-        for i in range(3):
-            why = self._axis(i, t_s, float(f_N[i]))
+        """One period: t (s) and the measured force (3,) N, base axes. Inlined per axis (the hot
+        path: one multiply-add and one comparison per axis unless a half-cycle ends)."""
+        alpha = self.alpha
+        for i, a in enumerate(self.axes):
+            f = float(f_N[i])
+            a.mean += alpha * (f - a.mean)
+            h = f - a.mean
+            if h > 0.0:
+                s = 1
+            elif h < 0.0:
+                s = -1
+            else:
+                continue
+            if s == a.sign:
+                if abs(h) > abs(a.peak):
+                    a.peak = h
+                continue
+            why = self._half_cycle_ends(i, a, t_s) if a.sign != 0 else None
+            a.sign, a.peak, a.start_s = s, h, t_s
             if why:
                 return why
         return None
 
-    def _axis(self, i: int, t: float, f: float) -> str | None:
-        a = self.axes[i]
-        a.mean += self.alpha * (f - a.mean)
-        h = f - a.mean
-        s = 1 if h > 0 else -1 if h < 0 else 0
-        if s == 0:
+    def _half_cycle_ends(self, i: int, a: _Axis, t: float) -> str | None:
+        duration = t - a.start_s
+        if duration > self.max_half_s:  # too slow for an oscillation: the history restarts
+            a.halves.clear()
             return None
-        if s != a.sign:
-            why = None
-            if a.sign != 0:
-                duration = t - a.start_s
-                if duration <= self.max_half_s:
-                    a.halves.append((abs(a.peak), duration))
-                    why = self._judge(i, t)
-                else:
-                    a.halves.clear()
-            a.sign, a.peak, a.start_s = s, h, t
-            return why
-        if abs(h) > abs(a.peak):
-            a.peak = h
-        return None
+        a.halves.append((abs(a.peak), duration))
+        return self._judge(i, t)
 
     def _judge(self, i: int, t: float) -> str | None:
         halves = list(self.axes[i].halves)
