@@ -13,6 +13,7 @@ import pandas as pd
 from markdown_it import MarkdownIt
 
 from sdlrun.reporting.figures import interaction_figure, path3d_figure, sweep_figure, vision_figure
+from sdlrun.reporting.grouping import group_runs, sensing_families, sensing_label, table1_splits
 from sdlrun.reporting.latex import report_tex
 from sdlrun.reporting.outcomes import failure_table, outcome_counts
 from sdlrun.reporting.physics import paper_vs_physics
@@ -49,8 +50,6 @@ def _md_table(head, rows: list[list[str]]) -> str:
     return "\n".join(out)
 
 
-def _sensing(exp) -> str:
-    return f"F/T {exp.sensor.profile}, depth {exp.camera.depth.profile}"
 
 
 def _runs_lines(sims: list[SimRun], visions: list[VisionRun]) -> list[str]:
@@ -69,7 +68,7 @@ def _run_sensing(r) -> str:
     configured F/T and depth profiles of a simulate run."""
     if isinstance(r, VisionRun):
         return "recorded RGB-D" if r.recorded_dir else f"depth {r.exp.camera.depth.profile}"
-    return _sensing(r.exp)
+    return sensing_label(r.exp)
 
 
 def _warnings(sims: list[SimRun]) -> list[str]:
@@ -114,24 +113,30 @@ def summary_frame(rows: list[tuple[str, Row]]) -> pd.DataFrame:
 
 
 def _groups(sims: list[SimRun]) -> list[tuple[str, list[SimRun]]]:
-    """Simulate runs grouped by experiment name (Table II is per configuration, never pooled across)."""
-    out: dict[str, list[SimRun]] = {}
-    for r in sims:
-        out.setdefault(r.exp.name, []).append(r)
-    return list(out.items())
+    """Simulate runs pooled only when their configs agree on everything that decides a trial
+    (:func:`~sdlrun.reporting.grouping.group_runs`): (label, runs) per group."""
+    return [(g.label, g.runs) for g in group_runs(sims)]
 
 
-def _sensing_table(t2s: list[tuple[str, list[Row]]], groups: list[tuple[str, list[SimRun]]]) -> list[str]:
-    """Table II side by side for experiments with different sensing (profiles), or nothing."""
-    sensing = {name: {_sensing(r.exp) for r in runs} for name, runs in groups}
-    if len({s for v in sensing.values() for s in v}) < 2:
-        return []
-    head = ["Metric", "Unit"] + [f"{name} ({', '.join(sorted(sensing[name]))})" for name, _ in t2s]
-    body = [[rows[0].label, rows[0].unit] + [t[i].ours for _, t in t2s] for i, rows in
-            enumerate(zip(*(t for _, t in t2s), strict=True))]
-    return ["## Table II by sensing: simulation vs hardware-like", "",
-            "The same metrics for experiments whose sensors differ (docs/sensors.md): what sensing alone changes "
-            "when the rest of the configuration is alike.", "", _md_table(head, body), ""]
+def _sensing_table(t2s: list[tuple[str, list[Row]]], sims: list[SimRun]) -> list[str]:
+    """Table II side by side for groups whose configs differ in their sensing only, or nothing."""
+    rows_of = dict(t2s)
+    md = []
+    for family in sensing_families(group_runs(sims)):
+        family = [g for g in family if g.label in rows_of]
+        if len(family) < 2:
+            continue
+        head = ["Metric", "Unit"] + [g.label if g.sensing in g.label else f"{g.label} ({g.sensing})" for g in family]
+        tables = [rows_of[g.label] for g in family]
+        body = [[rows[0].label, rows[0].unit] + [r.ours for r in rows] for rows in zip(*tables, strict=True)]
+        md += [f"## Table II by sensing: {family[0].runs[0].exp.name}", "",
+               "The same configuration with only the sensing swapped (the F/T sensor and the depth camera; "
+               "docs/sensors.md): what sensing alone changes.", "", _md_table(head, body), ""]
+    return md
+
+
+def _points(sweeps) -> set[int]:
+    return {id(p) for sw in sweeps for p in sw.points}
 
 
 def _outcomes(sims: list[SimRun], failures: pd.DataFrame) -> list[str]:
@@ -159,9 +164,9 @@ def _has_vision(sims: list[SimRun], visions: list[VisionRun]) -> bool:
     return bool(visions) or any(task_spec(r.exp.task).grasps for r in sims)
 
 
-def report_markdown(sims, visions, ref, sweeps, figs, t1: list[Row], t2s: list[tuple[str, list[Row]]],
+def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[Row]]],
+                    t2s: list[tuple[str, list[Row]]],
                     failures: pd.DataFrame | None = None, out: Path | None = None) -> str:
-    groups = _groups(sims)
     sweep_note = (f"Sweeps: {len(sweeps)} ({', '.join(f'{s.exp.name}: {len(s.points)} points' for s in sweeps)})"
                   if sweeps else "Sweeps: no sweep runs among the inputs (metric-vs-parameter plots need sweep runs).")
     md = ["# sdlrun report", "", "## Runs", "", *[f"- {x}" for x in _runs_lines(sims, visions)], ""]
@@ -171,7 +176,9 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1: list[Row], t2s: list[t
     md += settings_lines(sims, visions)
     md += _outcomes(sims, failure_table(sims) if failures is None else failures.head(8))
     if _has_vision(sims, visions):
-        md += ["## Table I: vision and grasping", "", _md_table(_HEAD, [_cells(r) for r in t1]), ""]
+        for label, t1 in t1s:  # one per sensing when the grasp runs differ in it (grouping.table1_splits)
+            title = "## Table I: vision and grasping" + ("" if label == "all" else f" ({label})")
+            md += [title, "", _md_table(_HEAD, [_cells(r) for r in t1]), ""]
     else:
         md += ["Table I (vision and grasping) is left out: no run here detects anything (task: hold only).", ""]
     md += [f"## Table II: compliant interaction ({name})\n\n{_md_table(_HEAD, [_cells(r) for r in t2])}\n"
@@ -183,7 +190,7 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1: list[Row], t2s: list[t
                "trial logged as applied and scored by the same estimator (mean over trials). The paper's figures are "
                "for the paper's conditions (below), which may differ from a run's pushes. Definitions: "
                "docs/metrics.md.", ""]
-    md += _sensing_table(t2s, groups)
+    md += _sensing_table(t2s, [r for r in sims if id(r) not in _points(sweeps)])
     for sw in sweeps:
         md += sweep_lines(sw, ref)
     md += ["## Paper vs physics", "", "Each paper figure against the ideal model with the paper's gains under the "
@@ -211,11 +218,11 @@ def write_report(sims: list[SimRun], visions: list[VisionRun], out: Path, ref: d
     """Compute the tables and figures, then write every file (each atomically); return their paths."""
     sweeps = list(sweeps or [])
     figs = _figures(sims, visions, sweeps)
-    t1 = table1(sims, visions, ref)
-    points = {id(p) for sw in sweeps for p in sw.points}  # a sweep gets one table across its points
+    t1s = [(label, table1(s, v, ref)) for label, s, v in table1_splits(sims, visions)]
+    points = _points(sweeps)  # a sweep gets one table across its points
     t2s = [(name, table2(group, ref)) for name, group in _groups([r for r in sims if id(r) not in points])]
     failures = failure_table(sims, top=10**9)
-    md = report_markdown(sims, visions, ref, sweeps, figs, t1, t2s, failures, out)
+    md = report_markdown(sims, visions, ref, sweeps, figs, t1s, t2s, failures, out)
     written = []
     for name, _, data in figs:
         if isinstance(data, Path):
@@ -224,10 +231,10 @@ def write_report(sims: list[SimRun], visions: list[VisionRun], out: Path, ref: d
         for ext, payload in data.items():
             written.append(write_atomic(out / "figures" / Path(name).with_suffix(f".{ext}"), payload))
     written.append(write_atomic(out / "report.md", md))
-    written.append(write_atomic(out / "report.tex", report_tex(t1, t2s, [sweep_table(sw, ref) for sw in sweeps],
+    written.append(write_atomic(out / "report.tex", report_tex(t1s, t2s, [sweep_table(sw, ref) for sw in sweeps],
                                                                _has_vision(sims, visions))))
     written.append(write_atomic(out / "report.html", report_html(md, figs)))
-    rows = [("all", r) for r in t1] + [(name, r) for name, t2 in t2s for r in t2]
+    rows = [(label, r) for label, t1 in t1s for r in t1] + [(name, r) for name, t2 in t2s for r in t2]
     written.append(write_csv_atomic(out / "summary.csv", summary_frame(rows)))
     written.append(write_csv_atomic(out / "failures.csv", failures))
     return written

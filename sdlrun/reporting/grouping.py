@@ -1,0 +1,121 @@
+"""Which runs a report pools, and which it compares: like with like.
+
+Trials are pooled into one Table II only when their resolved configs agree on everything that
+decides what a trial does (:func:`config_key`: the name, seed, trial count, output, sweep and effort
+study left out), so runs of one experiment name with other gains are never averaged together. The
+"by sensing" comparison puts side by side only groups whose configs agree on everything but the
+sensing (``sensor`` and ``camera.depth``): what sensing alone changes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, field
+
+__all__ = ["Group", "config_key", "group_runs", "sensing_families", "sensing_label", "table1_splits"]
+
+#: top-level config sections that never change what a trial does
+_NOT_PHYSICS = ("name", "seed", "output", "sweep", "effort")
+#: the sensing: what "by sensing" lets differ
+_SENSING = (("sensor",), ("camera", "depth"))
+#: differing settings named in a group's label, at most
+_LABEL_DIFFS = 3
+
+
+def _physics(exp, without_sensing: bool) -> dict:
+    d = exp.model_dump(mode="json")
+    for k in _NOT_PHYSICS:
+        d.pop(k, None)
+    d.get("trials", {}).pop("count", None)
+    d.get("sim", {}).pop("gui", None)
+    if without_sensing:
+        for path in _SENSING:
+            node = d
+            for k in path[:-1]:
+                node = node.get(k, {})
+            node.pop(path[-1], None)
+    return d
+
+
+def config_key(exp, without_sensing: bool = False) -> str:
+    """A fingerprint of what decides a trial's physics (module docstring); ``without_sensing`` also
+    leaves out the F/T sensor and the depth camera."""
+    text = json.dumps(_physics(exp, without_sensing), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def sensing_label(exp) -> str:
+    return f"F/T {exp.sensor.profile}, depth {exp.camera.depth.profile}"
+
+
+def _flat(d, prefix: str = "") -> dict[str, object]:
+    """{dotted path: leaf} of nested mappings and lists (``forces.0.magnitude_N``)."""
+    items = d.items() if isinstance(d, dict) else enumerate(d) if isinstance(d, list) else None
+    if items is None:
+        return {prefix[:-1]: d}
+    out: dict[str, object] = {}
+    for k, v in items:
+        out.update(_flat(v, f"{prefix}{k}."))
+    return out
+
+
+@dataclass
+class Group:
+    """Runs pooled into one Table II: their label, the runs, and the keys with and without sensing."""
+
+    label: str
+    runs: list = field(default_factory=list)
+    key: str = ""
+    family: str = ""
+    sensing: str = ""
+
+
+def group_runs(sims: list) -> list[Group]:
+    """The simulate runs grouped by :func:`config_key`, in first-seen order. A group is labelled by
+    its experiment name, with the settings that tell it from same-named groups when there are any
+    (e.g. ``hold_step (controller.admittance.M_d=2)``)."""
+    groups: dict[str, Group] = {}
+    for r in sims:
+        k = config_key(r.exp)
+        if k not in groups:
+            groups[k] = Group(r.exp.name, [], k, config_key(r.exp, without_sensing=True), sensing_label(r.exp))
+        groups[k].runs.append(r)
+    by_name: dict[str, list[Group]] = {}
+    for g in groups.values():
+        by_name.setdefault(g.label, []).append(g)
+    for name, same in by_name.items():
+        if len(same) < 2:
+            continue
+        flats = [_flat(_physics(g.runs[0].exp, True)) for g in same]  # the sensing is named by its label
+        paths = sorted(p for p in set().union(*flats) if len({json.dumps(f.get(p)) for f in flats}) > 1)
+        by_sensing = len({g.sensing for g in same}) > 1
+        for g, f in zip(same, flats, strict=True):
+            parts = ([g.sensing] if by_sensing else []) + [f"{p}={f.get(p)}" for p in paths[:_LABEL_DIFFS]]
+            g.label = f"{name} ({', '.join(parts)}{', …' if len(paths) > _LABEL_DIFFS else ''})"
+    return list(groups.values())
+
+
+def sensing_families(groups: list[Group]) -> list[list[Group]]:
+    """Sets of groups whose configs agree on everything but the sensing, with at least two
+    different sensings: the like-for-like comparisons of sensing alone."""
+    fam: dict[str, list[Group]] = {}
+    for g in groups:
+        fam.setdefault(g.family, []).append(g)
+    return [gs for gs in fam.values() if len({g.sensing for g in gs}) > 1]
+
+
+def table1_splits(sims: list, visions: list) -> list[tuple[str, list, list]]:
+    """Table I's pools: one (label "all", every grasp run, every vision run) when the grasp runs share
+    one sensing; otherwise one per grasp sensing, with the vision runs whose depth camera it shares
+    (label: the sensing). Simulate runs of other tasks ride along (Table I reads grasp runs only)."""
+    grasp_sensings = list(dict.fromkeys(sensing_label(r.exp) for r in sims if r.exp.task == "grasp"))
+    if len(grasp_sensings) < 2:
+        return [("all", sims, visions)]
+    out = []
+    for label in grasp_sensings:
+        runs = [r for r in sims if sensing_label(r.exp) == label]
+        depth = runs[0].exp.camera.depth.profile
+        alike = [v for v in visions if v.recorded_dir is None and v.exp.camera.depth.profile == depth]
+        out.append((label, runs, alike))
+    return out
