@@ -372,7 +372,7 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     out.energy_dissipated_J = energy_dissipated_J(t[W], np.where(ok[:, None], dv, 0.0)[W], B)
     (v_x,), _ = piecewise_derivatives(x, dt, s.savgol_window_s, s.savgol_polyorder, (1,), starts)
     out.force_work_J = force_work_J(t[W], Fa[W], np.where(ok[:, None], v_x, 0.0)[W])
-    v_model = predict_response(M, B, K, t, Fa)[1]
+    v_model = predict_response(M, B, K, t, Fm)[1]  # the target driven by what the controller felt
     out.peak_speed_m_s = float(np.max(np.abs(vu[Wok]))) if Wok.any() else NAN
     out.model_peak_speed_m_s = float(np.max(np.abs((v_model @ u)[W])))
     out.velocity_overshoot_pct = velocity_overshoot_pct(out.peak_speed_m_s, out.model_peak_speed_m_s)

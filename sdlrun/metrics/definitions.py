@@ -79,7 +79,8 @@ TABLE_II = (
         label="Energy dissipation"),
     _t2("velocity_overshoot_pct", "%", F, NO,
         "100 (peak_speed_m_s / model_peak_speed_m_s − 1), signed (never clipped): how much faster (> 0) or "
-        "slower than the configured model the tool moved", label="Velocity overshoot"),
+        "slower than the configured model, driven by the force the controller felt, the tool moved",
+        label="Velocity overshoot"),
     _t2("peak_jerk_m_s3", "m/s³", F, LO,
         "max ‖d³Δ/dt³‖ of the deviation from the current reference over the window (Savitzky–Golay, piece by "
         "piece: never across a reference jump or a segment change; the plan's own motion excluded); a ramp "
@@ -108,7 +109,8 @@ INTERACTION = (
     _ix("force_work_J", "J", F, NO, "∫ F_a · ẋ dt over the window: work the push does on the tool"),
     _ix("peak_speed_m_s", "m/s", F, NO, "max |Δẋ · u| over the window"),
     _ix("model_peak_speed_m_s", "m/s", F, NO,
-        "the same for the closed-form model (eq10, x_d fixed) driven by the logged F_a"),
+        "the same for the target model (eq10, x_d fixed) driven by the measured force F_m the controller felt "
+        "(its sensor noise included, so the ratio is the loop's overshoot over its own target)"),
     _ix("jerk_noise_floor_m_s3", "m/s³", F, NO, "the same jerk estimate over the samples at rest before the "
         "push: what noise alone gives", missing="fewer than 10 samples at rest before the push"),
     _ix("tool_tracking_error_mm", "mm", F, LO, "√(mean over the window of ‖x − x_cmd‖²): how far the tool was "
