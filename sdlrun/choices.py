@@ -41,6 +41,14 @@ class Outcome(StrEnum):
         return self in (Outcome.SUCCESS, Outcome.OK)
 
 
+class EffortBaseline(StrEnum):
+    """What the effort study's headline compares the admittance with."""
+
+    HIGH_DAMPING = "high_damping"  #: the configured admittance with B_d × effort.high_damping_factor
+    FREE_DRIVE = "free_drive"  #: hand guiding: the configured M_d, B_d with K_d = 0
+    STIFF = "stiff"  #: the position-controlled arm (a bound: its static stiffness is that of an integrating servo)
+
+
 class ControlMode(StrEnum):
     PID = "pid"  #: joint-velocity PID on torques (the paper's loop)
     IDEAL = "ideal"  #: velocity reference sent to PyBullet's velocity motors (comparison only)

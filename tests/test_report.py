@@ -86,12 +86,14 @@ def _ideal_pull_effort(M, B, K, cfg, d):
 def test_effort_study_at_equal_displacement_matches_the_ideal_pulls(smoke_runs):
 
     e = pd.read_csv(smoke_runs["hold"] / "effort.csv").set_index("mode")
-    assert list(e.index) == ["admittance", "stiff", "free_drive"]
+    assert list(e.index) == ["admittance", "free_drive", "high_damping", "stiff"]
     exp = load_experiment(smoke_runs["hold"] / "config.resolved.yaml")
     c, a = exp.effort, exp.controller.admittance
-    for mode, K in (("admittance", a.K_d), ("free_drive", 0.0)):
+    for mode, B, K in (("admittance", a.B_d, a.K_d), ("free_drive", a.B_d, 0.0),
+                       ("high_damping", a.B_d * c.high_damping_factor, a.K_d)):
         assert bool(e.loc[mode, "reached"]) and not bool(e.loc[mode, "extrapolated"])
-        ideal = _ideal_pull_effort(a.M_d, a.B_d, K, c, c.pull_distance_m)
+        assert not bool(e.loc[mode, "hand_oscillates"])
+        ideal = _ideal_pull_effort(a.M_d, B, K, c, c.pull_distance_m)
         assert e.loc[mode, "effort_N"] == pytest.approx(ideal, rel=0.05), mode
     assert e.loc["stiff", "distance_m"] < 0.001 and bool(e.loc["stiff", "extrapolated"])  # the PID holds the plan
     assert e.loc["stiff", "peak_force_N"] == pytest.approx(30.0, rel=1e-6)  # the hand saturates, gives up

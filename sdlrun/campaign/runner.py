@@ -65,8 +65,12 @@ def _finish(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None) ->
         extra["effort"] = run_effort_study(exp, run.path)
         if echo:
             e = extra["effort"]
-            echo(f"effort study: reduction {e[METRIC.effort_reduction_pct.name]:.1f} % vs the stiff arm, "
-                 f"{e['effort_reduction_vs_free_drive_pct']:.1f} % vs free drive (effort.csv)")
+            others = ", ".join(f"{e[f'effort_reduction_vs_{m}_pct']:.1f} % vs {m.replace('_', ' ')}"
+                               for m in ("free_drive", "high_damping", "stiff") if m != e["effort_baseline"])
+            echo(f"effort study: reduction {e[METRIC.effort_reduction_pct.name]:.1f} % vs "
+                 f"{e['effort_baseline'].replace('_', ' ')} (the baseline); {others} (effort.csv)")
+            for w in e["oscillating_pulls"]:
+                echo(f"warning: effort study: the hand oscillated: {w}")
     run.write_manifest(complete=True, extra=extra)
     run.release()
     return RunSummary(run.path, metrics)

@@ -21,6 +21,7 @@ from sdlrun.choices import (
     DepthProfile,
     Discretisation,
     DistractorKind,
+    EffortBaseline,
     FeatureDetector,
     ForcePhase,
     MatcherKind,
@@ -630,10 +631,18 @@ class MetricsConfig(_Model):
 
 
 
+class HandModel(_Model):
+    """One operator hand of the effort sweep: a spring-damper gripping the tool."""
+
+    stiffness_N_m: PosFloat = Field(description="hand stiffness (N/m)")
+    damping_Ns_m: NonNegFloat = Field(description="hand damping (N s/m)")
+
+
 class EffortConfig(_Model):
     """Run-level human-effort study (effort_reduction_pct): a simulated operator's spring-damper hand,
     whose anchor walks along ``direction`` at ``hand_speed_m_s``, pulls the tool until it has moved
-    ``pull_distance_m`` (or ``time_limit_s`` ends); once with the admittance, once stiff."""
+    ``pull_distance_m`` (or ``time_limit_s`` ends), with the admittance and with each baseline:
+    free drive (K_d = 0), a high-damping admittance, and the stiff position servo (a bound)."""
 
     enabled: bool = Field(False, description="run the human-effort study after the trials (effort.csv)")
     pull_distance_m: PosFloat = Field(0.05, description="the operator pulls the tool this far (m)")
@@ -646,6 +655,14 @@ class EffortConfig(_Model):
     force_limit_N: PosFloat = Field(30.0, description="the hand's force saturates here (a comfortable push)")
     time_limit_s: PosFloat = Field(
         4.0, description="safety cap on a pull (s); the stiff arm's figure is extrapolated past it")
+    baseline: EffortBaseline = Field(
+        EffortBaseline.HIGH_DAMPING, description="what effort_reduction_pct compares the admittance with: "
+        "high_damping, free_drive (compliant) or stiff (the position servo: a bound, not a fair baseline)")
+    high_damping_factor: float = Field(
+        4.0, gt=1.0, le=100.0, description="the high-damping baseline: B_d times this, M_d and K_d as configured")
+    hands: list[HandModel] = Field(
+        default_factory=list, max_length=20, description="more hand models to pull with (the sweep over hands; "
+        "the first row of effort.csv's each mode is the hand above, the headline's)")
 
     @field_validator("direction")
     @classmethod

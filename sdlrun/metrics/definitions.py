@@ -87,7 +87,9 @@ TABLE_II = (
         "of rise r gives a model jerk ≈ F/(M r) at its corners; beside it jerk_noise_floor_m_s3",
         label="Peak jerk"),
     _t2("effort_reduction_pct", "%", F, HI,
-        "100 (1 − E_admittance / E_stiff), E the operator's mean force over the pull distance (effort.csv)",
+        "100 (1 − E_admittance / E_baseline), E the operator's mean force over the pull distance (work per "
+        "metre) with the configured hand, the baseline effort.baseline (default a high-damping admittance; free "
+        "drive and the stiff servo, a bound, beside it in the note; effort.csv)",
         by="sdlrun.tasks.effort.run_effort_study", level="run", label="Human effort reduction",
         missing="no effort study among the runs (effort.enabled)"),
 )

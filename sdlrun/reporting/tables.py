@@ -180,26 +180,38 @@ def _latency_rows(rows: dict[str, Row], lat: list[float], src: str) -> None:
 
 
 def _effort(sims: list[SimRun]) -> tuple[list[float], str]:
-    """effort_reduction_pct against the stiff arm (one value per run) and a note with the other
-    baseline and how the stiff figure was obtained (docs/metrics.md)."""
+    """effort_reduction_pct against each run's ``effort.baseline`` (one value per run, the configured
+    hand) and a note that says what it compares: every mode's effort, the stiff servo as a bound with
+    how its figure was obtained, and the pulls whose hand oscillated (docs/metrics.md)."""
     vals, notes = [], []
     for r in sims:
         if r.effort is None or len(r.effort) < 2:
             continue
-        e = r.effort.set_index("mode")
-        if not {"admittance", "stiff"} <= set(e.index):
+        all_rows = r.effort
+        main = all_rows[all_rows["hand"] == 0] if "hand" in all_rows.columns else all_rows
+        e = main.set_index("mode")
+        base = str(r.exp.effort.baseline)
+        if not {"admittance", base} <= set(e.index):
             continue
         adm = float(e.loc["admittance", "effort_N"])
-        vals.append(reduction_pct(adm, float(e.loc["stiff", "effort_N"])))
+        vals.append(reduction_pct(adm, float(e.loc[base, "effort_N"])))
         d = 100 * r.exp.effort.pull_distance_m
-        note = f"mean force over {d:g} cm: admittance {fmt(adm)} N, stiff {fmt(float(e.loc['stiff', 'effort_N']))} N"
-        if bool(parse_bools([e.loc["stiff", "extrapolated"]]).fillna(False).iloc[0]):
-            note += (f" (extrapolated from its fitted stiffness {fmt(float(e.loc['stiff', 'stiffness_N_m']))} N/m: "
-                     f"the hand moved it {1000 * float(e.loc['stiff', 'distance_m']):.2f} mm)")
-        if "free_drive" in e.index:
-            fd = float(e.loc["free_drive", "effort_N"])
-            note += f"; vs free drive (K_d = 0): {fmt(fd)} N, reduction {fmt(reduction_pct(adm, fd))} %"
-        notes.append(note)
+        parts = [f"vs {base.replace('_', ' ')} (the baseline): mean force over {d:g} cm, admittance {fmt(adm)} N, "
+                 f"{base.replace('_', ' ')} {fmt(float(e.loc[base, 'effort_N']))} N"]
+        for m in (m for m in ("free_drive", "high_damping", "stiff") if m != base and m in e.index):
+            other = float(e.loc[m, "effort_N"])
+            parts.append(f"vs {m.replace('_', ' ')}{' (a bound)' if m == 'stiff' else ''}: {fmt(other)} N, "
+                         f"reduction {fmt(reduction_pct(adm, other))} %")
+        if "stiff" in e.index and bool(parse_bools([e.loc["stiff", "extrapolated"]]).fillna(False).iloc[0]):
+            parts[-1 if base != "stiff" else 0] += (
+                f" (extrapolated from its fitted stiffness {fmt(float(e.loc['stiff', 'stiffness_N_m']))} N/m: the "
+                f"hand moved it {1000 * float(e.loc['stiff', 'distance_m']):.2f} mm)")
+        if "hand_oscillates" in all_rows.columns:
+            osc = all_rows[parse_bools(all_rows["hand_oscillates"]).fillna(False).to_numpy(bool)]
+            if len(osc):
+                parts.append("the hand oscillated in " + ", ".join(
+                    f"{m} at {fmt(float(k))} N/m" for m, k in zip(osc["mode"], osc["hand_stiffness_N_m"], strict=True)))
+        notes.append("; ".join(parts))
     return vals, "; ".join(dict.fromkeys(notes))
 
 
@@ -219,7 +231,7 @@ def table2(sims: list[SimRun], ref: dict) -> list[Row]:
         metric = lookup(key)
         if metric.level == "run":  # the effort study (effort.csv), the only run-level Table II figure
             vals, note = _effort(sims)
-            row.fill(vals, "effort.csv (run level: admittance vs the stiff arm, equal displacement)", metric.missing)
+            row.fill(vals, "effort.csv (run level: admittance vs effort.baseline, equal displacement)", metric.missing)
             row.model_note = note
             continue
         row.fill(_column(pulsed, key), "metrics.csv (per trial)", reason)

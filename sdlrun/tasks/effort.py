@@ -17,11 +17,17 @@ saturated for GIVE_UP_S, and W(d) is extrapolated from its stiffness: the least-
 the origin F_u = k x_u over the samples with 0.2 F_max < ‖F‖ < 0.9 F_max (the hand pressing, not yet
 saturated), W(d) = k d²/2 (flagged ``extrapolated``; nan when k is not positive).
 
-Controllers (``mode``): ``admittance`` (the configured gains), ``stiff`` (admittance off: the
-position-controlled arm, the joint PID holds the plan; its fitted TCP stiffness is reported),
-``free_drive`` (hand guiding: the configured M_d, B_d with K_d = 0, a cobot's free-drive mode).
-``effort_reduction_pct`` = 100 (1 − E_admittance / E_stiff); the same against ``free_drive``.
-``effort.time_limit_s`` is only a safety cap.
+Controllers (``mode``): ``admittance`` (the configured gains); the compliant baselines
+``free_drive`` (hand guiding: the configured M_d, B_d with K_d = 0, a cobot's free-drive mode) and
+``high_damping`` (the configured admittance with B_d × ``effort.high_damping_factor``, a cautious
+setting); and ``stiff`` (admittance off: the position-controlled arm, the joint PID holds the plan;
+its fitted TCP stiffness is reported) — a bound, not a fair baseline: an integrating servo's static
+stiffness is unbounded, so its extrapolated effort is a property of the simulated hand.
+``effort_reduction_pct`` = 100 (1 − E_admittance / E_baseline), ``effort.baseline`` (default
+high_damping); the manifest holds the reduction against every mode. Every mode is pulled by the
+configured hand and each of ``effort.hands`` (the sweep over hand models); a pull whose hand force
+oscillates (the stability guard's test over the logged hand force) is flagged in effort.csv
+(``hand_oscillates``) and listed in the manifest. ``effort.time_limit_s`` is only a safety cap.
 """
 
 from __future__ import annotations
@@ -34,6 +40,7 @@ import pandas as pd
 
 from sdlrun.control.log import ControlLog
 from sdlrun.control.loop import AdmittanceExecutor, SegmentOutcome
+from sdlrun.core.oscillation import OscillationGuard
 from sdlrun.core.stats import reduction_pct
 from sdlrun.core.trajectory import HoldPose
 from sdlrun.experiment.schema import Experiment
@@ -50,25 +57,29 @@ from sdlrun.tasks.common import trial_seed, write_log
 EFFORT_STREAM = 1_000_000
 #: a hand saturated this long has given up (s)
 GIVE_UP_S = 0.5
-#: the controllers compared, in the order they run
-MODES = ("admittance", "stiff", "free_drive")
-EFFORT_COLUMNS = ("mode", "outcome", "reached", "extrapolated", "distance_m", "duration_s", "work_J", "effort_N",
-                  "peak_force_N", "stiffness_N_m")
+#: the controllers compared, in the order they run: the configured admittance, the compliant
+#: baselines (free drive, a high-damping admittance) and the stiff position servo (a bound)
+MODES = ("admittance", "free_drive", "high_damping", "stiff")
+EFFORT_COLUMNS = ("mode", "hand", "hand_stiffness_N_m", "hand_damping_Ns_m", "outcome", "reached", "extrapolated",
+                  "distance_m", "duration_s", "work_J", "effort_N", "mean_force_N", "peak_force_N", "stiffness_N_m",
+                  "hand_oscillates", "hand_oscillation")
 
 
 class OperatorHand:
     """The hand's force on the tool (N, base frame) from time and the TCP state the loop passes in,
     and the monitor that ends the pull (distance reached, or the hand saturated for GIVE_UP_S)."""
 
-    def __init__(self, x0_m: np.ndarray, direction: np.ndarray, cfg, t_start_s: float, rate_hz: float):
+    def __init__(self, x0_m: np.ndarray, direction: np.ndarray, cfg, t_start_s: float, rate_hz: float,
+                 stiffness_N_m: float, damping_Ns_m: float):
         self.x0, self.u, self.cfg, self.t0 = np.asarray(x0_m, float), np.asarray(direction, float), cfg, t_start_s
+        self.k_h, self.b_h = float(stiffness_N_m), float(damping_Ns_m)
         self.saturated = 0
         self.give_up = max(1, int(round(GIVE_UP_S * rate_hz)))
 
     def at(self, t_s: float, p_m: np.ndarray, v_m_s: np.ndarray) -> np.ndarray:
         c = self.cfg
         anchor = self.x0 + c.hand_speed_m_s * max(0.0, t_s - self.t0) * self.u
-        f = c.hand_stiffness_N_m * (anchor - p_m) - c.hand_damping_Ns_m * (v_m_s - c.hand_speed_m_s * self.u)
+        f = self.k_h * (anchor - p_m) - self.b_h * (v_m_s - c.hand_speed_m_s * self.u)
         n = float(np.linalg.norm(f))
         self.saturated = self.saturated + 1 if n > c.force_limit_N else 0
         return f * (c.force_limit_N / n) if n > c.force_limit_N else f
@@ -106,19 +117,59 @@ def effort_from_log(x_u_m: np.ndarray, F_u_N: np.ndarray, d_m: float, F_max_N: f
 
 
 def _settings(exp: Experiment, mode: str):
-    """The loop's settings for a mode: the configured ones, without the admittance (stiff), or
-    without the admittance's spring (free drive)."""
+    """The loop's settings for a mode: the configured ones; without the admittance's spring (free
+    drive); with its damping times ``effort.high_damping_factor`` (high damping); without the
+    admittance (stiff)."""
     s = control_settings(exp)
     if mode == "stiff":
         return replace(s, admittance_enabled=False)
     if mode == "free_drive":
         return replace(s, gains=replace(s.gains, K=np.zeros(3)))  # free drive: the same M_d, B_d, K_d = 0
+    if mode == "high_damping":
+        return replace(s, gains=replace(s.gains, B=s.gains.B * exp.effort.high_damping_factor))
     return s
 
 
-def pull(exp: Experiment, mode: str, seed: int) -> tuple[dict, ControlLog]:
-    """One pull with the controller ``mode`` (one of :data:`MODES`): its effort.csv row and its log."""
+def hands(exp: Experiment) -> list[tuple[float, float]]:
+    """(stiffness N/m, damping N s/m) of every hand pulled with: the configured one first, then ``effort.hands``."""
     c = exp.effort
+    return [(c.hand_stiffness_N_m, c.hand_damping_Ns_m)] + [(h.stiffness_N_m, h.damping_Ns_m) for h in c.hands]
+
+
+#: a hand that pushes back against its own pull by this share of its peak pull has bounced
+BOUNCE_SHARE = 0.2
+
+
+def hand_oscillation(t_s: np.ndarray, F_N: np.ndarray, u: np.ndarray, exp: Experiment) -> str:
+    """Why the hand's force oscillated during a pull, or "": the stability guard's test
+    (:class:`~sdlrun.core.oscillation.OscillationGuard`) over the logged hand force, or a bounce —
+    the force along the pull reversing by more than ``BOUNCE_SHARE`` of its peak (a stiff grip
+    ringing against the tool's mass: its "effort" is then no steady pull)."""
+    g = exp.controller.stability_guard
+    guard = OscillationGuard(1.0 / exp.controller.rate_hz, g.amplitude_N, g.min_frequency_hz)
+    for t, f in zip(t_s, F_N, strict=True):
+        why = guard.update(float(t), f)
+        if why:
+            return why.removeprefix("unstable: ")
+    F_u = np.asarray(F_N, float) @ u
+    if F_u.size < 3:
+        return ""
+    peak, back = float(F_u.max()), float(-F_u.min())
+    if peak > 0 and back > BOUNCE_SHARE * peak:
+        c = F_u - F_u.mean()
+        crossings = int(np.sum(np.sign(c[1:]) != np.sign(c[:-1])))
+        freq = crossings / (2.0 * (float(t_s[-1]) - float(t_s[0]))) if t_s[-1] > t_s[0] else float("nan")
+        return (f"bounced: the hand's force along the pull swung from {peak:.1f} N to {-back:.1f} N "
+                f"(≈ {freq:.1f} Hz)")
+    return ""
+
+
+def pull(exp: Experiment, mode: str, seed: int, hand: int = 0) -> tuple[dict, ControlLog]:
+    """One pull with the controller ``mode`` (one of :data:`MODES`) and hand ``hand`` (index into
+    :func:`hands`): its effort.csv row and its log."""
+    c = exp.effort
+    k_h, b_h = hands(exp)[hand]
+    ident = {"mode": mode, "hand": hand, "hand_stiffness_N_m": k_h, "hand_damping_Ns_m": b_h}
     u = np.asarray(c.direction, float)
     with World(world_spec(exp)) as world:
         arm = ArmModel(world.urdf)
@@ -128,35 +179,50 @@ def pull(exp: Experiment, mode: str, seed: int) -> tuple[dict, ControlLog]:
         pre = ex.settle(reference)
         if pre.outcome is not SegmentOutcome.OK:
             row = dict.fromkeys(EFFORT_COLUMNS, float("nan"))
-            row.update(mode=mode, outcome=pre.outcome, reached=False, extrapolated=False)
+            row.update(ident, outcome=pre.outcome, reached=False, extrapolated=False, hand_oscillates=False,
+                       hand_oscillation="")
             return row, pre.log
         x0 = arm.fk(world.read_arm().q)[0]
-        hand = OperatorHand(x0, u, c, ex.t_s, exp.controller.rate_hz)
-        res = ex.run_segment(reference, hand, c.time_limit_s, monitor=hand.reached)
+        operator = OperatorHand(x0, u, c, ex.t_s, exp.controller.rate_hz, k_h, b_h)
+        res = ex.run_segment(reference, operator, c.time_limit_s, monitor=operator.reached)
     log = res.log
     x_u, F_u = (log.x - x0) @ u, log.f_ext @ u
-    row = {"mode": mode, "outcome": res.outcome, "distance_m": float(x_u.max()) if len(log) else 0.0,
+    why = hand_oscillation(log.t_s, log.f_ext, u, exp)
+    row = {**ident, "outcome": res.outcome, "distance_m": float(x_u.max()) if len(log) else 0.0,
            "duration_s": len(log) / exp.controller.rate_hz,
+           "mean_force_N": float(np.mean(F_u)) if len(log) else float("nan"),
            "peak_force_N": float(np.linalg.norm(log.f_ext, axis=1).max()) if len(log) else 0.0,
-           **effort_from_log(x_u, F_u, c.pull_distance_m, c.force_limit_N)}
+           **effort_from_log(x_u, F_u, c.pull_distance_m, c.force_limit_N),
+           "hand_oscillates": bool(why), "hand_oscillation": why}
     return row, log
 
 
 def run_effort_study(exp: Experiment, out_dir: Path) -> dict:
-    """Every mode's pull; writes ``effort.csv`` and ``effort/<mode>_timeseries.csv``; returns the
-    run-level figures (manifest)."""
+    """Every mode's pull with every hand; writes ``effort.csv`` (one row per mode and hand) and
+    ``effort/<mode>_timeseries.csv`` (the configured hand; ``<mode>_hand<i>_timeseries.csv`` for the
+    others); returns the run-level figures (manifest): the headline against ``effort.baseline``
+    (with the configured hand), the reduction against every other mode, the oscillating pulls."""
     seed = trial_seed(exp.seed, EFFORT_STREAM)
-    rows = {}
-    for mode in MODES:
-        row, log = pull(exp, mode, seed)
-        rows[mode] = row
-        write_log(out_dir / "effort" / f"{mode}_timeseries.csv", log)
-    write_csv_atomic(out_dir / "effort.csv", pd.DataFrame(list(rows.values()), columns=list(EFFORT_COLUMNS)))
-    e = {m: rows[m]["effort_N"] for m in MODES}
+    rows, main = [], {}
+    for h in range(len(hands(exp))):
+        for mode in MODES:
+            row, log = pull(exp, mode, seed, h)
+            rows.append(row)
+            if h == 0:
+                main[mode] = row
+            write_log(out_dir / "effort" / (f"{mode}_timeseries.csv" if h == 0 else f"{mode}_hand{h}_timeseries.csv"),
+                      log)
+    write_csv_atomic(out_dir / "effort.csv", pd.DataFrame(rows, columns=list(EFFORT_COLUMNS)))
+    e = {m: main[m]["effort_N"] for m in MODES}
+    base = str(exp.effort.baseline)
     out = {f"effort_{m}_N": e[m] for m in MODES}
-    out[METRIC.effort_reduction_pct.name] = reduction_pct(e["admittance"], e["stiff"])
-    out["effort_reduction_vs_free_drive_pct"] = reduction_pct(e["admittance"], e["free_drive"])
-    out["stiff_stiffness_N_m"] = rows["stiff"]["stiffness_N_m"]
-    out["stiff_extrapolated"] = bool(rows["stiff"]["extrapolated"])
+    out["effort_baseline"] = base
+    out[METRIC.effort_reduction_pct.name] = reduction_pct(e["admittance"], e[base])
+    for m in MODES[1:]:
+        out[f"effort_reduction_vs_{m}_pct"] = reduction_pct(e["admittance"], e[m])
+    out["stiff_stiffness_N_m"] = main["stiff"]["stiffness_N_m"]
+    out["stiff_extrapolated"] = bool(main["stiff"]["extrapolated"])
+    out["oscillating_pulls"] = [f"{r['mode']} with hand {r['hand']} ({r['hand_stiffness_N_m']:g} N/m): "
+                                f"{r['hand_oscillation']}" for r in rows if r["hand_oscillates"]]
     return out
 
