@@ -46,6 +46,7 @@ class EffortBaseline(StrEnum):
 
     HIGH_DAMPING = "high_damping"  #: the configured admittance with B_d × effort.high_damping_factor
     FREE_DRIVE = "free_drive"  #: hand guiding: the configured M_d, B_d with K_d = 0
+    STOP_AND_GUIDE = "stop_and_guide"  #: the arm stops when touched, then switches to hand guiding
     STIFF = "stiff"  #: the position-controlled arm (a bound: its static stiffness is that of an integrating servo)
 
 

@@ -32,13 +32,15 @@ def test_modes_hands_baseline_and_flags(tmp_path):
     exp = load_experiment(HOLD, ["effort.enabled=true", "effort.hands=[{stiffness_N_m: 20000, damping_Ns_m: 20}]"])
     out = run_effort_study(exp, tmp_path)
     e = pd.read_csv(tmp_path / "effort.csv")
-    assert list(e["mode"]) == list(MODES) * 2 and list(e["hand"]) == [0] * 4 + [1] * 4
+    assert list(e["mode"]) == list(MODES) * 2 and list(e["hand"]) == [0] * 5 + [1] * 5
     main = e[e.hand == 0].set_index("mode")
     assert out["effort_baseline"] == "high_damping"
     assert out["effort_reduction_pct"] == pytest.approx(reduction_pct(main.loc["admittance", "effort_N"],
                                                                       main.loc["high_damping", "effort_N"]))
     eff = main["effort_N"]
     assert eff["high_damping"] > eff["admittance"] > eff["free_drive"]
+    assert eff["stop_and_guide"] > eff["free_drive"]  # the stop costs the hand a push before it can guide
+    assert main.loc["stop_and_guide", "peak_force_N"] > main.loc["free_drive", "peak_force_N"]
     assert not main.hand_oscillates.any()
     stiff_hand = e[e.hand == 1].set_index("mode")
     assert bool(stiff_hand.loc["admittance", "hand_oscillates"])  # 2·10⁴ N/m, 20 N s/m: it rings against 5 kg

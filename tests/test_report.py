@@ -86,7 +86,7 @@ def _ideal_pull_effort(M, B, K, cfg, d):
 def test_effort_study_at_equal_displacement_matches_the_ideal_pulls(smoke_runs):
 
     e = pd.read_csv(smoke_runs["hold"] / "effort.csv").set_index("mode")
-    assert list(e.index) == ["admittance", "free_drive", "high_damping", "stiff"]
+    assert list(e.index) == ["admittance", "free_drive", "high_damping", "stop_and_guide", "stiff"]
     exp = load_experiment(smoke_runs["hold"] / "config.resolved.yaml")
     c, a = exp.effort, exp.controller.admittance
     for mode, B, K in (("admittance", a.B_d, a.K_d), ("free_drive", a.B_d, 0.0),

@@ -66,7 +66,8 @@ def _finish(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None) ->
         if echo:
             e = extra["effort"]
             others = ", ".join(f"{e[f'effort_reduction_vs_{m}_pct']:.1f} % vs {m.replace('_', ' ')}"
-                               for m in ("free_drive", "high_damping", "stiff") if m != e["effort_baseline"])
+                               for m in ("free_drive", "high_damping", "stop_and_guide", "stiff")
+                               if m != e["effort_baseline"])
             echo(f"effort study: reduction {e[METRIC.effort_reduction_pct.name]:.1f} % vs "
                  f"{e['effort_baseline'].replace('_', ' ')} (the baseline); {others} (effort.csv)")
             for w in e["oscillating_pulls"]:

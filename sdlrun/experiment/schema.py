@@ -657,9 +657,13 @@ class EffortConfig(_Model):
         4.0, description="safety cap on a pull (s); the stiff arm's figure is extrapolated past it")
     baseline: EffortBaseline = Field(
         EffortBaseline.HIGH_DAMPING, description="what effort_reduction_pct compares the admittance with: "
-        "high_damping, free_drive (compliant) or stiff (the position servo: a bound, not a fair baseline)")
+        "high_damping, free_drive, stop_and_guide (compliant) or stiff (the position servo: a bound, not a fair "
+        "baseline)")
     high_damping_factor: float = Field(
         4.0, gt=1.0, le=100.0, description="the high-damping baseline: B_d times this, M_d and K_d as configured")
+    guide_switch_s: PosFloat = Field(
+        0.3, le=10.0, description="the stop-and-guide baseline: the arm holds (stiff) this long after the pull "
+        "starts, then switches to hand guiding (free drive) (s)")
     hands: list[HandModel] = Field(
         default_factory=list, max_length=20, description="more hand models to pull with (the sweep over hands; "
         "the first row of effort.csv's each mode is the hand above, the headline's)")

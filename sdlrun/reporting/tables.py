@@ -198,7 +198,7 @@ def _effort(sims: list[SimRun]) -> tuple[list[float], str]:
         d = 100 * r.exp.effort.pull_distance_m
         parts = [f"vs {base.replace('_', ' ')} (the baseline): mean force over {d:g} cm, admittance {fmt(adm)} N, "
                  f"{base.replace('_', ' ')} {fmt(float(e.loc[base, 'effort_N']))} N"]
-        for m in (m for m in ("free_drive", "high_damping", "stiff") if m != base and m in e.index):
+        for m in (m for m in ("free_drive", "high_damping", "stop_and_guide", "stiff") if m != base and m in e.index):
             other = float(e.loc[m, "effort_N"])
             parts.append(f"vs {m.replace('_', ' ')}{' (a bound)' if m == 'stiff' else ''}: {fmt(other)} N, "
                          f"reduction {fmt(reduction_pct(adm, other))} %")

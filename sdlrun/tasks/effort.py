@@ -18,16 +18,18 @@ the origin F_u = k x_u over the samples with 0.2 F_max < ‖F‖ < 0.9 F_max (th
 saturated), W(d) = k d²/2 (flagged ``extrapolated``; nan when k is not positive).
 
 Controllers (``mode``): ``admittance`` (the configured gains); the compliant baselines
-``free_drive`` (hand guiding: the configured M_d, B_d with K_d = 0, a cobot's free-drive mode) and
+``free_drive`` (hand guiding: the configured M_d, B_d with K_d = 0, a cobot's free-drive mode),
 ``high_damping`` (the configured admittance with B_d × ``effort.high_damping_factor``, a cautious
-setting); and ``stiff`` (admittance off: the position-controlled arm, the joint PID holds the plan;
-its fitted TCP stiffness is reported) — a bound, not a fair baseline: an integrating servo's static
-stiffness is unbounded, so its extrapolated effort is a property of the simulated hand.
+setting) and ``stop_and_guide`` (the arm holds stiff for ``effort.guide_switch_s`` after the pull
+starts, as a cobot that stops when touched, then switches to hand guiding); and ``stiff``
+(admittance off: the position-controlled arm, the joint PID holds the plan; its fitted TCP
+stiffness is reported) — a bound, not a fair baseline: an integrating servo's static stiffness is
+unbounded, so its extrapolated effort is a property of the simulated hand.
 ``effort_reduction_pct`` = 100 (1 − E_admittance / E_baseline), ``effort.baseline`` (default
 high_damping); the manifest holds the reduction against every mode. Every mode is pulled by the
 configured hand and each of ``effort.hands`` (the sweep over hand models); a pull whose hand force
-oscillates (the stability guard's test over the logged hand force) is flagged in effort.csv
-(``hand_oscillates``) and listed in the manifest. ``effort.time_limit_s`` is only a safety cap.
+oscillates or bounces (:func:`hand_oscillation`) is flagged in effort.csv (``hand_oscillates``) and
+listed in the manifest. ``effort.time_limit_s`` is only a safety cap.
 """
 
 from __future__ import annotations
@@ -59,7 +61,7 @@ EFFORT_STREAM = 1_000_000
 GIVE_UP_S = 0.5
 #: the controllers compared, in the order they run: the configured admittance, the compliant
 #: baselines (free drive, a high-damping admittance) and the stiff position servo (a bound)
-MODES = ("admittance", "free_drive", "high_damping", "stiff")
+MODES = ("admittance", "free_drive", "high_damping", "stop_and_guide", "stiff")
 EFFORT_COLUMNS = ("mode", "hand", "hand_stiffness_N_m", "hand_damping_Ns_m", "outcome", "reached", "extrapolated",
                   "distance_m", "duration_s", "work_J", "effort_N", "mean_force_N", "peak_force_N", "stiffness_N_m",
                   "hand_oscillates", "hand_oscillation")
@@ -123,8 +125,8 @@ def _settings(exp: Experiment, mode: str):
     s = control_settings(exp)
     if mode == "stiff":
         return replace(s, admittance_enabled=False)
-    if mode == "free_drive":
-        return replace(s, gains=replace(s.gains, K=np.zeros(3)))  # free drive: the same M_d, B_d, K_d = 0
+    if mode in ("free_drive", "stop_and_guide"):  # hand guiding: the same M_d, B_d, K_d = 0 (after the stop)
+        return replace(s, gains=replace(s.gains, K=np.zeros(3)))
     if mode == "high_damping":
         return replace(s, gains=replace(s.gains, B=s.gains.B * exp.effort.high_damping_factor))
     return s
@@ -184,8 +186,17 @@ def pull(exp: Experiment, mode: str, seed: int, hand: int = 0) -> tuple[dict, Co
             return row, pre.log
         x0 = arm.fk(world.read_arm().q)[0]
         operator = OperatorHand(x0, u, c, ex.t_s, exp.controller.rate_hz, k_h, b_h)
-        res = ex.run_segment(reference, operator, c.time_limit_s, monitor=operator.reached)
-    log = res.log
+        if mode == "stop_and_guide":  # held stiff until the switch, then guided by hand
+            res = ex.run_segment(reference, operator, min(c.guide_switch_s, c.time_limit_s), admittance=False,
+                                 monitor=operator.reached)
+            logs = [res.log]
+            if res.outcome is SegmentOutcome.OK and c.time_limit_s > c.guide_switch_s:
+                res = ex.run_segment(reference, operator, c.time_limit_s - c.guide_switch_s, monitor=operator.reached)
+                logs.append(res.log)
+            log = ControlLog.concat(logs)
+        else:
+            res = ex.run_segment(reference, operator, c.time_limit_s, monitor=operator.reached)
+            log = res.log
     x_u, F_u = (log.x - x0) @ u, log.f_ext @ u
     why = hand_oscillation(log.t_s, log.f_ext, u, exp)
     row = {**ident, "outcome": res.outcome, "distance_m": float(x_u.max()) if len(log) else 0.0,
