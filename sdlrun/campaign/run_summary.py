@@ -107,7 +107,8 @@ class RunSummary:
         lines.append("outcomes: " + ", ".join(f"{k} {v}" for k, v in self.outcomes().items()) +
                      f"; completed {c['completed']}/{c['trials']} = {_fmt(c['pct'])} % "
                      f"(Wilson 95 %: {_fmt(lo)}–{_fmt(hi)} %)")
-        rows = self.metric_rows()
+        rows = [r for r in self.metric_rows() if r["n"]]
+        empty = [r["name"] for r in self.metric_rows() if not r["n"]]
         if rows:
             w = max(len(r["name"]) for r in rows)
             for r in rows:
@@ -115,4 +116,8 @@ class RunSummary:
                 sd = f" ± {_fmt(std)}" if math.isfinite(r["std"]) else ""
                 unit = f" {r['unit']}" if r["unit"] else ""
                 lines.append(f"  {r['name']:<{w}}  {_fmt(r['mean'])}{sd}{unit}  (n={r['n']})")
+        by_reason: dict[str, list[str]] = {}
+        for name in empty:  # no trial has a value: one line per reason (the metric's definition says what)
+            by_reason.setdefault(lookup(name).missing, []).append(name)
+        lines += [f"  no value: {', '.join(names)} — {why}" for why, names in by_reason.items()]
         return "\n".join(lines)

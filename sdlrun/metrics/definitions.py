@@ -202,7 +202,8 @@ HOLD = (
     _o("model_peak_deviation_cm", "cm", F, NO, _HOLD, "max ‖Δx_model‖, the closed-form model driven by the "
        "logged applied force"),
     _o("model_rmse_cm", "cm", F, LO, _HOLD, "RMSE of (x − x_d) − Δx_model over the trial (3-D)"),
-    _o("model_rmse_pct_of_peak", "% of peak", F, LO, _HOLD, "model_rmse_cm / model_peak_deviation_cm × 100"),
+    _o("model_rmse_pct_of_peak", "% of peak", F, LO, _HOLD, "model_rmse_cm / model_peak_deviation_cm × 100",
+       missing="the closed-form model has no peak (no push)"),
     _o("steps", "", INT, NO, "sdlrun.control.loop.AdmittanceExecutor", "control periods executed"),
 )
 
