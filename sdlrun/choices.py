@@ -42,10 +42,11 @@ class Outcome(StrEnum):
 
 
 class EffortBaseline(StrEnum):
-    """What the effort study's headline compares the admittance with."""
+    """What the effort study compares the admittance with, in the order the study pulls (and the
+    headline's choices, ``effort.baseline``)."""
 
-    HIGH_DAMPING = "high_damping"  #: the configured admittance with B_d × effort.high_damping_factor
     FREE_DRIVE = "free_drive"  #: hand guiding: the configured M_d, B_d with K_d = 0
+    HIGH_DAMPING = "high_damping"  #: the configured admittance with B_d × effort.high_damping_factor
     STOP_AND_GUIDE = "stop_and_guide"  #: the arm stops when touched, then switches to hand guiding
     STIFF = "stiff"  #: the position-controlled arm (a bound: its static stiffness is that of an integrating servo)
 

@@ -90,10 +90,13 @@ def test_sigkill_then_resume_matches_an_uninterrupted_run(serial_run, tmp_path, 
            "--quiet"]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
-    deadline = time.monotonic() + 120
-    while not (out / "trials" / "0000" / "result.json").exists():
-        assert proc.poll() is None and time.monotonic() < deadline, "run ended before the kill"
+    for _ in range(12_000):  # polls, not a wall-clock bound: a busy machine only makes the wait longer
+        if (out / "trials" / "0000" / "result.json").exists():
+            break
+        assert proc.poll() is None, "run ended before the kill"
         time.sleep(0.05)
+    else:
+        pytest.fail("the first trial never finished")
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     assert '"complete": false' in (out / "manifest.json").read_text()

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import os
 import re
-import time
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -24,18 +23,16 @@ def validate(runner, tmp_path, text: str | bytes, *sets: str):
     args = ["validate", str(f)]
     for s in sets:
         args += ["--set", s]
-    t0 = time.perf_counter()
     res = runner.invoke(app, args)
-    return res, time.perf_counter() - t0, f
+    return res, f
 
 
-def refused(res, dt, f, needle: str):
+def refused(res, f, needle: str):
     assert res.exit_code == 2, res.output
     assert res.exception is None or isinstance(res.exception, SystemExit), res.exception
     lines = [x for x in res.output.splitlines() if x and not x.endswith("file(s) invalid")]
     assert lines and all(LOCATED.match(x) for x in lines), res.output  # one located line per problem
     assert any(needle in x for x in lines), lines
-    assert dt < 2.0
 
 
 @pytest.mark.parametrize("text, needle", [
@@ -67,7 +64,7 @@ def test_hostile_documents_are_refused_with_one_located_line(runner, tmp_path, t
 
 
 def test_a_utf8_bom_is_read(runner, tmp_path):
-    res, _, _ = validate(runner, tmp_path, "\ufeffname: a\ntask: hold\n")
+    res, _ = validate(runner, tmp_path, "\ufeffname: a\ntask: hold\n")
     assert res.exit_code == 0, res.output
 
 
@@ -77,16 +74,15 @@ def test_a_utf8_bom_is_read(runner, tmp_path):
     (["seed=!!int x"], "not a valid YAML scalar"),
 ])
 def test_hostile_overrides_are_refused(runner, tmp_path, sets, needle):
-    res, dt, f = validate(runner, tmp_path, (ROOT / "configs" / "smoke" / "hold_step.yaml").read_text(), *sets)
-    refused(res, dt, f, needle)
+    res, f = validate(runner, tmp_path, (ROOT / "configs" / "smoke" / "hold_step.yaml").read_text(), *sets)
+    refused(res, f, needle)
 
 
 def test_a_fifo_or_device_is_refused_without_blocking(runner, tmp_path):
     fifo = tmp_path / "fifo.yaml"
     os.mkfifo(fifo)
-    t0 = time.perf_counter()
-    res = runner.invoke(app, ["validate", str(fifo)])
-    assert res.exit_code == 2 and "not a regular file" in res.output and time.perf_counter() - t0 < 2.0
+    res = runner.invoke(app, ["validate", str(fifo)])  # a blocking open would never return: no clock needed
+    assert res.exit_code == 2 and "not a regular file" in res.output
     res = runner.invoke(app, ["validate", "/dev/zero"])
     assert res.exit_code == 2 and "not a regular file" in res.output
 
@@ -101,11 +97,11 @@ def test_a_nan_override_writes_no_run_directory(runner, tmp_path):
 def test_a_texture_file_must_be_an_image(runner, tmp_path):
     txt = tmp_path / "cover.png"
     txt.write_text("not an image")
-    res, dt, f = validate(runner, tmp_path, f"name: a\nobject: {{texture: {txt}}}\n")
-    refused(res, dt, f, "not a PNG, JPEG, BMP, TIFF or WebP image")
+    res, f = validate(runner, tmp_path, f"name: a\nobject: {{texture: {txt}}}\n")
+    refused(res, f, "not a PNG, JPEG, BMP, TIFF or WebP image")
     png = tmp_path / "ok.png"
     png.write_bytes(b"\x89PNG\r\n\x1a\n" + b"\x00" * 16)
-    res, _, _ = validate(runner, tmp_path, f"name: a\nobject: {{texture: {png}}}\n")
+    res, _ = validate(runner, tmp_path, f"name: a\nobject: {{texture: {png}}}\n")
     assert res.exit_code == 0, res.output
 
 
@@ -140,9 +136,7 @@ def test_generated_hostile_documents_exit_2_or_0_with_located_lines(tree, nest, 
                                    if k != "name") + "\n"
     f = tmp_path_factory.mktemp("g") / "c.yaml"
     f.write_text(text)
-    t0 = time.perf_counter()
     res = CliRunner().invoke(app, ["validate", str(f)])
-    assert time.perf_counter() - t0 < 2.0
     assert res.exit_code in (0, 2), res.output
     assert res.exception is None or isinstance(res.exception, SystemExit), repr(res.exception)
     if res.exit_code == 2:

@@ -151,10 +151,13 @@ def test_pool_workers_stop_when_the_parent_is_killed(tmp_path):
     p = subprocess.Popen([sys.executable, "-c", code, "simulate", HOLD, "--trials", "200", "--workers", "2", "--quiet",
                           "--out", str(out), "--set", "effort.enabled=false", "--set", "output.plots=none"],
                          cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 120
-    while not ((out / "trials").is_dir() and any((out / "trials").iterdir())):
-        assert time.monotonic() < deadline and p.poll() is None
+    for _ in range(6000):  # polls, not a wall-clock bound
+        if (out / "trials").is_dir() and any((out / "trials").iterdir()):
+            break
+        assert p.poll() is None, "the run ended before the kill"
         time.sleep(0.1)
+    else:
+        pytest.fail("no trial directory appeared")
     os.kill(p.pid, signal.SIGKILL)
     p.wait()
     time.sleep(3.0)  # a trial in flight when the parent died may still land

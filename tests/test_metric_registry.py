@@ -116,7 +116,7 @@ def test_metrics_csv_round_trip_keeps_booleans_and_lists():
     back = typed(pd.read_csv(io.StringIO(buf.getvalue())))
     assert back.grasp_success.tolist() == [True, False] and str(back.grasp_success.dtype) == "boolean"
     assert back.force_warnings.tolist() == [["a (1 N)", "b"], []]
-    assert back.plan_solved.iloc[0] is np.True_ or back.plan_solved.iloc[0] == True  # noqa: E712
+    assert bool(back.plan_solved.iloc[0]) is True
     assert pd.isna(back.plan_solved.iloc[1])
     assert numeric("plan_solved", back.plan_solved).tolist()[0] == 1.0
     assert math.isnan(numeric("plan_solved", back.plan_solved).tolist()[1])

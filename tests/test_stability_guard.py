@@ -81,7 +81,8 @@ def test_unstable_loops_end_as_unstable_and_their_neighbours_complete(tmp_path, 
     assert m.outcome == outcome, m.reason
     if outcome == "unstable":
         assert "Hz oscillation of the measured force" in m.reason
-        assert isinstance(pd.read_csv(run.run_dir / "summary.csv"), pd.DataFrame)
+        s = pd.read_csv(run.run_dir / "summary.csv").set_index("name")
+        assert s.loc["outcome_unstable", "count"] == 1  # a result, counted like any outcome
 
 
 def test_joint_loop_radius_against_closed_forms_and_the_recurrence():

@@ -17,7 +17,7 @@ from sdlrun.campaign.planner_log import write_planner_log
 from sdlrun.campaign.progress import Progress
 from sdlrun.campaign.run_summary import RunSummary, run_summary_frame
 from sdlrun.campaign.trial import TrialResult, load_result
-from sdlrun.choices import Executor, Outcome
+from sdlrun.choices import EffortBaseline, Executor, Outcome
 from sdlrun.experiment.schema import Experiment
 from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import metrics_frame
@@ -66,8 +66,7 @@ def _finish(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None) ->
         if echo:
             e = extra["effort"]
             others = ", ".join(f"{e[f'effort_reduction_vs_{m}_pct']:.1f} % vs {m.replace('_', ' ')}"
-                               for m in ("free_drive", "high_damping", "stop_and_guide", "stiff")
-                               if m != e["effort_baseline"])
+                               for m in EffortBaseline if m != e["effort_baseline"])
             echo(f"effort study: reduction {e[METRIC.effort_reduction_pct.name]:.1f} % vs "
                  f"{e['effort_baseline'].replace('_', ' ')} (the baseline); {others} (effort.csv)")
             for w in e["oscillating_pulls"]:

@@ -13,6 +13,7 @@ the campaign, the report and the docs generator alike.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from types import MappingProxyType
 
 from sdlrun.metrics.definitions import ALL, PATTERNS
@@ -42,8 +43,10 @@ class _Names:
 METRIC = _Names()
 
 
+@lru_cache(maxsize=1024)
 def lookup(name: str) -> Metric:
-    """The metric of a ``metrics.csv`` column or a report figure (pattern families included)."""
+    """The metric of a ``metrics.csv`` column or a report figure (pattern families included;
+    cached: every cell of metrics.csv asks)."""
     m = _BY_NAME.get(name)
     if m is not None:
         return m

@@ -13,6 +13,8 @@ import hashlib
 import json
 from dataclasses import dataclass, field
 
+from sdlrun.tasks.registry import task_spec
+
 __all__ = ["Group", "config_key", "group_runs", "sensing_families", "sensing_label", "table1_splits"]
 
 #: top-level config sections that never change what a trial does
@@ -109,7 +111,7 @@ def table1_splits(sims: list, visions: list) -> list[tuple[str, list, list]]:
     """Table I's pools: one (label "all", every grasp run, every vision run) when the grasp runs share
     one sensing; otherwise one per grasp sensing, with the vision runs whose depth camera it shares
     (label: the sensing). Simulate runs of other tasks ride along (Table I reads grasp runs only)."""
-    grasp_sensings = list(dict.fromkeys(sensing_label(r.exp) for r in sims if r.exp.task == "grasp"))
+    grasp_sensings = list(dict.fromkeys(sensing_label(r.exp) for r in sims if task_spec(r.exp.task).grasps))
     if len(grasp_sensings) < 2:
         return [("all", sims, visions)]
     out = []

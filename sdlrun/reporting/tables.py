@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from sdlrun.choices import EffortBaseline
 from sdlrun.core.stats import describe, reduction_pct, wilson_interval
 from sdlrun.metrics import METRIC, lookup
 from sdlrun.metrics.definitions import TABLE_I, TABLE_II
@@ -198,14 +199,15 @@ def _effort(sims: list[SimRun]) -> tuple[list[float], str]:
         d = 100 * r.exp.effort.pull_distance_m
         parts = [f"vs {base.replace('_', ' ')} (the baseline): mean force over {d:g} cm, admittance {fmt(adm)} N, "
                  f"{base.replace('_', ' ')} {fmt(float(e.loc[base, 'effort_N']))} N"]
-        for m in (m for m in ("free_drive", "high_damping", "stop_and_guide", "stiff") if m != base and m in e.index):
+        for m in (m.value for m in EffortBaseline if m != base and m in e.index):
             other = float(e.loc[m, "effort_N"])
-            parts.append(f"vs {m.replace('_', ' ')}{' (a bound)' if m == 'stiff' else ''}: {fmt(other)} N, "
-                         f"reduction {fmt(reduction_pct(adm, other))} %")
-        if "stiff" in e.index and bool(parse_bools([e.loc["stiff", "extrapolated"]]).fillna(False).iloc[0]):
-            parts[-1 if base != "stiff" else 0] += (
-                f" (extrapolated from its fitted stiffness {fmt(float(e.loc['stiff', 'stiffness_N_m']))} N/m: the "
-                f"hand moved it {1000 * float(e.loc['stiff', 'distance_m']):.2f} mm)")
+            parts.append(f"vs {m.replace('_', ' ')}: {fmt(other)} N, reduction {fmt(reduction_pct(adm, other))} %")
+        if "stiff" in e.index:  # the servo is a bound: say how its figure came about
+            stiff = e.loc["stiff"]
+            extrapolated = bool(parse_bools([stiff["extrapolated"]]).fillna(False).iloc[0])
+            parts.append("the stiff servo is a bound, not a baseline" + (
+                f" (extrapolated from its fitted stiffness {fmt(float(stiff['stiffness_N_m']))} N/m: the hand moved it "
+                f"{1000 * float(stiff['distance_m']):.2f} mm)" if extrapolated else ""))
         if "hand_oscillates" in all_rows.columns:
             osc = all_rows[parse_bools(all_rows["hand_oscillates"]).fillna(False).to_numpy(bool)]
             if len(osc):

@@ -10,14 +10,41 @@ reaction at the flange (force the parent exerts on the child, sensor frame) befo
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from sdlrun.sim.world import ArmReading, WorldSpec
+from sdlrun.robot.description import GripperSpec
 
-__all__ = ["WorldLike"]
+__all__ = ["ArmReading", "WorldLike", "WorldSpec"]
+
+
+@dataclass(frozen=True)
+class WorldSpec:
+    """What to build (from the config by :func:`sdlrun.experiment.settings.sim.world_spec`). Distances in m,
+    angles in rad."""
+
+    dt_s: float  # physics step
+    base_position_m: tuple[float, float, float]  # mobile base on the floor, world frame
+    base_yaw_rad: float
+    mount_height_m: float  # the base box the arm stands on
+    start_joints_rad: tuple[float, ...]
+    gripper: GripperSpec
+    solver_iterations: int
+    joint_friction_Nm: tuple[float, ...]  # (6,) Coulomb friction per arm joint (a velocity motor at rest)
+    joint_damping_Nms: tuple[float, ...]  # (6,) viscous friction per arm joint
+    gui: bool
+
+
+@dataclass
+class ArmReading:
+    """One batched read of the arm: q (rad), q̇ (rad/s), raw flange reaction [F; τ] in the joint frame."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    ft_raw: np.ndarray
 
 
 @runtime_checkable

@@ -8,43 +8,17 @@ never leave this module.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from sdlrun.core.constants import GRAVITY_WORLD_M_S2
 from sdlrun.core.frames import rot_z, transform
-from sdlrun.robot.description import GripperSpec, build_robot_urdf
+from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.ur5e import ARM_JOINTS, FINGER_JOINTS, SENSOR_JOINT, TCP_JOINT
 from sdlrun.sim.bullet import JOINT_POSITION, JOINT_REACTION, JOINT_VELOCITY, joint_info, link_frame
 from sdlrun.sim.native import pb
-
-
-@dataclass(frozen=True)
-class WorldSpec:
-    """What to build (from the config by :func:`sdlrun.experiment.settings.sim.world_spec`). Distances in m,
-    angles in rad."""
-
-    dt_s: float  # physics step
-    base_position_m: tuple[float, float, float]  # mobile base on the floor, world frame
-    base_yaw_rad: float
-    mount_height_m: float  # the base box the arm stands on
-    start_joints_rad: tuple[float, ...]
-    gripper: GripperSpec
-    solver_iterations: int
-    joint_friction_Nm: tuple[float, ...]  # (6,) Coulomb friction per arm joint (a velocity motor at rest)
-    joint_damping_Nms: tuple[float, ...]  # (6,) viscous friction per arm joint
-    gui: bool
-
-
-@dataclass
-class ArmReading:
-    """One batched read of the arm: q (rad), q̇ (rad/s), raw flange reaction [F; τ] in the joint frame."""
-
-    q: np.ndarray
-    qd: np.ndarray
-    ft_raw: np.ndarray
+from sdlrun.sim.protocol import ArmReading, WorldSpec
 
 
 class World:

@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from sdlrun.choices import EffortBaseline
 from sdlrun.control.log import ControlLog
 from sdlrun.control.loop import AdmittanceExecutor, SegmentOutcome
 from sdlrun.core.oscillation import OscillationGuard
@@ -61,7 +62,7 @@ EFFORT_STREAM = 1_000_000
 GIVE_UP_S = 0.5
 #: the controllers compared, in the order they run: the configured admittance, the compliant
 #: baselines (free drive, a high-damping admittance) and the stiff position servo (a bound)
-MODES = ("admittance", "free_drive", "high_damping", "stop_and_guide", "stiff")
+MODES = ("admittance", *(b.value for b in EffortBaseline))
 EFFORT_COLUMNS = ("mode", "hand", "hand_stiffness_N_m", "hand_damping_Ns_m", "outcome", "reached", "extrapolated",
                   "distance_m", "duration_s", "work_J", "effort_N", "mean_force_N", "peak_force_N", "stiffness_N_m",
                   "hand_oscillates", "hand_oscillation")
