@@ -10,8 +10,9 @@ from __future__ import annotations
 
 from enum import StrEnum
 
-__all__ = ["CameraMount", "ControlMode", "DepthProfile", "Discretisation", "DistractorKind", "Executor",
-           "FeatureDetector", "ForcePhase", "MatcherKind", "OnRelease", "Outcome", "PlannerAlgorithm", "PlotsMode",
+__all__ = ["CameraMount", "ContactSurface", "ControlMode", "DepthProfile", "Discretisation", "DistractorKind",
+           "Executor", "FeatureDetector", "ForcePhase", "MatcherKind", "OnRelease", "Outcome", "PlannerAlgorithm",
+           "PlotsMode",
            "PoseMethod", "PulseShape", "SensorProfile", "SweepMode", "Task"]
 
 
@@ -20,6 +21,14 @@ class Task(StrEnum):
 
     GRASP = "grasp"  #: vision → IK → RRT* → admittance execution → grasp
     HOLD = "hold"  #: hold the start pose under the pushes; the admittance check against theory
+    CONTACT = "contact"  #: move into a compliant surface under admittance, press, retract (contact stability)
+
+
+class ContactSurface(StrEnum):
+    """``contact.surface``: where the compliant surface of ``task: contact`` stands."""
+
+    TABLE = "table"  #: a horizontal pad under the tool (normal +z, base frame)
+    WALL = "wall"  #: a vertical wall ahead of the tool (normal -x: it faces the robot)
 
 
 class Outcome(StrEnum):
@@ -121,8 +130,8 @@ class DepthProfile(StrEnum):
 
 
 class ForcePhase(StrEnum):
-    """Grasp-trial phases a push can be tied to (``forces[i].phase``): its ``start_s`` counts from the
-    phase's first start."""
+    """Phases a push can be tied to (``forces[i].phase``; grasp trials, and press/retract of contact
+    trials): its ``start_s`` counts from the phase's first start."""
 
     TRANSIT = "transit"  #: the planned path to the pre-grasp (replans included)
     RECOVER = "recover"  #: the wait at the pre-grasp until the push is released and the tool is back
@@ -130,6 +139,13 @@ class ForcePhase(StrEnum):
     CLOSE = "close"
     LIFT = "lift"
     GRASP_HOLD = "grasp_hold"
+    PRESS = "press"  #: task: contact, the hold against the surface
+    RETRACT = "retract"  #: task: contact, the move back to the start
+
+    @property
+    def task(self) -> str:
+        """The task whose trials pass this phase."""
+        return "contact" if self in (ForcePhase.PRESS, ForcePhase.RETRACT) else "grasp"
 
 
 class PlotsMode(StrEnum):

@@ -51,7 +51,7 @@ def test_phase_mask_and_bad_tables():
     a, b = ControlLog.zeros(2, Phase.TRANSIT), ControlLog.zeros(3, Phase.CLOSE)
     both = ControlLog.concat([a, b])
     assert both.in_phases({Phase.TRANSIT}).tolist() == [True, True, False, False, False]
-    assert [int(p) for p in Phase] == list(range(8))  # the integers written in timeseries.csv files (0-6 stable)
+    assert [int(p) for p in Phase] == list(range(10))  # the integers written in timeseries.csv files (0-7 stable)
     with pytest.raises(LogFormatError, match=r"ts.csv: missing column\(s\) fext_x_N"):
         ControlLog.from_frame(pd.DataFrame({c: [0.0] for c in COLUMNS if not c.startswith("fext")}), "ts.csv")
     with pytest.raises(LogFormatError, match="shape"):

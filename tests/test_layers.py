@@ -95,7 +95,7 @@ def test_settings_modules_import_only_their_own_layer():
     }
     for layer, ok in allowed.items():
         deps = graph[f"sdlrun.experiment.settings.{layer}"]
-        own = ok + ("sdlrun.experiment.schema", "sdlrun.experiment.settings")
+        own = ok + ("sdlrun.experiment.schema", "sdlrun.experiment.settings", "sdlrun.choices")  # enums only
         bad = sorted(d for d in deps if not d.startswith(own))
         assert not bad, f"settings.{layer} imports {bad}"
 

@@ -2,7 +2,8 @@
 
 Each point is a complete sub-run ``RUN/points/pNNN`` whose resolved config is the base config with
 the point's values set (through the same override machinery as ``--set``, so a bad value names its
-path), ``sweep`` removed, and the name ``<name>.pNNN``. ``RUN/sweep.csv`` lists the points.
+path), ``sweep`` removed, and the name ``<name>.pNNN``. ``RUN/sweep.csv`` lists the points; a task that
+maps stability (``task: contact``) also gets ``RUN/stability.csv`` (:mod:`.stability_map`).
 CLI sweeps form a grid with each other and with the YAML points.
 """
 
@@ -16,6 +17,8 @@ from typing import Any
 
 import pandas as pd
 
+from sdlrun.campaign.stability_map import COLUMNS as STABILITY_COLUMNS
+from sdlrun.campaign.stability_map import agreement, stability_row
 from sdlrun.choices import Executor, SweepMode
 from sdlrun.errors import InputProblems
 from sdlrun.experiment.loader import ConfigError, load_experiment
@@ -23,6 +26,7 @@ from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.yaml_input import YamlInputError, load_value
 from sdlrun.metrics.definitions import SWEEP
 from sdlrun.rundir.directory import RunDir, default_run_dir, write_csv_atomic
+from sdlrun.tasks.registry import task_spec
 
 __all__ = ["SweepError", "SweepPoint", "SweepSummary", "expand_sweep", "run_sweep"]
 
@@ -116,7 +120,8 @@ def run_sweep(exp: Experiment, points: list[SweepPoint], out: Path | None, progr
         run.info["sweep"] = {"points": len(points), "parameters": list(points[0].params),
                              "cli_sweep": list(cli_sweep or [])}
         run.write_manifest(complete=False)
-    rows, failed = [], 0
+    rows, failed, stability = [], 0, []
+    maps = task_spec(exp.task).maps_stability
     for p in points:
         if echo:
             echo(f"sweep point {p.index + 1}/{len(points)}: " + ", ".join(f"{k}={v}" for k, v in p.params.items()))
@@ -131,8 +136,17 @@ def run_sweep(exp: Experiment, points: list[SweepPoint], out: Path | None, progr
             if col in m.columns:
                 row[f"{col}_mean"] = float(pd.to_numeric(m[col], errors="coerce").astype(float).mean())
         rows.append(row)
+        if maps:
+            stability.append(stability_row(p.index, p.exp, m, f"points/{p.dirname}"))
     table = pd.DataFrame(rows)
     write_csv_atomic(run.path / "sweep.csv", table)
+    if maps:
+        smap = pd.DataFrame(stability, columns=list(STABILITY_COLUMNS))
+        write_csv_atomic(run.path / "stability.csv", smap)
+        if echo:
+            ok, n = agreement(smap)
+            echo(f"stability map: analytic and simulated verdicts agree on {int(smap['agree'].sum())}/{len(smap)} "
+                 f"points, {ok}/{n} of those >= 10 % from the boundary (stability.csv)")
     run.write_manifest(complete=True)
     run.release()
     return SweepSummary(run.path, table, failed)

@@ -10,12 +10,16 @@ release and the target's own response are far slower). The loop is declared unst
 
 * *fast growth*: ``FAST_HALF_CYCLES`` (4) consecutive counted half-cycles, each |pₖ| ≥ 1.5 |pₖ₋₁|,
   the last ≥ A, or
-* *sustained*: ``SUSTAINED_HALF_CYCLES`` (6) consecutive counted half-cycles, each |pₖ| ≥ 0.9 |pₖ₋₁|,
-  all ≥ A/2 and the last ≥ A,
+* *sustained*: ``SUSTAINED_HALF_CYCLES`` (6) consecutive counted half-cycles, each |pₖ| ≥ 0.9 |pₖ₋₂|
+  (the half-cycle of the same sign one cycle before), all ≥ A/2 and one of the last two ≥ A, the
+  full cycles (consecutive pairs of half-cycles) lasting alike,
 
-and in both the half-cycles last alike (the longest at most ``REGULARITY`` = 1.5 times the
-shortest: a periodic oscillation, where the spike of a push's onset or of an impact lasts far
-longer than the noise half-cycles before it). A is the amplitude threshold (``amplitude_N``, well
+and for fast growth the half-cycles last alike (the longest at most ``REGULARITY`` = 1.5 times
+the shortest: a periodic oscillation, where the spike of a push's onset or of an impact lasts far
+longer than the noise half-cycles before it). The sustained test compares like with like — each
+half with its own sign's, each full cycle with the others — because an oscillation need not be
+symmetric: a tool bouncing on a stiff surface (a limit cycle of the contact, measured: 0 to 32 N
+at 20 Hz) presses briefly and flies longer. A is the amplitude threshold (``amplitude_N``, well
 above the sensor's noise). A decaying ringing (|pₖ| < 0.9 |pₖ₋₁|) never qualifies. The reason names
 the axis, the frequency (1 / (2 · mean half duration)), the growth per half-cycle and the amplitude.
 """
@@ -25,7 +29,7 @@ from __future__ import annotations
 import math
 from collections import deque
 
-__all__ = ["FAST_GROWTH", "FAST_HALF_CYCLES", "REGULARITY", "SUSTAINED_HALF_CYCLES", "OscillationGuard"]
+__all__ = ["BounceGuard", "FAST_GROWTH", "FAST_HALF_CYCLES", "REGULARITY", "SUSTAINED_HALF_CYCLES", "OscillationGuard"]
 
 #: consecutive half-cycles, each at least FAST_GROWTH times its predecessor, that make fast growth
 FAST_HALF_CYCLES = 4
@@ -44,6 +48,12 @@ _AXES = "xyz"
 def _regular(halves: list[tuple[float, float]]) -> bool:
     """The half-cycles last alike (a periodic oscillation, not noise around a step or an impact)."""
     d = [h for _, h in halves]
+    return min(d) > 0 and max(d) <= REGULARITY * min(d)
+
+
+def _regular_cycles(halves: list[tuple[float, float]]) -> bool:
+    """The full cycles (consecutive pairs of half-cycles) last alike: periodic, its halves possibly unequal."""
+    d = [a[1] + b[1] for a, b in zip(halves[:-1], halves[1:], strict=True)]
     return min(d) > 0 and max(d) <= REGULARITY * min(d)
 
 
@@ -111,10 +121,10 @@ class OscillationGuard:
             ps = [p for p, _ in fast]
             if ps[-1] >= self.A and all(b >= FAST_GROWTH * a for a, b in zip(ps[:-1], ps[1:], strict=True)):
                 return self._reason(i, t, fast, "growing")
-        if len(halves) == SUSTAINED_HALF_CYCLES and _regular(halves):
+        if len(halves) == SUSTAINED_HALF_CYCLES and _regular_cycles(halves):
             ps = [p for p, _ in halves]
-            steady = all(b >= NOT_DECAYING * a for a, b in zip(ps[:-1], ps[1:], strict=True))
-            if ps[-1] >= self.A and min(ps) >= 0.5 * self.A and steady:
+            steady = all(b >= NOT_DECAYING * a for a, b in zip(ps[:-2], ps[2:], strict=True))
+            if max(ps[-2:]) >= self.A and min(ps) >= 0.5 * self.A and steady:
                 return self._reason(i, t, halves, None)
         return None
 
@@ -126,3 +136,32 @@ class OscillationGuard:
         kind = kind or ("growing" if growth >= GROWING else "sustained")
         return (f"unstable: a {kind} {freq:.1f} Hz oscillation of the measured force along {_AXES[i]} "
                 f"(×{growth:.2f} per half-cycle, {ps[-1]:.1f} N) at t = {t:.3f} s")
+
+
+class BounceGuard:
+    """The contact's limit cycle: a tool that leaves a surface and strikes it again and again, as hard.
+    A contact lasts while the measured normal force stays above ``release_N`` once it passed
+    ``impact_N``; its peak is its impact. ``max_bounces`` consecutive contacts each struck at least
+    ``NOT_DECAYING`` (0.9) times as hard as the one before declare the loop unstable; a decaying
+    series (a stable loop's bounces after a hard impact) never does. Slower than the oscillation
+    guard's band: a heavy admittance bounces at ~1.5 Hz."""
+
+    def __init__(self, impact_N: float, release_N: float, max_bounces: int):
+        self.impact_N, self.release_N, self.max_bounces = float(impact_N), float(release_N), int(max_bounces)
+        self.touching, self.peak, self.previous, self.streak = False, 0.0, None, 0
+
+    def update(self, t_s: float, f_normal_N: float) -> str | None:
+        """One period: t (s) and the measured force along the surface's outward normal (N)."""
+        if self.touching:
+            self.peak = max(self.peak, f_normal_N)
+            if f_normal_N >= self.release_N:
+                return None
+            self.touching = False  # a contact ended: judge its impact against the last one's
+            prev, self.previous = self.previous, self.peak
+            self.streak = self.streak + 1 if prev is not None and self.peak >= NOT_DECAYING * prev else 0
+            if self.streak >= self.max_bounces:
+                return (f"unstable: the tool bounced {self.streak + 1} times on the surface without decaying (a "
+                        f"contact limit cycle, last impact {self.peak:.1f} N) at t = {t_s:.3f} s")
+        elif f_normal_N > self.impact_N:
+            self.touching, self.peak = True, f_normal_N
+        return None

@@ -17,6 +17,7 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field, field_validat
 from sdlrun.choices import (
     COVER_PHOTOS,
     CameraMount,
+    ContactSurface,
     ControlMode,
     DepthProfile,
     Discretisation,
@@ -613,6 +614,40 @@ class HoldConfig(_Model):
     move_duration_s: PosFloat = Field(1.0, description="its duration (min-jerk; s)")
 
 
+class ContactConfig(_Model):
+    """``task: contact``: from the start pose the tool's ball probe moves (min-jerk, admittance live)
+    to a reference ``depth_m`` beyond a compliant surface ``gap_m`` away, presses there, and moves
+    back. The surface is a PyBullet soft contact (docs/contact.md)."""
+
+    surface: ContactSurface = Field(ContactSurface.TABLE, description="table: a pad under the tool (normal +z); "
+                                    "wall: a wall ahead of it (normal -x)")
+    stiffness_N_m: PosFloat = Field(5000.0, le=1.0e8, description="environment stiffness K_e (N/m)")
+    damping_Ns_m: NonNegFloat = Field(10.0, le=1.0e6, description="environment damping D_e (N s/m)")
+    friction: NonNegFloat = Field(0.5, le=10.0, description="lateral friction coefficient of the surface")
+    gap_m: PosFloat = Field(0.04, le=0.3, description="the surface's distance from the probe at the start pose (m)")
+    depth_m: PosFloat = Field(0.05, le=0.3, description="the reference lies this far beyond the surface (m)")
+    probe_radius_m: PosFloat = Field(0.02, le=0.024, description="the ball probe at the TCP, between the open "
+                                     "fingers: the only geometry that touches the surface (m)")
+    approach_s: PosFloat = Field(1.5, le=60.0, description="the move to the reference (min-jerk; s)")
+    press_s: PosFloat = Field(3.0, le=600.0, description="holding the reference in contact (s)")
+    retract_s: PosFloat = Field(1.0, le=60.0, description="the move back to the start (min-jerk; s)")
+    steady_window_s: PosFloat = Field(0.5, le=60.0, description="contact_force_N: the mean normal force over "
+                                      "this last stretch of the press before its first push (s)")
+    stop_N: PosFloat = Field(250.0, description="protective stop during the contact phases (N; the free-motion "
+                             "limit controller.protective_stop_N would stop every stiff impact)")
+
+    @model_validator(mode="after")
+    def _window_fits(self) -> ContactConfig:
+        if self.steady_window_s > self.press_s:
+            raise LocatedError(("steady_window_s",), f"steady_window_s ({self.steady_window_s:g} s) must fit in "
+                               f"press_s ({self.press_s:g} s)")
+        return self
+
+    @property
+    def duration_s(self) -> float:
+        return self.approach_s + self.press_s + self.retract_s
+
+
 class MetricsConfig(_Model):
     """Windows and thresholds of the Table II metrics (definitions: docs/metrics.md)."""
 
@@ -715,7 +750,8 @@ class Experiment(_Model):
     name: str = Field(..., min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$",
                       description="run name (results/<name>/...): letters, digits, _ . -, not starting with a dot")
     seed: int = Field(0, ge=0, le=2**32 - 1, description="run seed; trial seeds derive from (seed, trial id)")
-    task: Task = Field(Task.GRASP, description="hold: admittance check; grasp: full pipeline")
+    task: Task = Field(Task.GRASP, description="hold: admittance check; grasp: full pipeline; contact: press a "
+                     "compliant surface (contact stability)")
     trials: TrialsConfig = TrialsConfig()
     robot: RobotConfig = RobotConfig()
     gripper: GripperConfig = GripperConfig()
@@ -730,6 +766,7 @@ class Experiment(_Model):
     forces: list[ForcePulse] = []
     sim: SimConfig = SimConfig()
     hold: HoldConfig = HoldConfig()
+    contact: ContactConfig = ContactConfig()
     metrics: MetricsConfig = MetricsConfig()
     effort: EffortConfig = EffortConfig()
     sweep: SweepConfig | None = None
@@ -746,14 +783,17 @@ class Experiment(_Model):
     @model_validator(mode="after")
     def _cross_checks(self) -> Experiment:
         for i, p in enumerate(self.forces):
-            if p.phase is not None and self.task is not Task.GRASP:
-                raise LocatedError(("forces", i, "phase"), f"phase-relative pulses need task: grasp (task: {self.task} "
-                                   "has a single phase)")
+            if p.phase is not None and p.phase.task != self.task:
+                raise LocatedError(("forces", i, "phase"), f"phase {p.phase} belongs to task: {p.phase.task}, not "
+                                   f"task: {self.task}")
             if p.phase is None and p.end_s > self.sim.max_duration_s + 1e-9:
                 raise LocatedError(
                     ("forces", i, "duration_s"),
                     f"pulse ends at {p.end_s:g} s, after sim.max_duration_s = {self.sim.max_duration_s:g} s",
                 )
+        if self.task is Task.CONTACT and self.contact.duration_s > self.sim.max_duration_s + 1e-9:
+            raise LocatedError(("contact", "press_s"), f"approach_s + press_s + retract_s = {self.contact.duration_s:g}"
+                               f" s exceeds sim.max_duration_s = {self.sim.max_duration_s:g} s")
         if self.hold.move_start_s + self.hold.move_duration_s > self.sim.max_duration_s + 1e-9:
             raise LocatedError(("hold", "move_duration_s"), "the nominal move ends after sim.max_duration_s")
         for key in ("image_scale", "fallback_scale"):

@@ -125,3 +125,20 @@ def path3d_plot(actual_m: np.ndarray, nominal_m: np.ndarray, path: Path, marks: 
     ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
     return _save(fig, path)
+
+
+def contact_plot(t_s: np.ndarray, f_normal_N: np.ndarray, f_engine_N: np.ndarray, closed_form_N: float,
+                 penetration_m: np.ndarray, path: Path, phase: np.ndarray | None = None) -> Path:
+    """``task: contact``: the normal force measured by the wrist sensor and applied by the engine, the
+    closed-form steady force (dotted), and the probe's penetration of the surface (right axis, mm);
+    phases shaded."""
+    fig, ax = plt.subplots(figsize=(7.2, 3.6))
+    if phase is not None:
+        shade_phases(ax, t_s, phase)
+    ax.plot(t_s, f_engine_N, lw=2.2, color="#4c72b0", label="engine normal force", path_effects=_OUTLINE)
+    ax.plot(t_s, f_normal_N, lw=0.9, color="#dd8452", label="measured (F/T, filtered)")
+    ax.axhline(closed_form_N, ls=":", lw=1.4, color="k", label=f"closed form {closed_form_N:.2f} N")
+    right = ax.twinx()
+    right.plot(t_s, 1000 * np.maximum(penetration_m, 0.0), lw=1.0, ls="--", color="#55a868")
+    right.set_ylabel("penetration (mm)", color="#55a868")
+    return _finish(fig, ax, "normal force (N)", "Contact force", path)

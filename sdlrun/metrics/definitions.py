@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from sdlrun.metrics.registry import Better, Kind, Metric, MetricPattern, Table
 
-__all__ = ["ALL", "CONSOLE", "PATTERNS", "RECORD", "SWEEP", "SWEEP_FIGURE", "TABLE_I", "TABLE_II", "VERBOSE"]
+__all__ = ["ALL", "CONSOLE", "CONTACT", "PATTERNS", "RECORD", "SWEEP", "SWEEP_FIGURE", "TABLE_I", "TABLE_II", "VERBOSE"]
 
 F, INT, B, T = Kind.FLOAT, Kind.INT, Kind.BOOL, Kind.TEXT
 LO, HI, NO = Better.LOWER, Better.HIGHER, Better.NONE
@@ -207,6 +207,49 @@ HOLD = (
     _o("steps", "", INT, NO, "sdlrun.control.loop.AdmittanceExecutor", "control periods executed"),
 )
 
+_CT = "sdlrun.core.contact.contact_metrics"
+_CTASK = "sdlrun.tasks.contact.run_contact_trial"
+_STAB = "sdlrun.core.contact_stability.analyse"
+_NO_TOUCH = "the probe never touched the surface before the window's end"
+CONTACT = (
+    _o("contact_force_N", "N", F, NO, _CT, "steady contact force: mean measured normal force (wrist F/T after "
+       "compensation and filter, along the surface's outward normal) over the last contact.steady_window_s of "
+       "the press before its first push", missing="the trial ended before the steady window"),
+    _o("contact_force_closed_form_N", "N", F, NO, "sdlrun.core.contact.closed_form_contact_force_N",
+       "K_d K_e / (K_d + K_e) · depth: the admittance and the surface as springs in series, K_d along the normal"),
+    _o("contact_force_error_pct", "%", F, NO, _CT, "100 (contact_force_N / contact_force_closed_form_N − 1)",
+       missing="no steady window, or a zero closed form (K_d = 0)"),
+    _o("contact_force_engine_N", "N", F, NO, _CT, "the engine's own normal force (sum over contact points), mean "
+       "over the same window: what the sensor should read", missing="the trial ended before the steady window"),
+    _o("peak_impact_force_N", "N", F, LO, _CT, "max measured normal force from first contact to the window's "
+       "end", missing=_NO_TOUCH),
+    _o("contact_force_overshoot_pct", "%", F, LO, _CT, "100 (peak_impact_force_N / contact_force_N − 1)",
+       missing=_NO_TOUCH),
+    _o("time_to_contact_s", "s", F, NO, _CT, "from the approach's start to the first measured normal force above "
+       "metrics.force_threshold_N", missing=_NO_TOUCH),
+    _o("time_to_steady_contact_s", "s", F, LO, _CT, "from first contact until the measured normal force stays "
+       "within contact_band_N of contact_force_N up to the window's end", missing=_NO_TOUCH),
+    _o("contact_band_N", "N", F, NO, _CT, "max(metrics.settling_band · contact_force_N, noise_band_sigmas · σ "
+       "of the force over the window, 0.05 N)", missing=_NO_TOUCH),
+    _o("contact_force_spread_N", "N", F, LO, _CT, "max |F − contact_force_N| over the steady window",
+       missing="the trial ended before the steady window"),
+    _o("contact_settled", "", B, HI, _CTASK, "contact_force_spread_N ≤ max(10 % of the closed form, 5 σ of the "
+       "sensor's noise along the normal, 0.25 N): the contact force converged"),
+    _o("contact_stable", "", B, HI, _CTASK, "simulated verdict: the trial did not end as unstable (the stability "
+       "guard, controller.stability_guard, or the contact's bounce guard) and the contact settled"),
+    _o("predicted_stable", "", B, NO, _STAB, "analytic verdict: spectral radius of the sampled contact loop < 1 "
+       "(docs/contact.md)"),
+    _o("stability_margin", "", F, NO, _STAB, "(K_e* − K_e) / max(K_e*, K_e), K_e* the nearest stiffness where "
+       "the analytic verdict changes; > 0 stable; ±1: no boundary in 1 N/m to 10⁸ N/m"),
+    _o("stability_spectral_radius", "", F, NO, _STAB, "max |eigenvalue| of the sampled loop's matrix Φ"),
+    _o("critical_stiffness_N_m", "N/m", F, NO, _STAB, "K_e*: the nearest stiffness where the analytic verdict "
+       "changes", missing="no boundary in 1 N/m to 10⁸ N/m"),
+    _o("arm_mass_normal_kg", "kg", F, NO, "sdlrun.tasks.contact.arm_mass_along_kg", "the arm's operational-space "
+       "mass along the normal, 1 / (nᵀ (J M⁻¹ Jᵀ)_vv n), at the last logged configuration (the model's m_a)"),
+    _o("sensor_mass_kg", "kg", F, NO, "sdlrun.robot.model.ArmModel._distal_inertia", "the mass beyond the wrist "
+       "F/T sensor (gripper, fingers, probe): the model's m_s"),
+)
+
 PATTERNS = (
     MetricPattern("force{i}_magnitude_N", "N", F, NO, "sdlrun.experiment.settings.dynamics.force_profile",
                   "the push forces[i]'s magnitude as drawn for this trial"),
@@ -216,7 +259,7 @@ PATTERNS = (
                   "the push forces[i]'s start as drawn (from its phase's start when tied to one)"),
 )
 
-ALL: tuple[Metric, ...] = RECORD + TABLE_I + TABLE_II + INTERACTION + GRASP + HOLD
+ALL: tuple[Metric, ...] = RECORD + TABLE_I + TABLE_II + INTERACTION + GRASP + HOLD + CONTACT
 _BY_NAME = {m.name: m for m in ALL}
 if len(_BY_NAME) != len(ALL):
     raise RuntimeError("a metric is defined twice")
@@ -225,7 +268,9 @@ if len(_BY_NAME) != len(ALL):
 CONSOLE = tuple(_BY_NAME[n] for n in (
     "pose_error_cm", "rot_error_deg", "looks", "max_deviation_cm", "recovered_deviation_cm", "final_deviation_cm",
     "model_rmse_pct_of_peak", "force_tracking_rmse_N", "recovery_time_s", "settling_time_s", "damping_ratio",
-    "energy_dissipated_J", "path_length_rad"))
+    "energy_dissipated_J", "path_length_rad", "contact_force_N", "contact_force_closed_form_N",
+    "contact_force_error_pct", "peak_impact_force_N", "time_to_steady_contact_s", "contact_stable",
+    "predicted_stable"))
 #: the per-trial columns ``simulate --verbose`` prints
 VERBOSE = tuple(_BY_NAME[n] for n in (
     "trial", "outcome", "grasp_success", "pose_error_cm", "rot_error_deg", "path_length_rad", "max_deviation_cm",

@@ -29,11 +29,13 @@ FORMATS = ("png", "svg", "pdf")
 matplotlib.rcParams["svg.hashsalt"] = "sdlrun"
 
 
-def _png(fig) -> dict[str, bytes]:
-    """The figure in every format of FORMATS (no timestamps in any: reruns give the same bytes)."""
+def _png(fig, tight: bool = True) -> dict[str, bytes]:
+    """The figure in every format of FORMATS (no timestamps in any: reruns give the same bytes);
+    ``tight=False`` keeps a layout the caller made (e.g. room for a figure legend)."""
     import io
 
-    fig.tight_layout()
+    if tight:
+        fig.tight_layout()
     out = {}
     for ext, meta in (("svg", {"Date": None, "Creator": None}), ("pdf", {"CreationDate": None, "Creator": None,
                                                                           "Producer": None})):

@@ -13,6 +13,7 @@ import hashlib
 import json
 from dataclasses import dataclass, field
 
+from sdlrun.experiment.profiles import DEPTH_PROFILES, FT_PROFILES
 from sdlrun.tasks.registry import task_spec
 
 __all__ = ["Group", "config_key", "group_runs", "sensing_families", "sensing_label", "table1_splits"]
@@ -47,8 +48,23 @@ def config_key(exp, without_sensing: bool = False) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def _overrides(section, profile: dict) -> str:
+    """The fields of a sensing section that differ from its profile's figures, ``name value`` each."""
+    def same(a, b) -> bool:
+        a3 = a if isinstance(a, (tuple, list)) else (a,) * 3
+        b3 = b if isinstance(b, (tuple, list)) else (b,) * 3
+        return all(abs(float(x) - float(y)) <= 1e-12 * max(1.0, abs(float(y))) for x, y in zip(a3, b3, strict=False))
+
+    diff = [f"{k} {getattr(section, k):g}" if not isinstance(getattr(section, k), tuple) else
+            f"{k} {list(getattr(section, k))}" for k, v in profile.items() if not same(getattr(section, k), v)]
+    return f" ({', '.join(diff)})" if diff else ""
+
+
 def sensing_label(exp) -> str:
-    return f"F/T {exp.sensor.profile}, depth {exp.camera.depth.profile}"
+    """``F/T <profile>, depth <profile>``, each followed by the fields the config overrides."""
+    ft = _overrides(exp.sensor, FT_PROFILES[exp.sensor.profile])
+    depth = _overrides(exp.camera.depth, DEPTH_PROFILES[exp.camera.depth.profile])
+    return f"F/T {exp.sensor.profile}{ft}, depth {exp.camera.depth.profile}{depth}"
 
 
 def _flat(d, prefix: str = "") -> dict[str, object]:

@@ -67,6 +67,8 @@ def report_tex(t1s, t2s, sweep_tables, with_table1: bool) -> str:
         out += _tabular(f"Compliant interaction (Table II), {name}", f"tab:sdlrun-table2-{_slug(name)}", _HEAD,
                         _rows(rows), "llllll")
     for name, heads, body in sweep_tables:
+        if not body:
+            continue
         head = ["Metric", "Unit", *[escape(h) for h in heads]]
         rows = [[escape(label), _unit(unit), *[escape(c) for c in cells]] for label, unit, cells in body]
         out += _tabular(f"Table II across the sweep {name}", f"tab:sdlrun-sweep-{_slug(name)}", head, rows,

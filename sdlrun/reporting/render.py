@@ -12,6 +12,7 @@ from pathlib import Path
 import pandas as pd
 from markdown_it import MarkdownIt
 
+from sdlrun.reporting.contact import contact_lines, stability_lines, stability_map_figure
 from sdlrun.reporting.figures import interaction_figure, path3d_figure, sweep_figure, vision_figure
 from sdlrun.reporting.grouping import group_runs, sensing_families, sensing_label, table1_splits
 from sdlrun.reporting.latex import report_tex
@@ -82,6 +83,10 @@ def _figures(sims: list[SimRun], visions: list[VisionRun], sweeps) -> list[tuple
         png = sweep_figure(sw)
         if png:
             figs.append((f"sweep{i}_metrics.png", f"{sw.exp.name}: metrics vs {', '.join(sw.parameters)}", png))
+        png = stability_map_figure(sw)
+        if png:
+            figs.append((f"sweep{i}_stability.png", f"{sw.exp.name}: stability map, simulated verdicts over the "
+                         "analytic boundary", png))
     for i, r in enumerate(sims):
         for tag, fn, cap in (("interaction", interaction_figure, "force and displacement, mean ± std over trials"),
                              ("path3d", path3d_figure, "3-D TCP paths")):
@@ -180,19 +185,22 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
             title = "## Table I: vision and grasping" + ("" if label == "all" else f" ({label})")
             md += [title, "", _md_table(_HEAD, [_cells(r) for r in t1]), ""]
     else:
-        md += ["Table I (vision and grasping) is left out: no run here detects anything (task: hold only).", ""]
+        md += ["Table I (vision and grasping) is left out: no run here detects anything (no grasp or evaluate-vision "
+               "run).", ""]
     md += [f"## Table II: compliant interaction ({name})\n\n{_md_table(_HEAD, [_cells(r) for r in t2])}\n"
            for name, t2 in t2s]
     if not sims:
         md += ["Table II (compliant interaction) is left out: no simulate run among the inputs.", ""]
-    else:
+    elif t2s:
         md += ["Closed form: the ideal target model (eq10, x_d fixed) with the run's gains, driven by the force each "
                "trial logged as applied and scored by the same estimator (mean over trials). The paper's figures are "
                "for the paper's conditions (below), which may differ from a run's pushes. Definitions: "
                "docs/metrics.md.", ""]
     md += _sensing_table(t2s, [r for r in sims if id(r) not in _points(sweeps)])
+    md += contact_lines([r for r in sims if id(r) not in _points(sweeps) and task_spec(r.exp.task).maps_stability])
     for sw in sweeps:
         md += sweep_lines(sw, ref)
+        md += stability_lines(sw)
     md += ["## Paper vs physics", "", "Each paper figure against the ideal model with the paper's gains under the "
            "condition the paper reported it for (data/paper_reference.yaml).", ""]
     md += [n + "\n" for n in paper_vs_physics(ref)]
@@ -220,7 +228,8 @@ def write_report(sims: list[SimRun], visions: list[VisionRun], out: Path, ref: d
     figs = _figures(sims, visions, sweeps)
     t1s = [(label, table1(s, v, ref)) for label, s, v in table1_splits(sims, visions)]
     points = _points(sweeps)  # a sweep gets one table across its points
-    t2s = [(name, table2(group, ref)) for name, group in _groups([r for r in sims if id(r) not in points])]
+    interacting = [r for r in sims if id(r) not in points and task_spec(r.exp.task).interaction_metrics]
+    t2s = [(name, table2(group, ref)) for name, group in _groups(interacting)]
     failures = failure_table(sims, top=10**9)
     md = report_markdown(sims, visions, ref, sweeps, figs, t1s, t2s, failures, out)
     written = []

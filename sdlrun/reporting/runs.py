@@ -143,6 +143,7 @@ class SweepRun:
     exp: Experiment
     table: pd.DataFrame
     points: list[SimRun]
+    stability: pd.DataFrame | None = None  # stability.csv of a contact sweep (sdlrun.campaign.stability_map)
 
     @property
     def parameters(self) -> list[str]:
@@ -152,6 +153,8 @@ class SweepRun:
 
 _FRAMES = {"frame": "int", "object_present": "bool", "detected": "bool", "correct": "bool", "pos_error_cm": "num",
            "rot_error_deg": "num", "latency_ms": "num"}
+_STABILITY = {"point": "int", "M_d_kg": "num", "K_e_N_m": "num", "tau_s": "num", "predicted_stable": "bool",
+              "stable": "bool", "margin": "num", "agree": "bool", "outcome": "str"}
 _SWEEP_RUN_DIR = re.compile(r"^points/p\d{3,}$")
 
 
@@ -234,7 +237,15 @@ def _load_one(path: Path, problems: list[str], depth: int = 0) -> SimRun | Visio
         points = [_load_one(path / d, problems, depth + 1) for d in table.run_dir]
         if any(not isinstance(p, SimRun) for p in points):
             return None
-        return SweepRun(path, exp, table, points)
+        stability = None
+        if (path / "stability.csv").is_file():
+            stability = read_table(path / "stability.csv", problems, _STABILITY, unit_columns_numeric=False)
+            if stability is None:
+                return None
+            if len(stability) != len(points):
+                problems.append(f"{path / 'stability.csv'}: {len(stability)} rows for {len(points)} sweep points")
+                return None
+        return SweepRun(path, exp, table, points, stability)
     if (path / "frames.csv").is_file():
         frames = read_table(path / "frames.csv", problems, _FRAMES)
         return None if frames is None else VisionRun(path, exp, frames, m)

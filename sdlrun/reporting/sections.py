@@ -10,8 +10,10 @@ import os
 from pathlib import Path
 
 from sdlrun.campaign.trial import trial_dir
+from sdlrun.reporting.grouping import sensing_label
 from sdlrun.reporting.numbers import fmt_pm
 from sdlrun.reporting.tables import table2
+from sdlrun.tasks.registry import task_spec
 
 __all__ = ["links_lines", "settings_lines", "sweep_lines", "sweep_table"]
 
@@ -61,8 +63,11 @@ def settings_lines(sims, visions) -> list[str]:
         e = r.exp
         planner = f"{e.planner.algorithm}{' (straight line first)' if e.planner.straight_line_first else ''}"
         if hasattr(r, "metrics"):
-            rows.append([e.name, str(e.task), str(len(r.metrics)), str(e.seed), _gains(e), _pulses(e),
-                         f"F/T {e.sensor.profile}, depth {e.camera.depth.profile}",
+            c = e.contact
+            task = str(e.task) if e.task != "contact" else \
+                f"contact ({c.surface}, K_e {c.stiffness_N_m:g} N/m, D_e {c.damping_Ns_m:g} N s/m)"
+            rows.append([e.name, task, str(len(r.metrics)), str(e.seed), _gains(e), _pulses(e),
+                         sensing_label(e),
                          planner if e.task == "grasp" else "—", f"{e.controller.on_release}" if e.task == "grasp"
                          else "—"])
         else:  # evaluate-vision: frames, the detector and the camera matter
@@ -98,7 +103,10 @@ def links_lines(sims, visions, out: Path) -> list[str]:
 
 def sweep_table(sweep, ref: dict) -> tuple[str, list[str], list[tuple[str, str, list[str]]]]:
     """(name, one heading per point from its parameter values, [(label, unit, cell per point)]): the
-    sweep's Table II, mean ± std over each point's trials."""
+    sweep's Table II, mean ± std over each point's trials (none for a task without the interaction
+    metrics: a contact sweep's table is its stability map)."""
+    if not task_spec(sweep.exp.task).interaction_metrics:
+        return sweep.exp.name, [], []
     per_point = [table2([p], ref) for p in sweep.points]
     heads = [", ".join(f"{k.split('.')[-1]}={row[k]}" for k in sweep.parameters if k in row)
              for _, row in sweep.table.iterrows()]

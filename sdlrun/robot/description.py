@@ -34,6 +34,7 @@ class GripperSpec:
     stroke_m: float  # full opening
     body_mass_kg: float
     finger_mass_kg: float  # each
+    probe_radius_m: float = 0.0  # > 0: a sphere centred at the TCP, the contact geometry of task: contact
 
     @property
     def tcp_offset_m(self) -> float:
@@ -69,6 +70,13 @@ def _box_link(name: str, size: tuple[float, float, float], mass: float, xyz: str
     </link>"""
 
 
+def _probe(radius_m: float) -> str:
+    """A ball probe at the TCP (between the open fingers; it protrudes past the fingertips)."""
+    if radius_m <= 0.0:
+        return ""
+    return f'<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="{radius_m}"/></geometry></collision>'
+
+
 def gripper_xml(spec: GripperSpec) -> str:
     bx, by, bz = BODY_SIZE_M
     fx, fy, fz = FINGER_SIZE_M
@@ -90,7 +98,7 @@ def gripper_xml(spec: GripperSpec) -> str:
     <joint name="tool0-gripper" type="fixed">
         <parent link="tool0"/><child link="gripper_body"/><origin xyz="0 0 0" rpy="0 0 0"/>
     </joint>{fingers}
-    <link name="{TCP_LINK}">{_tiny_inertial()}</link>
+    <link name="{TCP_LINK}">{_tiny_inertial()}{_probe(spec.probe_radius_m)}</link>
     <joint name="{TCP_JOINT}" type="fixed">
         <parent link="gripper_body"/><child link="{TCP_LINK}"/><origin xyz="0 0 {spec.tcp_offset_m}" rpy="0 0 0"/>
     </joint>

@@ -86,6 +86,16 @@ class WorldLike(Protocol):
         """Position-control the fingers to a total opening, force-limited (persists)."""
         ...
 
+    # --- the contact task's compliant surface ---------------------------------------------------
+    def add_surface(self, spec) -> None:
+        """Add a compliant planar surface (:class:`sdlrun.sim.contact_surface.SurfaceSpec`: a point and
+        outward normal in B, stiffness, damping, friction) that only the TCP's probe touches."""
+        ...
+
+    def surface_force_N(self) -> float:
+        """The engine's normal contact force (N) between the tool and that surface after the last step."""
+        ...
+
     # --- time ----------------------------------------------------------------------------------
     def step(self) -> None:
         """Advance one physics step of ``spec.dt_s``."""

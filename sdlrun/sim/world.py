@@ -17,6 +17,7 @@ from sdlrun.core.frames import rot_z, transform
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.ur5e import ARM_JOINTS, FINGER_JOINTS, SENSOR_JOINT, TCP_JOINT
 from sdlrun.sim.bullet import JOINT_POSITION, JOINT_REACTION, JOINT_VELOCITY, joint_info, link_frame
+from sdlrun.sim.contact_surface import SurfaceSpec, add_surface, surface_normal_force_N
 from sdlrun.sim.native import pb
 from sdlrun.sim.protocol import ArmReading, WorldSpec
 
@@ -59,6 +60,7 @@ class World:
         self.set_torque_mode()
         self.hold_fingers(opening_m=spec.gripper.stroke_m)
         self._zero6 = [0.0] * 6
+        self.surface: int | None = None  # the compliant surface of task: contact (add_surface)
 
     def _build_static(self, bx: float, by: float, bz: float) -> None:
         c = self.cid
@@ -119,6 +121,15 @@ class World:
                                               physicsClientId=self.cid))
         R_w = np.asarray(pb.getMatrixFromQuaternion(q_w), float).reshape(3, 3)
         return self.R_W_B.T @ (p_w - self.T_W_B[:3, 3]), self.R_W_B.T @ R_w
+
+    # --- the contact task's surface -----------------------------------------------------------
+    def add_surface(self, spec: SurfaceSpec) -> None:
+        """Add the compliant surface (:mod:`sdlrun.sim.contact_surface`); only the probe touches it."""
+        self.surface = add_surface(self, spec)
+
+    def surface_force_N(self) -> float:
+        """The engine's normal contact force (N) between the tool and the surface (0 without one)."""
+        return 0.0 if self.surface is None else surface_normal_force_N(self, self.surface)
 
     # --- actuation -------------------------------------------------------------------------
     def command_torques(self, tau_Nm: np.ndarray) -> None:

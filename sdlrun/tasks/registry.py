@@ -24,6 +24,8 @@ class TaskSpec:
     trial_function: str
     plans: bool  #: trials plan motions (``planner.log``, plan statistics)
     grasps: bool  #: trials attempt a grasp (grasp success in Table I, 3-D tool paths)
+    maps_stability: bool = False  #: trials carry the analytic and simulated stability verdicts (stability.csv)
+    interaction_metrics: bool = True  #: trials score the Table II interaction metrics
 
     def run_trial(self) -> Callable:
         module, _, name = self.trial_function.partition(":")
@@ -33,6 +35,8 @@ class TaskSpec:
 TASKS: dict[Task, TaskSpec] = {
     Task.HOLD: TaskSpec(Task.HOLD, "sdlrun.tasks.hold:run_hold_trial", plans=False, grasps=False),
     Task.GRASP: TaskSpec(Task.GRASP, "sdlrun.tasks.grasp:run_grasp_trial", plans=True, grasps=True),
+    Task.CONTACT: TaskSpec(Task.CONTACT, "sdlrun.tasks.contact:run_contact_trial", plans=False, grasps=False,
+                           maps_stability=True, interaction_metrics=False),
 }
 
 

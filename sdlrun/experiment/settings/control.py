@@ -40,3 +40,4 @@ def control_settings(exp: Experiment) -> ControlSettings:
         stability_amplitude_N=c.stability_guard.amplitude_N if c.stability_guard.enabled else None,
         stability_min_frequency_hz=c.stability_guard.min_frequency_hz,
     )
+

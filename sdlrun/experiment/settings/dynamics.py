@@ -9,15 +9,17 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from sdlrun.core.contact_stability import ContactLoop
 from sdlrun.core.forces import ForceProfile, Pulse
 from sdlrun.core.ft_sensor import FTSensorSpec
 from sdlrun.core.metrics import MetricSettings
+from sdlrun.core.wrench import lowpass_alpha
 from sdlrun.experiment.schema import RANDOM_HORIZONTAL, AdmittanceConfig, Experiment
 
 if TYPE_CHECKING:
     from sdlrun.core.admittance import AdmittanceGains
 
-__all__ = ["PUSH_STREAM", "admittance_gains", "force_profile", "ft_sensor_spec", "metric_settings"]
+__all__ = ["PUSH_STREAM", "admittance_gains", "contact_loop", "force_profile", "ft_sensor_spec", "metric_settings"]
 
 #: the random stream of per-trial push draws
 PUSH_STREAM = 0x9054
@@ -74,3 +76,20 @@ def metric_settings(exp: Experiment) -> MetricSettings:
                           recovery_band=m.recovery_band, settling_band=m.settling_band, band_floor_m=m.band_floor_m,
                           force_threshold_N=m.force_threshold_N, noise_band_sigmas=m.noise_band_sigmas,
                           final_window_s=m.final_window_s)
+
+
+def contact_loop(exp: Experiment, axis: int, arm_mass_kg: float, sensor_mass_kg: float) -> ContactLoop:
+    """The sampled contact loop (:class:`sdlrun.core.contact_stability.ContactLoop`) of a config, along
+    base axis ``axis`` (the surface normal), with the arm's operational-space mass m_a along it and the
+    mass beyond the wrist sensor m_s. The sensor delay is ``sensor.latency_s``, the actuation delay
+    ``controller.latency_s`` (both rounded to control periods, as the loop does)."""
+    c, T = exp.controller, 1.0 / exp.controller.rate_hz
+    g = admittance_gains(exp)
+    return ContactLoop(
+        M_d=float(g.M[axis]), B_d=float(g.B[axis]), K_d=float(g.K[axis]),
+        K_e=exp.contact.stiffness_N_m, D_e=exp.contact.damping_Ns_m, period_s=T, substeps=exp.physics_substeps,
+        sensor_delay_periods=int(round(ft_sensor_spec(exp).latency_s / T)),
+        actuation_delay_periods=int(round(c.latency_s / T)),
+        filter_alpha=lowpass_alpha(c.force_filter_hz, T), task_gain_1_s=c.task_gain_1_s, kp_1_s=c.pid.kp,
+        ki_1_s2=c.pid.ki, arm_mass_kg=arm_mass_kg, sensor_mass_kg=sensor_mass_kg,
+        discretisation=c.admittance.discretisation)

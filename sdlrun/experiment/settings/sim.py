@@ -4,18 +4,31 @@ from __future__ import annotations
 
 import math
 
+from sdlrun.choices import Task
+from sdlrun.core.contact import ContactGeometry
 from sdlrun.core.depth_sensor import DepthSensorSpec
 from sdlrun.experiment.schema import Experiment
 from sdlrun.robot.description import GripperSpec
 from sdlrun.sim.camera import CameraSpec
+from sdlrun.sim.contact_surface import SurfaceSpec
 from sdlrun.sim.world import WorldSpec
 
-__all__ = ["camera_spec", "gripper_spec", "world_spec"]
+__all__ = ["camera_spec", "gripper_spec", "surface_spec", "world_spec"]
 
 
 def gripper_spec(exp: Experiment) -> GripperSpec:
+    """The gripper; ``task: contact`` adds the ball probe at the TCP."""
     g = exp.gripper
-    return GripperSpec(stroke_m=g.stroke_m, body_mass_kg=g.mass_kg, finger_mass_kg=g.finger_mass_kg)
+    probe = exp.contact.probe_radius_m if exp.task is Task.CONTACT else 0.0
+    return GripperSpec(stroke_m=g.stroke_m, body_mass_kg=g.mass_kg, finger_mass_kg=g.finger_mass_kg,
+                       probe_radius_m=probe)
+
+
+def surface_spec(exp: Experiment, geometry: ContactGeometry) -> SurfaceSpec:
+    """The compliant surface of ``task: contact`` at ``geometry`` (:func:`sdlrun.core.contact.contact_geometry`)."""
+    c = exp.contact
+    return SurfaceSpec(tuple(geometry.surface_point_B_m.tolist()), tuple(geometry.normal_B.tolist()),
+                       c.stiffness_N_m, c.damping_Ns_m, c.friction)
 
 
 def world_spec(exp: Experiment) -> WorldSpec:

@@ -1,0 +1,163 @@
+"""``task: contact``: the tool presses a compliant surface under admittance, is pushed, and retracts.
+
+Per trial: the world with the compliant surface (:mod:`sdlrun.sim.contact_surface`) ``gap_m`` from
+the ball probe, settle and tare in free space, then three segments with the admittance live:
+``approach`` (min-jerk to the reference ``depth_m`` beyond the surface), ``press`` (hold it; pushes
+tied to ``phase: press`` count from its start) and ``retract`` (min-jerk back). The measured force
+is the simulated wrist F/T reading through the loop's sensor model, compensation and filter; the
+engine's own normal force is recorded beside it. The metrics row holds the contact metrics
+(:mod:`sdlrun.core.contact`), their closed form, and the analytic stability verdict of the sampled
+loop (:mod:`sdlrun.core.contact_stability`) beside the simulated one (no ``unstable`` outcome).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from sdlrun.choices import ForcePhase, Outcome
+from sdlrun.control.log import ControlLog, Phase
+from sdlrun.control.loop import AdmittanceExecutor, SegmentOutcome
+from sdlrun.core.contact import closed_form_contact_force_N, contact_geometry, contact_metrics, settled_band_N
+from sdlrun.core.contact_stability import analyse
+from sdlrun.core.oscillation import BounceGuard
+from sdlrun.core.trajectory import MinJerkLine
+from sdlrun.experiment.schema import Experiment
+from sdlrun.experiment.settings.control import control_settings
+from sdlrun.experiment.settings.dynamics import contact_loop, force_profile, ft_sensor_spec
+from sdlrun.experiment.settings.sim import surface_spec, world_spec
+from sdlrun.robot.model import ArmModel
+from sdlrun.sim.world import World
+from sdlrun.tasks.common import TrialResult, pulse_draws, write_log
+
+__all__ = ["arm_mass_along_kg", "run_contact_trial"]
+
+_FAILED = {SegmentOutcome.PROTECTIVE_STOP: Outcome.PROTECTIVE_STOP, SegmentOutcome.UNSTABLE: Outcome.UNSTABLE,
+           SegmentOutcome.ERROR: Outcome.ERROR}
+
+
+def arm_mass_along_kg(arm: ArmModel, q: np.ndarray, n_B: np.ndarray) -> float:
+    """The arm's operational-space mass along the unit direction n (base frame) at q:
+    m_a = 1 / (nᵀ (J M⁻¹ Jᵀ)_vv n), J the TCP Jacobian (6×6), M the joint-space inertia (kg)."""
+    kin = arm.state(np.asarray(q, float), np.zeros(6))
+    mobility = kin.J_tcp @ np.linalg.solve(kin.M, kin.J_tcp.T)
+    return float(1.0 / (n_B @ mobility[:3, :3] @ n_B))
+
+
+#: bounces during the press that make a contact limit cycle (BounceGuard)
+MAX_BOUNCES = 3
+
+
+class _ContactMonitor:
+    """A segment monitor: records the engine's normal force after every control period and, when
+    given a :class:`BounceGuard`, ends the segment on a contact limit cycle."""
+
+    def __init__(self, world: World, normal_B: np.ndarray, bounce: BounceGuard | None):
+        self.world, self.n, self.bounce = world, normal_B, bounce
+        self.values = [world.surface_force_N()]
+        self.unstable = False
+
+    def __call__(self, t_s, x, x_d, f_meas) -> str | None:
+        self.values.append(self.world.surface_force_N())
+        why = None if self.bounce is None else self.bounce.update(t_s, float(f_meas @ self.n))
+        self.unstable = why is not None
+        return why
+
+
+def run_contact_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plots: bool = True) -> TrialResult:
+    t0 = time.perf_counter()
+    c = exp.contact
+    with World(world_spec(exp)) as world:
+        arm = ArmModel(world.urdf)
+        q0 = np.asarray(exp.robot.start_joints_rad, float)
+        p0, R0 = arm.fk(q0)
+        geo = contact_geometry(p0, c.surface, c.gap_m, c.depth_m, c.probe_radius_m)
+        world.add_surface(surface_spec(exp, geo))
+        settings = control_settings(exp)
+        forces = force_profile(exp, seed)
+        executor = AdmittanceExecutor(world, arm, settings, seed=seed)
+        executor.start_deadline(exp.sim.trial_timeout_s)
+        start = MinJerkLine(p0, R0, np.zeros(3), 0.0, 1.0)  # settle here: the reference is sampled as it runs
+        approach = MinJerkLine(p0, R0, geo.reference_B_m - p0, 0.0, c.approach_s)
+        press = MinJerkLine(geo.reference_B_m, R0, np.zeros(3), 0.0, 1.0)
+        retract = MinJerkLine(geo.reference_B_m, R0, p0 - geo.reference_B_m, 0.0, c.retract_s)
+        t_build = time.perf_counter() - t0
+        res = executor.settle(start)
+        logs, engine, outcome, reason = [], [], Outcome.OK, "completed"
+        guard_on = exp.controller.stability_guard.enabled
+        bounce = BounceGuard(exp.controller.stability_guard.amplitude_N, exp.metrics.force_threshold_N,
+                             MAX_BOUNCES) if guard_on else None
+        if res.outcome is not SegmentOutcome.OK:
+            outcome, reason = _FAILED[res.outcome], res.reason
+        else:
+            for ref, dur, phase, tie in ((approach, c.approach_s, Phase.APPROACH, None),
+                                         (press, c.press_s, Phase.PRESS, ForcePhase.PRESS),
+                                         (retract, c.retract_s, Phase.RETRACT, ForcePhase.RETRACT)):
+                if tie is not None:
+                    forces.start_phase(tie, executor.t_s)
+                guard = bounce if phase is Phase.PRESS else None
+                monitor = _ContactMonitor(world, geo.normal_B, guard)
+                res = executor.run_segment(ref, forces, dur, monitor=monitor, phase=phase, stop_N=c.stop_N)
+                logs.append(res.log)
+                engine.append(np.asarray(monitor.values[:len(res.log)]))
+                if monitor.unstable:
+                    outcome, reason = Outcome.UNSTABLE, f"{res.reason} ({phase.name.lower()})"
+                    break
+                if res.outcome is not SegmentOutcome.OK:
+                    outcome, reason = _FAILED[res.outcome], res.reason
+                    break
+        q_contact = res.log.q[-1] if len(res.log) else q0
+        m_a = arm_mass_along_kg(arm, q_contact, geo.normal_B)
+    t_exec = time.perf_counter() - t0 - t_build
+    log = ControlLog.concat(logs) if logs else ControlLog.zeros(0)
+    f_engine = np.concatenate(engine) if engine else np.zeros(0)
+    write_log(trial_dir / "timeseries.csv", log, exp.output.timeseries_format)
+    metrics = _metrics(exp, log, f_engine, geo, m_a, arm.distal_mass_kg, outcome, forces)
+    metrics.update(pulse_draws(exp, forces))
+    metrics["steps"] = len(log)
+    if plots and len(log) > 1:
+        from sdlrun.figures.trial_plots import contact_plot, force_plot
+
+        force_plot(log.t_s, log.f_ext, log.f_meas, trial_dir / "force.png", log.phase)
+        contact_plot(log.t_s, log.f_meas @ geo.normal_B, f_engine, metrics["contact_force_closed_form_N"],
+                     (geo.surface_point_B_m - log.x) @ geo.normal_B + c.probe_radius_m, trial_dir / "contact.png",
+                     log.phase)
+    sim_s = len(log) / settings.rate_hz
+    timing = {"build_s": t_build, "execute_s": t_exec, "real_time_factor": sim_s / t_exec if t_exec > 0 else None}
+    return TrialResult(trial, seed, outcome, reason, metrics, timing)
+
+
+def _metrics(exp: Experiment, log: ControlLog, f_engine: np.ndarray, geo, m_a: float, m_s: float,
+             outcome: Outcome, forces) -> dict:
+    """The metrics row: the steady window ends at the press's end or at the first push felt after the
+    press started, whichever comes first."""
+    c, m = exp.contact, exp.metrics
+    axis = int(np.argmax(np.abs(geo.normal_B)))
+    loop = contact_loop(exp, axis, m_a, m_s)
+    verdict = analyse(loop)
+    closed = closed_form_contact_force_N(loop.K_d, c.stiffness_N_m, c.depth_m)
+    press_start = c.approach_s
+    onsets = [forces.onset_s(p) for p in forces.pulses]
+    end = min([press_start + c.press_s] + [t for t in onsets if t is not None and t > press_start])
+    window = (end - c.steady_window_s, end)
+    f_n = log.f_meas @ geo.normal_B if len(log) else np.zeros(0)
+    cm = contact_metrics(log.t_s, f_n, f_engine, 0.0, window, closed, m.force_threshold_N, m.settling_band,
+                         m.noise_band_sigmas, 0.05)
+    noise = float(np.abs(np.asarray(ft_sensor_spec(exp).noise_std_N, float) @ geo.normal_B))
+    band = settled_band_N(closed, noise)
+    settled = bool(cm.contact_force_spread_N <= band)  # nan (no window) is not settled
+    return {
+        **cm.row(),
+        "contact_force_closed_form_N": closed,
+        "contact_settled": settled,
+        "contact_stable": outcome is not Outcome.UNSTABLE and settled,
+        "predicted_stable": verdict.stable,
+        "stability_margin": verdict.margin,
+        "stability_spectral_radius": verdict.spectral_radius,
+        "critical_stiffness_N_m": verdict.critical_stiffness_N_m,
+        "arm_mass_normal_kg": m_a,
+        "sensor_mass_kg": m_s,
+    }
+
