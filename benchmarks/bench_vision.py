@@ -76,6 +76,7 @@ class TutorialBaseline:
 
 def _tutorial_H(tpl_gray: np.ndarray, gray: np.ndarray) -> np.ndarray | None:
     """The tutorial's homography: full-resolution SIFT, FLANN, ratio 0.7, RANSAC 5 px, ≥ 10 matches."""
+    cv2.setRNGSeed(20261216)  # its FLANN kd-trees are randomised: seeded, its result is the pair's alone
     sift = cv2.SIFT_create()
     kp_t, des_t = sift.detectAndCompute(tpl_gray, None)
     kp, des = sift.detectAndCompute(gray, None)
@@ -92,12 +93,12 @@ def _tutorial_H(tpl_gray: np.ndarray, gray: np.ndarray) -> np.ndarray | None:
 
 def pairs_main(pairs_dir: Path, config: Path) -> None:
     from sdlrun.core.planar_pose import apply_h
-    from sdlrun.tasks.vision_pairs import pair_scale, read_pairs
+    from sdlrun.tasks.vision_pairs import evaluate_pairs, read_pairs
 
     exp = load_experiment(config)
     pairs = read_pairs(pairs_dir, allow_absolute=True)
     base = detector_settings(exp)
-    dets = {"sdlrun sift (pair mode)": base, "sdlrun asift (pair mode)": replace(base, detector="asift")}
+    modes = {"sdlrun sift (pair mode)": [], "sdlrun asift (pair mode)": ["vision.pairs.detector=asift"]}
 
     def err(H, p, tpl) -> float:
         if H is None:
@@ -107,22 +108,29 @@ def pairs_main(pairs_dir: Path, config: Path) -> None:
         c = tpl.corners_px
         return float(np.linalg.norm(apply_h(H, c) - apply_h(p.H, c), axis=1).mean())
 
-    results: dict[str, list[float]] = {"tutorial baseline": [], "sdlrun sift (as for objects: 0.4, gates)": [],
-                                       **{k: [] for k in dets}}
+    results: dict[str, list[float]] = {"tutorial baseline": [], "sdlrun sift (as for objects: 0.4, gates)": []}
+    latency: dict[str, float] = {}
+    t_tut = []
     for p in pairs:
         tpl = Template(cv2.imread(str(p.template), cv2.IMREAD_GRAYSCALE))
         scene = cv2.imread(str(p.scene), cv2.IMREAD_GRAYSCALE)
+        t0 = time.perf_counter()
         results["tutorial baseline"].append(err(_tutorial_H(tpl.gray, scene), p, tpl))
+        t_tut.append(1e3 * (time.perf_counter() - t0))
         hres, _ = Detector(tpl, base).homography(scene)  # the object detector's settings and gates
         results["sdlrun sift (as for objects: 0.4, gates)"].append(err(hres.H if hres.ok else None, p, tpl))
-        for name, s in dets.items():
-            hres, _ = Detector(tpl, s).homography(scene, scales=(pair_scale(scene),), object_in_view=False)
-            results[name].append(err(hres.H if hres.estimated else None, p, tpl))
+    latency["tutorial baseline"] = float(np.median(t_tut))
+    for name, sets in modes.items():  # the pair matcher exactly as `evaluate-vision --pairs` runs it
+        df = evaluate_pairs(load_experiment(config, sets), pairs, pairs_dir)
+        e = df.transfer_error_px.where(df.transfer_error_px.notna(), df.corner_error_px)
+        results[name] = [float(x) if est else float("inf") for x, est in zip(e, df.estimated, strict=True)]
+        latency[name] = float(df.latency_ms.median())
     print(f"{len(pairs)} pairs from {pairs_dir}")
     for name, e in results.items():
         finite = [x for x in e if np.isfinite(x)]
+        lat = f", median latency {latency[name]:.0f} ms per pair" if name in latency else ""
         print(f"{name:<26}: within 5 px {sum(x <= 5.0 for x in e)}/{len(e)}, median error "
-              f"{np.median(finite) if finite else float('nan'):.2f} px over {len(finite)} estimated")
+              f"{np.median(finite) if finite else float('nan'):.2f} px over {len(finite)} estimated{lat}")
 
 
 def pct(v, q):

@@ -168,7 +168,7 @@ def report(run_dirs: Sequence[str | Path], out: str | Path | None = None,
     paths = [Path(p) for p in run_dirs]
     if not paths:
         raise ReportInputError(["report: no run directories given"])
-    sims, visions, sweeps = load_runs(paths)
+    sims, visions, sweeps, pair_runs = load_runs(paths)
     ref_path = Path(reference) if reference is not None else default_reference_path()
     try:
         ref = load_reference(ref_path)
@@ -182,5 +182,5 @@ def report(run_dirs: Sequence[str | Path], out: str | Path | None = None,
 
             out = Path("results") / "report" / _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
     prepare_output_dir(Path(out))
-    files = write_report(sims, visions, Path(out), ref, sweeps)
+    files = write_report(sims, visions, Path(out), ref, sweeps, pair_runs)
     return ReportResult(Path(out), files)

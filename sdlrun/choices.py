@@ -11,9 +11,9 @@ from __future__ import annotations
 from enum import StrEnum
 
 __all__ = ["CameraMount", "ContactSurface", "ControlMode", "DepthProfile", "Discretisation", "DistractorKind",
-           "Executor", "FeatureDetector", "ForcePhase", "MatcherKind", "OnRelease", "Outcome", "PlannerAlgorithm",
-           "PlotsMode",
-           "PoseMethod", "PulseShape", "SensorProfile", "SweepMode", "Task"]
+           "Executor", "FeatureDetector", "ForcePhase", "HomographyEstimator", "MatcherKind", "OnRelease", "Outcome",
+           "PlannerAlgorithm", "PlotsMode", "PoseMethod", "PulseShape", "RatioTest", "SensorProfile", "SweepMode",
+           "Task"]
 
 
 class Task(StrEnum):
@@ -92,6 +92,22 @@ class FeatureDetector(StrEnum):
     SIFT = "sift"
     ORB = "orb"
     ASIFT = "asift"
+
+
+class RatioTest(StrEnum):
+    """``vision.pairs.ratio_test``: which second neighbour the ratio test compares with."""
+
+    LOWE = "lowe"  #: the second-nearest descriptor
+    FGINN = "fginn"  #: the first neighbour whose keypoint lies beyond fginn_radius_px of the first's (MODS)
+
+
+class HomographyEstimator(StrEnum):
+    """``vision.pairs.estimator``: OpenCV's robust homography estimators."""
+
+    RANSAC = "ransac"
+    PROSAC = "prosac"  #: USAC_PROSAC: samples the best-ranked matches first
+    MAGSAC = "magsac"  #: USAC_MAGSAC (MAGSAC++)
+    ACCURATE = "accurate"  #: USAC_ACCURATE (graph-cut local optimisation)
 
 
 class MatcherKind(StrEnum):

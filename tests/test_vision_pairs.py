@@ -73,7 +73,7 @@ def test_sift_and_orb_recover_known_homographies(runner, pairs_dir, tmp_path):
     assert sift.detected.all()
     assert (sift.corner_error_px < 1.0).all(), sift
     assert (sift.transfer_error_px < 1.0).all()
-    orb = _run(runner, pairs_dir, tmp_path / "orb", "vision.detector=orb", "vision.image_scale=1.0")
+    orb = _run(runner, pairs_dir, tmp_path / "orb", "vision.pairs.detector=orb")
     assert orb.loc[0, "detected"] and orb.loc[0, "corner_error_px"] < 3.0, orb
     s = pd.read_csv(tmp_path / "sift" / "pairs_summary.csv")
     assert s.loc[0, "pairs"] == 2 and s.loc[0, "estimated"] == 2 and s.loc[0, "recovered_5px"] == 2
@@ -94,10 +94,9 @@ def test_a_pair_with_partial_overlap_is_scored_not_rejected_by_object_gates(runn
 
 
 def test_steep_view_needs_asift(runner, steep_dir, tmp_path):
-    full = "vision.image_scale=1.0"  # accuracy at full resolution (the speed pyramid is for video frames)
-    sift = _run(runner, steep_dir, tmp_path / "sift", full)
+    sift = _run(runner, steep_dir, tmp_path / "sift")
     assert not sift.loc[0, "detected"]
-    asift = _run(runner, steep_dir, tmp_path / "asift", "vision.detector=asift", full)
+    asift = _run(runner, steep_dir, tmp_path / "asift", "vision.pairs.detector=asift")
     assert asift.loc[0, "detected"], asift.loc[0, "reason"]
     assert asift.loc[0, "corner_error_px"] < 5.0 and asift.loc[0, "transfer_error_px"] < 3.0
 
@@ -141,3 +140,16 @@ def test_real_photo_pair_with_measured_ground_truth(runner, tmp_path):
     r = _run(runner, d, tmp_path / "out", "vision.image_scale=1.0")
     assert r.loc[0, "detected"], r.loc[0, "reason"]
     assert r.loc[0, "transfer_error_px"] < 1.5 and r.loc[0, "corner_error_px"] < 3.0
+
+
+def test_pairs_run_has_overlays_and_its_report_section(runner, pairs_dir, tmp_path):
+    out = tmp_path / "run"
+    r = _run(runner, pairs_dir, out)
+    assert (out / "overlays" / "pair_000.png").stat().st_size > 10_000 and (out / "overlays" / "pair_001.png").is_file()
+    assert (r.template_ms > 0).all() and (r.latency_ms > 0).all()
+    res = runner.invoke(app, ["report", str(out), "--out", str(tmp_path / "rep")])
+    assert res.exit_code == 0, res.output
+    md = (tmp_path / "rep" / "report.md").read_text()
+    assert "## Image pairs (smoke_vision)" in md and "**2/2 recovered** within 5 px" in md
+    assert "| 0 | mild.png |" in md and "| recovered |" in md
+    assert (tmp_path / "rep" / "figures" / "pairs0_pair000.png").is_file()

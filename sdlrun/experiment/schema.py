@@ -25,12 +25,14 @@ from sdlrun.choices import (
     EffortBaseline,
     FeatureDetector,
     ForcePhase,
+    HomographyEstimator,
     MatcherKind,
     OnRelease,
     PlannerAlgorithm,
     PlotsMode,
     PoseMethod,
     PulseShape,
+    RatioTest,
     SensorProfile,
     SweepMode,
     Task,
@@ -330,6 +332,39 @@ class Viewpoint(_Model):
     target_m: Vec3 = Field(..., description="point the camera looks at, base frame (m)")
 
 
+class PairModeConfig(_Model):
+    """``evaluate-vision --pairs``: the pair matcher's own settings (sdlrun/vision/pairs.py); the
+    object detector's above stay tuned for frames. Defaults chosen on the real development set and the
+    synthetic pairs together (docs/vision.md)."""
+
+    detector: FeatureDetector = Field(FeatureDetector.SIFT, description="sift, orb or asift (affine-simulated "
+                                      "SIFT: extreme viewpoints, slower)")
+    max_features: int = Field(0, ge=0, le=1_000_000, description="keypoints kept per image (0: every one; asift: "
+                              "per simulated view)")
+    long_side_px: int = Field(1000, ge=64, le=10_000, description="images are searched resized to this long side "
+                              "(never enlarged)")
+    ratio: float = Field(0.8, gt=0.0, lt=1.0, description="ratio test threshold d1 < ratio * d2")
+    ratio_test: RatioTest = Field(RatioTest.FGINN, description="lowe (second neighbour) or fginn (first "
+                                  "neighbour beyond fginn_radius_px)")
+    fginn_radius_px: PosFloat = Field(10.0, le=1000.0, description="fginn: template-pixel radius within which a "
+                                      "neighbour counts as the same point")
+    estimator: HomographyEstimator = Field(HomographyEstimator.PROSAC, description="ransac, prosac, magsac or "
+                                           "accurate (OpenCV USAC)")
+    reproj_px: PosFloat = Field(4.0, le=100.0, description="inlier threshold of the robust fit (px)")
+    min_matches: int = Field(8, ge=4, le=10_000, description="fewer matches or inliers: no estimate")
+    max_iterations: int = Field(20_000, ge=100, le=10_000_000, description="robust fit iterations")
+    confidence: float = Field(0.999, gt=0.0, lt=1.0, description="robust fit confidence")
+    refine_rounds: int = Field(3, ge=0, le=20, description="least-squares refits on the matches within "
+                               "refine_scale * reproj_px")
+    refine_scale: PosFloat = Field(1.5, le=10.0, description="the refits' inlier band, times reproj_px")
+    root_sift: bool = Field(True, description="SIFT descriptors as RootSIFT (compared by the Hellinger kernel)")
+    asift_max_tilt: int = Field(8, ge=1, le=16, description="asift: largest simulated tilt t = 1/cos(angle) "
+                                "(8: 83 deg)")
+    asift_tilt_step: float = Field(1.4142135623730951, gt=1.0, le=4.0, description="asift: tilts t = step^k")
+    asift_rotate_step_base_deg: PosFloat = Field(72.0, le=180.0, description="asift: rotation step at tilt t is "
+                                                 "this / t (deg)")
+
+
 class VisionConfig(_Model):
     """Feature detection, matching, homography, pose (task: grasp and evaluate-vision)."""
 
@@ -372,6 +407,7 @@ class VisionConfig(_Model):
         4, ge=0, le=1000, description="evaluate-vision: overlay images (quad, axes) of the first frames")
     light_ambient_range: tuple[NonNegFloat, NonNegFloat] = Field((0.45, 0.8), description="evaluate-vision")
     light_diffuse_range: tuple[NonNegFloat, NonNegFloat] = Field((0.2, 0.5), description="evaluate-vision")
+    pairs: PairModeConfig = PairModeConfig()
     occlusion_share: float = Field(0.2, ge=0.0, le=1.0, description="evaluate-vision: positive frames with a bar "
                                    "(a gripper finger) in front of the cover")
     occlusion_width_range: tuple[NonNegFloat, NonNegFloat] = Field((0.15, 0.3), description="bar width, share of the "

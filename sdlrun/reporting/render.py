@@ -17,6 +17,7 @@ from sdlrun.reporting.figures import interaction_figure, path3d_figure, sweep_fi
 from sdlrun.reporting.grouping import group_runs, sensing_families, sensing_label, table1_splits
 from sdlrun.reporting.latex import report_tex
 from sdlrun.reporting.outcomes import failure_table, outcome_counts
+from sdlrun.reporting.pairs import pair_figures, pairs_lines
 from sdlrun.reporting.physics import paper_vs_physics
 from sdlrun.reporting.runs import SimRun, VisionRun
 from sdlrun.reporting.sections import links_lines, settings_lines, sweep_lines, sweep_table
@@ -53,8 +54,9 @@ def _md_table(head, rows: list[list[str]]) -> str:
 
 
 
-def _runs_lines(sims: list[SimRun], visions: list[VisionRun]) -> list[str]:
-    lines = []
+def _runs_lines(sims: list[SimRun], visions: list[VisionRun], pair_runs=()) -> list[str]:
+    lines = [f"`{r.path}`: {r.exp.name}, evaluate-vision --pairs, {len(r.pairs)} pairs, {r.exp.vision.pairs.detector}, "
+             f"git {str(r.manifest.get('git_commit'))[:10]}" for r in pair_runs]
     for r in [*sims, *visions]:
         m = r.manifest
         kind = (f"evaluate-vision ({r.source})" if isinstance(r, VisionRun) else f"simulate (task: {r.exp.task})")
@@ -171,10 +173,11 @@ def _has_vision(sims: list[SimRun], visions: list[VisionRun]) -> bool:
 
 def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[Row]]],
                     t2s: list[tuple[str, list[Row]]],
-                    failures: pd.DataFrame | None = None, out: Path | None = None) -> str:
+                    failures: pd.DataFrame | None = None, out: Path | None = None,
+                    pair_sections: list[str] | None = None, pair_runs=()) -> str:
     sweep_note = (f"Sweeps: {len(sweeps)} ({', '.join(f'{s.exp.name}: {len(s.points)} points' for s in sweeps)})"
                   if sweeps else "Sweeps: no sweep runs among the inputs (metric-vs-parameter plots need sweep runs).")
-    md = ["# sdlrun report", "", "## Runs", "", *[f"- {x}" for x in _runs_lines(sims, visions)], ""]
+    md = ["# sdlrun report", "", "## Runs", "", *[f"- {x}" for x in _runs_lines(sims, visions, pair_runs)], ""]
     warnings = _warnings(sims)
     if warnings:
         md += ["## Warnings", "", *[f"- {w}" for w in warnings], ""]
@@ -184,9 +187,13 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
         for label, t1 in t1s:  # one per sensing when the grasp runs differ in it (grouping.table1_splits)
             title = "## Table I: vision and grasping" + ("" if label == "all" else f" ({label})")
             md += [title, "", _md_table(_HEAD, [_cells(r) for r in t1]), ""]
+    elif pair_sections:
+        md += ["Table I (vision and grasping) is left out: image-pair runs estimate homographies, not cover poses "
+               "(their section follows).", ""]
     else:
         md += ["Table I (vision and grasping) is left out: no run here detects anything (no grasp or evaluate-vision "
                "run).", ""]
+    md += list(pair_sections or [])
     md += [f"## Table II: compliant interaction ({name})\n\n{_md_table(_HEAD, [_cells(r) for r in t2])}\n"
            for name, t2 in t2s]
     if not sims:
@@ -222,16 +229,17 @@ def report_html(md: str, figs) -> str:
 
 
 def write_report(sims: list[SimRun], visions: list[VisionRun], out: Path, ref: dict,
-                 sweeps: list | None = None) -> list[Path]:
+                 sweeps: list | None = None, pair_runs: list | None = None) -> list[Path]:
     """Compute the tables and figures, then write every file (each atomically); return their paths."""
-    sweeps = list(sweeps or [])
-    figs = _figures(sims, visions, sweeps)
+    sweeps, pair_runs = list(sweeps or []), list(pair_runs or [])
+    figs = _figures(sims, visions, sweeps) + pair_figures(pair_runs)
     t1s = [(label, table1(s, v, ref)) for label, s, v in table1_splits(sims, visions)]
     points = _points(sweeps)  # a sweep gets one table across its points
     interacting = [r for r in sims if id(r) not in points and task_spec(r.exp.task).interaction_metrics]
     t2s = [(name, table2(group, ref)) for name, group in _groups(interacting)]
     failures = failure_table(sims, top=10**9)
-    md = report_markdown(sims, visions, ref, sweeps, figs, t1s, t2s, failures, out)
+    md = report_markdown(sims, visions, ref, sweeps, figs, t1s, t2s, failures, out, pairs_lines(pair_runs),
+                         pair_runs)
     written = []
     for name, _, data in figs:
         if isinstance(data, Path):

@@ -27,7 +27,7 @@ from sdlrun.reporting.checks import read_manifest_checked, read_table
 from sdlrun.rundir.timeseries import check_parquet_log, find_log, read_log
 from sdlrun.tasks.scoring import log_model_metrics
 
-__all__ = ["ReportInputError", "SimRun", "SweepRun", "VisionRun", "load_runs"]
+__all__ = ["PairsRun", "ReportInputError", "SimRun", "SweepRun", "VisionRun", "load_runs"]
 
 
 class ReportInputError(InputProblems):
@@ -151,6 +151,23 @@ class SweepRun:
             [c for c in self.table.columns if "." in c]
 
 
+@dataclass
+class PairsRun:
+    """An ``evaluate-vision --pairs`` run: pairs.csv (one row per pair) and its overlays."""
+
+    path: Path
+    exp: Experiment
+    pairs: pd.DataFrame
+    manifest: dict
+
+    def overlay(self, pair: int) -> Path | None:
+        """The pair's overlay, when it is a regular file inside the run directory."""
+        f = self.path / "overlays" / f"pair_{int(pair):03d}.png"
+        return f if f.is_file() and not f.is_symlink() else None
+
+
+_PAIRS = {"pair": "int", "scene": "str", "estimated": "bool", "detected": "bool", "reason": "str",
+          "corner_error_px": "num", "transfer_error_px": "num", "inliers": "int", "latency_ms": "num"}
 _FRAMES = {"frame": "int", "object_present": "bool", "detected": "bool", "correct": "bool", "pos_error_cm": "num",
            "rot_error_deg": "num", "latency_ms": "num"}
 _STABILITY = {"point": "int", "M_d_kg": "num", "K_e_N_m": "num", "tau_s": "num", "predicted_stable": "bool",
@@ -212,7 +229,7 @@ def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRu
     return SimRun(path, exp, typed(metrics), timing, effort, m)
 
 
-def _load_one(path: Path, problems: list[str], depth: int = 0) -> SimRun | VisionRun | SweepRun | None:
+def _load_one(path: Path, problems: list[str], depth: int = 0) -> SimRun | VisionRun | SweepRun | PairsRun | None:
     if not path.is_dir():
         problems.append(f"{path}: not a directory")
         return None
@@ -252,20 +269,20 @@ def _load_one(path: Path, problems: list[str], depth: int = 0) -> SimRun | Visio
     if (path / "metrics.csv").is_file():
         return _sim_run(path, exp, m, problems)
     if (path / "pairs.csv").is_file():
-        problems.append(f"{path}: an evaluate-vision --pairs run (pairs_summary.csv is its summary); report reads "
-                        "simulate and evaluate-vision frame runs")
-        return None
+        table = read_table(path / "pairs.csv", problems, _PAIRS, unit_columns_numeric=False)
+        return None if table is None else PairsRun(path, exp, table, m)
     problems.append(f"{path}: neither metrics.csv (simulate) nor frames.csv (evaluate-vision)")
     return None
 
 
-def load_runs(paths: list[Path]) -> tuple[list[SimRun], list[VisionRun], list[SweepRun]]:
+def load_runs(paths: list[Path]) -> tuple[list[SimRun], list[VisionRun], list[SweepRun], list[PairsRun]]:
     """Load every directory (a sweep contributes its points to the simulate runs); raise
     :class:`ReportInputError` listing all problems at once."""
     problems: list[str] = []
     sims: list[SimRun] = []
     visions: list[VisionRun] = []
     sweeps: list[SweepRun] = []
+    pair_runs: list[PairsRun] = []
     for p in paths:
         r = _load_one(Path(p), problems)
         if isinstance(r, SimRun):
@@ -275,6 +292,8 @@ def load_runs(paths: list[Path]) -> tuple[list[SimRun], list[VisionRun], list[Sw
         elif isinstance(r, SweepRun):
             sweeps.append(r)
             sims.extend(r.points)
+        elif isinstance(r, PairsRun):
+            pair_runs.append(r)
     if problems:
         raise ReportInputError(problems)
-    return sims, visions, sweeps
+    return sims, visions, sweeps, pair_runs

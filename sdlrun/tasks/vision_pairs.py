@@ -19,6 +19,7 @@ import csv
 import io
 import os
 import stat
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -29,16 +30,16 @@ import pandas as pd
 from sdlrun.core.planar_pose import apply_h
 from sdlrun.errors import InputProblems
 from sdlrun.experiment.schema import Experiment
-from sdlrun.experiment.settings.vision import detector_settings
-from sdlrun.rundir.directory import RunDir, write_csv_atomic
+from sdlrun.experiment.settings.vision import pair_settings
+from sdlrun.rundir.directory import RunDir, write_atomic, write_csv_atomic
 from sdlrun.rundir.input_paths import confined_file
 from sdlrun.vision.features import Template
-from sdlrun.vision.pipeline import Detector
+from sdlrun.vision.pairs import PairMatcher
 
 __all__ = ["PAIR_COLUMNS", "PairsInputError", "read_pairs", "run_pairs_eval"]
 
 PAIR_COLUMNS = ("pair", "template", "scene", "estimated", "gates", "detected", "reason", "corner_error_px",
-                "transfer_error_px", "inliers", "scale", "latency_ms")
+                "transfer_error_px", "inliers", "scale", "latency_ms", "template_ms")
 #: pairs are searched at the scale that brings the scene's long side to this (px), at most 1
 PAIR_LONG_SIDE_PX = 1000
 
@@ -181,29 +182,35 @@ def read_pairs(pairs_dir: Path, allow_absolute: bool = False) -> list[Pair]:
     return pairs
 
 
-def evaluate_pairs(exp: Experiment, pairs: list[Pair], root: Path) -> pd.DataFrame:
-    detectors: dict[Path, Detector] = {}  # template features computed once per template
+def evaluate_pairs(exp: Experiment, pairs: list[Pair], root: Path, overlay_dir: Path | None = None) -> pd.DataFrame:
+    """One row per pair (PAIR_COLUMNS) with the pair matcher of ``vision.pairs``; with ``overlay_dir``
+    one overlay per pair (the estimated quad against the true one)."""
+    matcher = PairMatcher(pair_settings(exp))
+    templates: dict[Path, tuple] = {}  # template features computed once per template
     rows = []
     for i, p in enumerate(pairs):
-        if p.template not in detectors:
-            tpl = Template(cv2.imread(str(p.template), cv2.IMREAD_GRAYSCALE))
-            detectors[p.template] = Detector(tpl, detector_settings(exp))
-        det = detectors[p.template]
-        scene = cv2.imread(str(p.scene), cv2.IMREAD_GRAYSCALE)
         corner = transfer = float("nan")
-        scale = pair_scale(scene)
         try:
-            hres, t = det.homography(scene, scales=(scale,), object_in_view=False)
+            if p.template not in templates:
+                tpl = Template(cv2.imread(str(p.template), cv2.IMREAD_GRAYSCALE))
+                templates[p.template] = (tpl, *matcher.features(tpl.gray))
+            tpl, tfeat, _, template_ms = templates[p.template]
+            scene = cv2.imread(str(p.scene), cv2.IMREAD_GRAYSCALE)
+            sfeat, scale, scene_ms = matcher.features(scene)
+            t0 = time.perf_counter()
+            src, dst = matcher.match(tfeat, sfeat)
+            hres = matcher.estimate(src, dst, tpl.corners_px, (scene.shape[1], scene.shape[0]))
+            t = {"scene_features": scene_ms, "match_estimate": 1e3 * (time.perf_counter() - t0)}
         except cv2.error as e:  # recorded, and the other pairs go on
             msg = str(e).strip().splitlines()[-1][:200] if str(e).strip() else "cv2.error"
             rows.append({"pair": i, "template": os.path.relpath(p.template, root.resolve()),
                          "scene": os.path.relpath(p.scene, root.resolve()), "estimated": False,
                          "gates": f"opencv error: {msg}", "detected": False, "reason": f"opencv error: {msg}",
-                         "corner_error_px": corner, "transfer_error_px": transfer, "inliers": 0, "scale": scale,
-                         "latency_ms": float("nan")})
+                         "corner_error_px": corner, "transfer_error_px": transfer, "inliers": 0,
+                         "scale": float("nan"), "latency_ms": float("nan"), "template_ms": float("nan")})
             continue
         if hres.estimated:  # the estimator is scored whatever the gates said
-            c = det.template.corners_px
+            c = tpl.corners_px
             corner = float(np.linalg.norm(apply_h(hres.H, c) - apply_h(p.H, c), axis=1).mean())
             if p.points is not None:
                 transfer = float(np.linalg.norm(apply_h(hres.H, p.points[:, :2]) - p.points[:, 2:], axis=1).mean())
@@ -211,7 +218,13 @@ def evaluate_pairs(exp: Experiment, pairs: list[Pair], root: Path) -> pd.DataFra
                      "scene": os.path.relpath(p.scene, root.resolve()), "estimated": hres.estimated,
                      "gates": hres.reason if hres.estimated else "n/a", "detected": hres.ok, "reason": hres.reason,
                      "corner_error_px": corner, "transfer_error_px": transfer, "inliers": hres.inliers,
-                     "scale": scale, "latency_ms": sum(t.values())})
+                     "scale": scale, "latency_ms": sum(t.values()), "template_ms": template_ms})
+        if overlay_dir is not None:
+            from sdlrun.vision.overlay import pair_overlay
+
+            estimated = None if hres.H is None else apply_h(hres.H, tpl.corners_px)
+            png = pair_overlay(scene, apply_h(p.H, tpl.corners_px), estimated, f"pair {i}: {rows[-1]['reason']}")
+            write_atomic(overlay_dir / f"pair_{i:03d}.png", png)
     return pd.DataFrame(rows, columns=list(PAIR_COLUMNS))
 
 
@@ -235,7 +248,7 @@ def run_pairs_eval(exp: Experiment, pairs_dir: Path, out: Path, allow_absolute: 
                    ) -> tuple[Path, pd.DataFrame]:
     pairs = read_pairs(pairs_dir, allow_absolute)  # everything checked before the run directory exists
     run = RunDir(out, exp)
-    table = evaluate_pairs(exp, pairs, Path(pairs_dir))
+    table = evaluate_pairs(exp, pairs, Path(pairs_dir), run.path / "overlays")
     write_csv_atomic(run.path / "pairs.csv", table)
     summary = summarise_pairs(table)
     write_csv_atomic(run.path / "pairs_summary.csv", summary)

@@ -74,3 +74,29 @@ def overlay_png(rgb: np.ndarray, K: np.ndarray, quad_px: np.ndarray | None, T_ca
     if not ok:
         raise RuntimeError("PNG encoding failed")
     return buf.tobytes()
+
+
+#: pair overlays: the long side drawn at most this many pixels
+PAIR_OVERLAY_LONG_SIDE_PX = 900
+
+
+def pair_overlay(gray: np.ndarray, true_quad_px: np.ndarray, estimated_quad_px: np.ndarray | None, label: str) -> bytes:
+    """PNG bytes of a pair's scene (dimmed) with the estimated quad (thick orange) and the true quad
+    drawn on top of it (green, thinner, so it stays visible where the two coincide), and ``label``."""
+    scale = min(1.0, PAIR_OVERLAY_LONG_SIDE_PX / max(gray.shape[:2]))
+    img = cv2.resize(gray, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA) if scale < 1 else gray
+    rgb = cv2.cvtColor((0.6 * img).astype(np.uint8), cv2.COLOR_GRAY2BGR)
+
+    def draw(quad, colour, width):
+        q = np.round((np.asarray(quad, float) + 0.5) * scale - 0.5).astype(np.int32).reshape(-1, 1, 2)
+        cv2.polylines(rgb, [q], True, colour, width, cv2.LINE_AA)
+
+    if estimated_quad_px is not None and np.all(np.isfinite(estimated_quad_px)) and \
+            np.abs(estimated_quad_px).max() < 1e6:
+        draw(estimated_quad_px, (0, 140, 255), 5)
+    draw(true_quad_px, (60, 200, 60), 2)
+    for i, (text, colour) in enumerate(((label[:90], (255, 255, 255)), ("estimated", (0, 140, 255)),
+                                        ("true", (60, 200, 60)))):
+        cv2.putText(rgb, text, (10, 24 + 22 * i), cv2.FONT_HERSHEY_SIMPLEX, 0.6, colour, 2, cv2.LINE_AA)
+    ok, buf = cv2.imencode(".png", rgb)
+    return buf.tobytes() if ok else b""

@@ -3,9 +3,16 @@
 from __future__ import annotations
 
 from sdlrun.experiment.schema import Experiment
+from sdlrun.vision.pairs import PairSettings
 from sdlrun.vision.pipeline import DetectorSettings
 
-__all__ = ["detector_settings"]
+__all__ = ["detector_settings", "pair_settings"]
+
+
+def pair_settings(exp: Experiment) -> PairSettings:
+    """``vision.pairs`` for ``evaluate-vision --pairs``."""
+    p = exp.vision.pairs
+    return PairSettings(**{f: getattr(p, f) for f in PairSettings.__dataclass_fields__})
 
 
 def detector_settings(exp: Experiment) -> DetectorSettings:
