@@ -34,6 +34,9 @@ def plane_H(tilt_deg: float, roll_deg: float, scale: float, shift_px=(0.0, 0.0),
 
 
 def main() -> None:
+    if len(sys.argv) != 2 or sys.argv[1].startswith("-"):  # never a directory named "--help"
+        print(__doc__.strip().splitlines()[-1].strip(), file=sys.stderr)
+        raise SystemExit(0 if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help") else 2)
     out = Path(sys.argv[1])
     out.mkdir(parents=True, exist_ok=True)
     rng = np.random.default_rng(0)

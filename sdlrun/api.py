@@ -181,6 +181,9 @@ def report(run_dirs: Sequence[str | Path], out: str | Path | None = None,
             import datetime as _dt
 
             out = Path("results") / "report" / _dt.datetime.now(_dt.UTC).strftime("%Y%m%dT%H%M%SZ")
+    if (Path(out) / "manifest.json").is_file() or (Path(out) / "metrics.csv").is_file():
+        raise ReportInputError([f"{out}: a run directory (its manifest.json or metrics.csv would be overwritten); "
+                                "report into a directory of its own (default: RUN_DIR/report)"])
     prepare_output_dir(Path(out))
     files = write_report(sims, visions, Path(out), ref, sweeps, pair_runs)
     return ReportResult(Path(out), files)

@@ -183,3 +183,51 @@ def test_a_trial_directory_that_cannot_be_written_is_a_recorded_error_and_the_ru
     m = pd.read_csv(tmp_path / "run" / "metrics.csv")
     assert list(m.outcome) == ["error", "ok"]
     assert m.reason[0] == "no result.json: the trial's directory could not be written"
+
+
+@pytest.mark.parametrize("plant", ["symlink", "fifo"])
+def test_a_planted_lock_is_never_followed(runner, tmp_path, plant):
+    """A ``.sdlrun.lock`` that is a symbolic link (to a file the run would truncate) or a FIFO (which
+    would hang an open) is refused in one line, and its target is untouched."""
+    out = tmp_path / "run"
+    out.mkdir()
+    victim = tmp_path / "precious.txt"
+    victim.write_text("keep me\n")
+    if plant == "symlink":
+        (out / LOCK_FILE).symlink_to(victim)
+    else:
+        os.mkfifo(out / LOCK_FILE)
+    res = sim(runner, "--out", str(out))
+    assert res.exit_code == 2, res.output
+    why = "a symbolic link" if plant == "symlink" else "not a regular file"
+    assert f"{out / LOCK_FILE}: {why}; refusing to use it as the run's lock" in res.output
+    assert victim.read_text() == "keep me\n" and not (out / "manifest.json").exists()
+
+
+def test_resuming_a_finished_run_says_there_is_nothing_to_do(runner, tmp_path):
+    out = tmp_path / "run"
+    assert sim(runner, "--out", str(out)).exit_code == 0
+    before = (out / "metrics.csv").read_bytes()
+    res = runner.invoke(app, ["simulate", "--resume", str(out)])
+    assert res.exit_code == 0, res.output
+    assert f"{out}: nothing to do, all 2 trial(s) are recorded" in res.output
+    assert (out / "metrics.csv").read_bytes() == before
+
+
+def test_a_manifest_without_its_config_fingerprint_is_not_trusted(runner, tmp_path):
+    out = tmp_path / "run"
+    assert sim(runner, "--out", str(out)).exit_code == 0
+    m = json.loads((out / "manifest.json").read_text())
+    del m["config_sha256"]
+    (out / "manifest.json").write_text(json.dumps(m))
+    res = runner.invoke(app, ["simulate", "--resume", str(out)])
+    assert res.exit_code == 2
+    assert f"{out / 'manifest.json'}: config_sha256 is missing" in res.output
+    assert runner.invoke(app, ["simulate", "--resume", str(out), "--force"]).exit_code == 0
+
+
+def test_report_never_writes_into_a_run_directory(runner, finished):
+    before = (finished / "summary.csv").read_bytes()
+    res = runner.invoke(app, ["report", str(finished), "--out", str(finished)])
+    assert res.exit_code == 2 and f"{finished}: a run directory" in res.output
+    assert (finished / "summary.csv").read_bytes() == before

@@ -90,6 +90,9 @@ def run_experiment(exp: Experiment, out_dir: Path | None = None, echo: Callable[
     trials = list(range(exp.trials.count))
     done = [t for t in trials if resume and load_result(run.path, t) is not None]
     todo = [t for t in trials if t not in done]
+    if resume and not todo and run.was_complete and echo:
+        echo(f"{run.path}: nothing to do, all {len(trials)} trial(s) are recorded (the summary below is "
+             "the recorded one)")
     if progress is not None:
         progress.start(len(trials), len(done))
     exp_json = exp.model_dump_json()

@@ -21,6 +21,7 @@ import json
 import os
 import platform
 import socket
+import stat
 import subprocess
 import sys
 from importlib import metadata
@@ -155,7 +156,15 @@ def lock_output_dir(path: Path) -> int:
     Returns the descriptor, to keep open for as long as the run writes."""
     import fcntl
 
-    fd = os.open(Path(path) / LOCK_FILE, os.O_RDWR | os.O_CREAT, _file_mode())
+    lock = Path(path) / LOCK_FILE
+    try:  # never through a link: a planted .sdlrun.lock symlink would have the run truncate its target
+        fd = os.open(lock, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_NONBLOCK, _file_mode())
+    except OSError as e:
+        why = "a symbolic link" if lock.is_symlink() else (e.strerror or "unusable")
+        raise OutputDirError([f"{lock}: {why}; refusing to use it as the run's lock (remove it)"]) from None
+    if not stat.S_ISREG(os.fstat(fd).st_mode):
+        os.close(fd)
+        raise OutputDirError([f"{lock}: not a regular file; refusing to use it as the run's lock (remove it)"])
     try:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
@@ -180,6 +189,7 @@ class RunDir:
         self.command = list(command if command is not None else sys.argv)
         #: kept in every manifest write (e.g. a sweep's specification, for its resume)
         self.info: dict[str, Any] = {}
+        self.was_complete = False  # resume: the manifest said the run had finished
         self.resumes: list[dict[str, Any]] = []
         if resume:
             self._resume(force)
@@ -196,6 +206,11 @@ class RunDir:
         stored = (self.path / "config.resolved.yaml").read_bytes()
         self.config_sha256 = hashlib.sha256(stored).hexdigest()
         recorded = old.get("config_sha256")
+        self.was_complete = old.get("complete") is True
+        if not isinstance(recorded, str) and not force:
+            self.release()
+            raise OutputDirError([f"{self.path / 'manifest.json'}: config_sha256 is missing, so an edit of "
+                                  "config.resolved.yaml since the start cannot be ruled out (--force resumes anyway)"])
         if isinstance(recorded, str) and recorded != self.config_sha256 and not force:
             self.release()
             raise OutputDirError([f"{self.path / 'config.resolved.yaml'}: edited since the run started (sha256 "
