@@ -46,12 +46,31 @@ class SweepPoint:
         return f"p{self.index:03d}"
 
 
+#: config paths a sweep may not vary: each point gets its own name, directory and no sweep of its own
+NOT_SWEEPABLE = ("name", "output.dir", "sweep")
+
+
+def _not_sweepable(key: str) -> str | None:
+    k = key.strip()
+    if any(k == n or k.startswith(n + ".") for n in NOT_SWEEPABLE):
+        return (f"{k}: a sweep sets this for each point itself (its name, its directory points/pNNN, no sweep "
+                "inside); sweep another key")
+    return None
+
+
 def _cli_axes(specs: list[str]) -> dict[str, list[Any]]:
     axes, problems = {}, []
     for raw in specs:
         key, sep, values = raw.partition("=")
         if not sep or not key.strip() or not values.strip():
             problems.append(f"--sweep {raw}: expected PATH=V1,V2,..., e.g. controller.admittance.B_d=20,50,80")
+            continue
+        if key.strip() in axes:
+            problems.append(f"--sweep {raw}: {key.strip()} is swept twice; give its values once (V1,V2,...)")
+            continue
+        why = _not_sweepable(key)
+        if why:
+            problems.append(f"--sweep {raw}: {why}")
             continue
         try:
             axes[key.strip()] = [load_value(v) for v in values.split(",")]
@@ -73,8 +92,17 @@ def _combos(mode: SweepMode, axes: dict[str, list[Any]]) -> list[dict[str, Any]]
 
 def expand_sweep(config: Path, overrides: list[str], cli: list[str], exp: Experiment) -> list[SweepPoint]:
     """The sweep's points, each validated; [] when neither the config nor the CLI sweeps anything."""
+    bad = [f"{config}: sweep.parameters.{why}" for k in (exp.sweep.parameters if exp.sweep else {})
+           if (why := _not_sweepable(k))]
+    if bad:
+        raise SweepError(bad)
+    axes = _cli_axes(cli)
+    both = [k for k in axes if exp.sweep and k in exp.sweep.parameters]
+    if both:
+        raise SweepError([f"--sweep {k}: also swept by the config's sweep.parameters; sweep it in one place"
+                          for k in both])
     yaml_points = _combos(exp.sweep.mode, dict(exp.sweep.parameters)) if exp.sweep else [{}]
-    cli_points = _combos(SweepMode.GRID, _cli_axes(cli))
+    cli_points = _combos(SweepMode.GRID, axes)
     combos = [{**a, **b} for a in yaml_points for b in cli_points]
     if combos == [{}]:
         return []

@@ -65,13 +65,14 @@ def unit_direction(v: str | Vec3) -> Vec3:
     """An axis string ('x', '-y', '+z') or a non-zero 3-vector, as a unit vector (base frame)."""
     if isinstance(v, str):
         s = v.strip().lower()
-        sign = -1.0 if s.startswith("-") else 1.0
-        axis = s.lstrip("+-")
-        if axis not in _AXES:
+        sign, axis = (s[0], s[1:]) if s[:1] in ("+", "-") else ("+", s)
+        if axis not in _AXES:  # one sign at most: "+-y" is refused, never read as "+y"
             raise ValueError(f"axis string must be one of x, y, z with an optional sign, got {v!r}")
-        return tuple(sign * c for c in _AXES[axis])
-    n = math.sqrt(sum(c * c for c in v))
-    if not n > 1e-12:
+        return tuple((-1.0 if sign == "-" else 1.0) * c for c in _AXES[axis])
+    if not all(math.isfinite(c) for c in v):
+        raise ValueError("direction must be finite")
+    n = math.hypot(*v)  # no overflow: [1e300, 1e300, 0] has norm 1.41e300, not inf
+    if not n > 1e-12 or not math.isfinite(n):
         raise ValueError("direction must be non-zero")
     if abs(n - 1.0) < 1e-12:  # idempotent: re-validating a resolved config leaves it bit-identical
         return tuple(float(c) for c in v)
