@@ -92,6 +92,7 @@ def _tutorial_H(tpl_gray: np.ndarray, gray: np.ndarray) -> np.ndarray | None:
 
 
 def pairs_main(pairs_dir: Path, config: Path) -> None:
+    from sdlrun.core.detection_metrics import pair_error_px
     from sdlrun.core.planar_pose import apply_h
     from sdlrun.tasks.vision_pairs import evaluate_pairs, read_pairs
 
@@ -122,7 +123,7 @@ def pairs_main(pairs_dir: Path, config: Path) -> None:
     latency["tutorial baseline"] = float(np.median(t_tut))
     for name, sets in modes.items():  # the pair matcher exactly as `evaluate-vision --pairs` runs it
         df = evaluate_pairs(load_experiment(config, sets), pairs, pairs_dir)
-        e = df.transfer_error_px.where(df.transfer_error_px.notna(), df.corner_error_px)
+        e = pair_error_px(df.transfer_error_px, df.corner_error_px)
         results[name] = [float(x) if est else float("inf") for x, est in zip(e, df.estimated, strict=True)]
         latency[name] = float(df.latency_ms.median())
     print(f"{len(pairs)} pairs from {pairs_dir}")

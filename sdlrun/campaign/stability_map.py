@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from sdlrun.core.contact import normal_axis
 from sdlrun.experiment.settings.dynamics import admittance_gains, ft_sensor_spec
 from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import parse_bools
@@ -23,14 +24,10 @@ COLUMNS = ("point", "M_d_kg", "K_e_N_m", "tau_s", "latency_s", "predicted_stable
            "spectral_radius", "critical_stiffness_N_m", "agree", "outcome", "run_dir")
 
 
-def _normal_axis(exp) -> int:
-    return 2 if exp.contact.surface == "table" else 0
-
-
 def stability_row(index: int, exp, metrics: pd.DataFrame, run_dir: str) -> dict:
     """The row of one point from its resolved config and its trials' metrics."""
     nan = float("nan")
-    axis = _normal_axis(exp)
+    axis = normal_axis(exp.contact.surface)
     g = admittance_gains(exp)
     first = metrics.iloc[0] if len(metrics) else None
 

@@ -21,7 +21,7 @@ import numpy as np
 from sdlrun.choices import ContactSurface
 
 __all__ = ["ContactGeometry", "ContactMetrics", "closed_form_contact_force_N", "contact_geometry",
-           "contact_metrics", "settled_band_N"]
+           "contact_metrics", "normal_axis", "settled_band_N", "surface_normal"]
 
 
 @dataclass(frozen=True)
@@ -35,12 +35,22 @@ class ContactGeometry:
     depth_m: float
 
 
+def surface_normal(surface: ContactSurface) -> np.ndarray:
+    """The outward unit normal (base frame) of a table pad (+z) or a wall facing the robot (−x)."""
+    return np.array([0.0, 0.0, 1.0]) if surface is ContactSurface.TABLE else np.array([-1.0, 0.0, 0.0])
+
+
+def normal_axis(surface: ContactSurface) -> int:
+    """The base axis (0 x, 1 y, 2 z) the surface's normal lies along."""
+    return int(np.argmax(np.abs(surface_normal(surface))))
+
+
 def contact_geometry(p_B_tcp0: np.ndarray, surface: ContactSurface, gap_m: float, depth_m: float,
                      probe_radius_m: float) -> ContactGeometry:
     """The surface ``gap_m`` from the ball probe (radius r, centred at the TCP) at the start pose,
     along −n: a table (n = +z) under it, or a wall (n = −x) ahead of it; the reference TCP
     ``depth_m`` beyond the face: x_d = p₀ − (gap + depth) n."""
-    n = np.array([0.0, 0.0, 1.0]) if surface is ContactSurface.TABLE else np.array([-1.0, 0.0, 0.0])
+    n = surface_normal(surface)
     p0 = np.asarray(p_B_tcp0, float)
     face = p0 - (probe_radius_m + gap_m) * n
     return ContactGeometry(n, face, p0, p0 - (gap_m + depth_m) * n, float(depth_m))

@@ -24,7 +24,16 @@ import numpy as np
 
 from sdlrun.core.stats import describe
 
-__all__ = ["detection_summary"]
+__all__ = ["PAIR_RECOVERED_PX", "detection_summary", "pair_error_px"]
+
+#: an image pair counts as recovered when its error (pair_error_px) is within this
+PAIR_RECOVERED_PX = 5.0
+
+
+def pair_error_px(transfer_error_px, corner_error_px) -> np.ndarray:
+    """A pair's error (px): its transfer error where correspondences were given, else its corner error."""
+    t, c = np.asarray(transfer_error_px, float), np.asarray(corner_error_px, float)
+    return np.where(np.isfinite(t), t, c)
 
 
 def detection_summary(present, detected, correct, pos_error_cm, rot_error_deg, latency_ms, judged=None) -> dict:

@@ -20,6 +20,7 @@ import numpy as np
 import pandas as pd
 
 from sdlrun.campaign.stability_map import agreement
+from sdlrun.core.contact import normal_axis
 from sdlrun.experiment.settings.dynamics import contact_loop
 from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import numeric
@@ -49,8 +50,7 @@ def _base_loop(sweep):
     m = first.metrics
     m_a = float(pd.to_numeric(m[METRIC.arm_mass_normal_kg.name], errors="coerce").iloc[0])
     m_s = float(pd.to_numeric(m[METRIC.sensor_mass_kg.name], errors="coerce").iloc[0])
-    axis = 2 if first.exp.contact.surface == "table" else 0
-    return contact_loop(first.exp, axis, m_a, m_s)
+    return contact_loop(first.exp, normal_axis(first.exp.contact.surface), m_a, m_s)
 
 
 def _analytic(sweep, table: pd.DataFrame, tau_s: float):

@@ -20,7 +20,13 @@ import numpy as np
 from sdlrun.choices import ForcePhase, Outcome
 from sdlrun.control.log import ControlLog, Phase
 from sdlrun.control.loop import AdmittanceExecutor, SegmentOutcome
-from sdlrun.core.contact import closed_form_contact_force_N, contact_geometry, contact_metrics, settled_band_N
+from sdlrun.core.contact import (
+    closed_form_contact_force_N,
+    contact_geometry,
+    contact_metrics,
+    normal_axis,
+    settled_band_N,
+)
 from sdlrun.core.contact_stability import analyse
 from sdlrun.core.oscillation import BounceGuard
 from sdlrun.core.trajectory import MinJerkLine
@@ -134,8 +140,7 @@ def _metrics(exp: Experiment, log: ControlLog, f_engine: np.ndarray, geo, m_a: f
     """The metrics row: the steady window ends at the press's end or at the first push felt after the
     press started, whichever comes first."""
     c, m = exp.contact, exp.metrics
-    axis = int(np.argmax(np.abs(geo.normal_B)))
-    loop = contact_loop(exp, axis, m_a, m_s)
+    loop = contact_loop(exp, normal_axis(c.surface), m_a, m_s)
     verdict = analyse(loop)
     closed = closed_form_contact_force_N(loop.K_d, c.stiffness_N_m, c.depth_m)
     press_start = c.approach_s

@@ -27,6 +27,7 @@ import cv2
 import numpy as np
 import pandas as pd
 
+from sdlrun.core.detection_metrics import PAIR_RECOVERED_PX, pair_error_px
 from sdlrun.core.planar_pose import apply_h
 from sdlrun.errors import InputProblems
 from sdlrun.experiment.schema import Experiment
@@ -40,15 +41,6 @@ __all__ = ["PAIR_COLUMNS", "PairsInputError", "read_pairs", "run_pairs_eval"]
 
 PAIR_COLUMNS = ("pair", "template", "scene", "estimated", "gates", "detected", "reason", "corner_error_px",
                 "transfer_error_px", "inliers", "scale", "latency_ms", "template_ms")
-#: pairs are searched at the scale that brings the scene's long side to this (px), at most 1
-PAIR_LONG_SIDE_PX = 1000
-
-
-def pair_scale(gray: np.ndarray) -> float:
-    """The feature-search scale for a scene of any size: long side → PAIR_LONG_SIDE_PX (≤ 1)."""
-    return min(1.0, PAIR_LONG_SIDE_PX / max(gray.shape[:2]))
-
-
 class PairsInputError(InputProblems):
     """A pairs directory whose pairs.csv or files cannot be used."""
 
@@ -228,17 +220,15 @@ def evaluate_pairs(exp: Experiment, pairs: list[Pair], root: Path, overlay_dir: 
     return pd.DataFrame(rows, columns=list(PAIR_COLUMNS))
 
 
-#: a pair counts as recovered when its error (transfer where points are given, else corner) is within this
-RECOVERED_PX = 5.0
 
 
 def summarise_pairs(df: pd.DataFrame) -> pd.DataFrame:
-    """pairs, estimated, passing the gates, recovered (error ≤ RECOVERED_PX), median errors over the
+    """pairs, estimated, passing the gates, recovered (error ≤ PAIR_RECOVERED_PX), median errors over the
     estimated pairs, median latency."""
     e = df[df.estimated.astype(bool)]
-    err = e.transfer_error_px.where(e.transfer_error_px.notna(), e.corner_error_px)
+    err = pair_error_px(e.transfer_error_px, e.corner_error_px)
     return pd.DataFrame([{"pairs": len(df), "estimated": len(e), "passed_gates": int(df.detected.astype(bool).sum()),
-                          "recovered_5px": int((err <= RECOVERED_PX).sum()),
+                          "recovered_5px": int((err <= PAIR_RECOVERED_PX).sum()),
                           "corner_error_px_median": e.corner_error_px.median(),
                           "transfer_error_px_median": e.transfer_error_px.median(),
                           "latency_ms_median": df.latency_ms.median()}])

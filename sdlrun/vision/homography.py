@@ -84,10 +84,16 @@ def estimate(src_px: np.ndarray, dst_px: np.ndarray, corners_px: np.ndarray, ima
                                  maxIters=2000, confidence=0.995)
     if H is None:
         return HomographyResult(False, "RANSAC found no homography", matches=n)
-    inl = int(mask.sum())
-    if inl < min_inliers:
-        return HomographyResult(False, f"too few inliers ({inl} < {min_inliers})", H, inliers=inl, matches=n)
+    return judge(H, int(mask.sum()), n, min_inliers, corners_px, image_wh, object_in_view)
+
+
+def judge(H: np.ndarray, inliers: int, matches: int, min_inliers: int, corners_px: np.ndarray,
+          image_wh: tuple[int, int], object_in_view: bool = True) -> HomographyResult:
+    """The result of a fitted H with ``inliers`` of ``matches``: too few inliers, a gate's reason, or ok."""
+    if inliers < min_inliers:
+        return HomographyResult(False, f"too few inliers ({inliers} < {min_inliers})", H, inliers=inliers,
+                                matches=matches)
     why = gate(H, corners_px, image_wh, object_in_view=object_in_view)
     if why:
-        return HomographyResult(False, why, H, inliers=inl, matches=n)
-    return HomographyResult(True, "ok", H, apply_h(H, corners_px), inl, n)
+        return HomographyResult(False, why, H, inliers=inliers, matches=matches)
+    return HomographyResult(True, "ok", H, apply_h(H, corners_px), inliers, matches)

@@ -28,7 +28,7 @@ import numpy as np
 from sdlrun.choices import FeatureDetector, HomographyEstimator, RatioTest
 from sdlrun.core.planar_pose import apply_h
 from sdlrun.vision.features import FLANN_KDTREE, Features, is_binary, to_gray
-from sdlrun.vision.homography import HomographyResult, gate
+from sdlrun.vision.homography import HomographyResult, judge
 
 __all__ = ["ESTIMATORS", "PairMatcher", "PairSettings", "fginn_filter", "root_sift"]
 
@@ -168,10 +168,4 @@ class PairMatcher:
             if H2 is None or not np.all(np.isfinite(H2)):
                 break
             H, inliers = H2, near
-        inl = int(inliers.sum())
-        if inl < need:
-            return HomographyResult(False, f"too few inliers ({inl} < {need})", H, inliers=inl, matches=n)
-        why = gate(H, corners_px, image_wh, object_in_view=False)
-        if why:
-            return HomographyResult(False, why, H, inliers=inl, matches=n)
-        return HomographyResult(True, "ok", H, apply_h(H, corners_px), inl, n)
+        return judge(H, int(inliers.sum()), n, need, corners_px, image_wh, object_in_view=False)
