@@ -33,7 +33,8 @@ if TYPE_CHECKING:
     from sdlrun.campaign.run_summary import RunSummary
     from sdlrun.campaign.sweep import SweepSummary
 
-__all__ = ["ReportResult", "SimulateRun", "VisionResult", "evaluate_vision", "report", "simulate"]
+__all__ = ["ReportResult", "SimulateRun", "VisionResult", "evaluate_vision", "export_mcap", "import_recordings",
+           "report", "simulate"]
 
 
 def _csv(path: Path) -> pd.DataFrame:
@@ -124,10 +125,12 @@ def simulate(config: str | Path | Experiment | dict | None, overrides: Sequence[
 def evaluate_vision(config: str | Path | Experiment | dict, overrides: Sequence[str] = (),
                     out: str | Path | None = None, frames: int | None = None,
                     pairs: str | Path | None = None, recorded: str | Path | None = None,
-                    save_frames: str | Path | None = None, allow_absolute_paths: bool = False) -> VisionResult:
+                    save_frames: str | Path | None = None, allow_absolute_paths: bool = False,
+                    camera_topics: tuple[str, str, str] | None = None) -> VisionResult:
     """Detection and pose on rendered frames (``save_frames``: also written in the recorded format),
-    on ``recorded`` RGB-D frames, or with ``pairs`` the homography on image pairs (``sdlrun
-    evaluate-vision``; the three modes exclude one another)."""
+    on ``recorded`` RGB-D frames (a directory, or a ROS bag whose colour, aligned-depth and
+    camera_info topics are ``camera_topics``), or with ``pairs`` the homography on image pairs
+    (``sdlrun evaluate-vision``; the three modes exclude one another)."""
     from sdlrun.experiment.loader import ConfigError, experiment_from
     from sdlrun.rundir.directory import default_run_dir
 
@@ -145,7 +148,12 @@ def evaluate_vision(config: str | Path | Experiment | dict, overrides: Sequence[
     if recorded is not None:
         from sdlrun.tasks.vision_recorded import run_recorded_eval
 
-        path, summary = run_recorded_eval(exp, Path(recorded), where, allow_absolute_paths)
+        topics = None
+        if camera_topics is not None:
+            from sdlrun.recordings.bag_frames import CameraTopics
+
+            topics = CameraTopics(*camera_topics)
+        path, summary = run_recorded_eval(exp, Path(recorded), where, allow_absolute_paths, topics)
         return VisionResult(path, summary, _csv(path / "frames.csv"))
     from sdlrun.tasks.vision_eval import run_vision_eval
 
@@ -187,3 +195,37 @@ def report(run_dirs: Sequence[str | Path], out: str | Path | None = None,
     prepare_output_dir(Path(out))
     files = write_report(sims, visions, Path(out), ref, sweeps, pair_runs)
     return ReportResult(Path(out), files)
+
+
+def import_recordings(recordings: Sequence[str | Path], config: str | Path | Experiment | dict,
+                      overrides: Sequence[str] = (), wrench_topic: str = "/force_torque_sensor_broadcaster/wrench",
+                      tf: str = "base:tool0", pose_topic: str | None = None, reference_topic: str | None = None,
+                      joint_states_topic: str | None = None, reaction: bool = False, out: str | Path | None = None,
+                      echo: Callable[[str], None] | None = None, tare_s: float = 0.25) -> SimulateRun:
+    """Score recordings of a real arm (``sdlrun import``; :mod:`sdlrun.recordings.importer`): one trial
+    each, in a run directory ``sdlrun report`` reads beside simulated runs. ``tf`` is
+    ``PARENT:CHILD`` (base and tool frames); ``joint_states_topic`` None reads ``/joint_states`` when
+    the recording has it; ``tare_s`` the span at the start whose mean force is taken as zero. Every
+    recording is checked before anything is written."""
+    from sdlrun.recordings.bag import Topics
+    from sdlrun.recordings.importer import ImportOptions
+    from sdlrun.recordings.importer import import_recordings as run
+
+    base, tool = ImportOptions.parse_tf(tf)
+    topics = Topics(wrench=wrench_topic, pose=pose_topic, reference=reference_topic,
+                    joint_states=joint_states_topic or "/joint_states",
+                    joint_states_required=joint_states_topic is not None)
+    options = ImportOptions(topics, base, tool, reaction, tare_s)
+    summary = run(config, list(overrides), [Path(p) for p in recordings], options,
+                  Path(out) if out is not None else None, echo)
+    from sdlrun.experiment.loader import load_experiment
+
+    return SimulateRun(summary.run_dir, load_experiment(summary.run_dir / "config.resolved.yaml"), summary)
+
+
+def export_mcap(run_dir: str | Path, mcap: str | Path, trial: int = 0):
+    """Write one trial of a simulated run as a ROS 2 MCAP (``sdlrun export``;
+    :mod:`sdlrun.recordings.export`); an :class:`~sdlrun.recordings.export.ExportResult`."""
+    from sdlrun.recordings.export import export_mcap as run
+
+    return run(Path(run_dir), Path(mcap), trial)

@@ -67,7 +67,7 @@ def main(
         typer.Option("--version", callback=_version, is_eager=True, metavar=FLAG, help="Print the version and exit."),
     ] = False,
 ) -> None:
-    """sdlrun: simulate, evaluate-vision, report, validate, schema."""
+    """sdlrun: simulate, evaluate-vision, report, validate, schema, import, export."""
 
 
 def _fail_config(err: InputProblems) -> None:
@@ -223,17 +223,22 @@ def evaluate_vision(
     allow_absolute: O.AllowAbsolute = False,
     recorded: O.Recorded = None,
     save_frames: O.SaveFrames = None,
+    color_topic: O.ColorTopic = "/camera/color/image_raw",
+    depth_topic: O.DepthTopic = "/camera/aligned_depth_to_color/image_raw",
+    info_topic: O.InfoTopic = "/camera/color/camera_info",
 ) -> None:
     """Render seeded RGB-D frames (positives and negatives), run detection and pose, score against truth.
 
     Example: sdlrun evaluate-vision configs/smoke/vision.yaml --frames 12
     With --pairs DIR: homography on image pairs with known H (pairs.csv, pairs_summary.csv).
-    With --recorded DIR: detection and pose on a camera's recorded RGB-D frames (docs/vision.md).
+    With --recorded DIR: detection and pose on a camera's recorded RGB-D frames (docs/vision.md);
+    with --recorded BAG: on a ROS bag's colour, aligned depth and camera_info topics (docs/ros2.md).
     """
     from sdlrun.api import evaluate_vision as run  # lazy: --help stays fast
 
     try:
-        res = run(config, list(overrides or []), out, frames, pairs, recorded, save_frames, allow_absolute)
+        res = run(config, list(overrides or []), out, frames, pairs, recorded, save_frames, allow_absolute,
+                  (color_topic, depth_topic, info_topic))
     except InputProblems as e:  # the config, the inputs, the run directory
         _fail_config(e)
     _echo_summary(res.summary)
@@ -258,10 +263,60 @@ def report(
         _fail_config(e)
     out = written.out
     figures = sum(1 for p in written.files if p.parent.name == "figures" and p.suffix == ".png")
-    typer.echo(
-        f"report: {out / 'report.md'}, {out / 'report.html'}, {out / 'summary.csv'}, {out / 'failures.csv'} "
-        f"({figures} figure(s))"
-    )
+    names = [n for n in ("report.md", "report.html", "report.tex", "summary.csv", "failures.csv")
+             if (out / n).is_file()]
+    typer.echo(f"report: {', '.join(str(out / n) for n in names)} ({figures} figure(s))")
+
+
+@app.command("import", cls=_Command)
+def import_(
+    recordings: O.RecordingsArg,
+    config: O.ImportConfig,
+    overrides: O.SetOpt = None,
+    wrench_topic: O.WrenchTopic = "/force_torque_sensor_broadcaster/wrench",
+    tf: O.TfPair = "base:tool0",
+    pose_topic: O.PoseTopic = None,
+    reference_topic: O.ReferenceTopic = None,
+    joint_states_topic: O.JointStatesTopic = None,
+    reaction: O.Reaction = False,
+    tare_s: O.TareS = 0.25,
+    out: O.RunOut = None,
+    quiet: O.Quiet = False,
+) -> None:
+    """Score a real arm's recordings (ROS 2 bags, MCAP, ur_rtde CSV) as a run directory beside simulation.
+
+    Example: sdlrun import push.mcap --config configs/hold_step.yaml --wrench-topic /ft/wrench --tf base:tool0
+    """
+    from sdlrun.api import import_recordings
+
+    try:
+        res = import_recordings(recordings, config, overrides or [], wrench_topic, tf, pose_topic, reference_topic,
+                                joint_states_topic, reaction, out, None if quiet else typer.echo, tare_s)
+    except InputProblems as e:  # the config, a recording, the run directory
+        _fail_config(e)
+    typer.echo(f"{res.result.table(False)}\nresults: {res.run_dir}")
+
+
+@app.command(cls=_Command)
+def export(
+    run_dir: O.ExportRunArg,
+    mcap: O.McapOut,
+    trial: O.TrialOpt = 0,
+) -> None:
+    """Write one trial of a simulated run as a ROS 2 MCAP (Foxglove, rviz2, PlotJuggler; docs/ros2.md).
+
+    Example: sdlrun export results/hold_step/20261218T090000Z --mcap hold.mcap
+    """
+    from sdlrun.api import export_mcap
+
+    try:
+        res = export_mcap(run_dir, mcap, trial)
+    except InputProblems as e:  # the run directory, the trial, the target file
+        _fail_config(e)
+    if res.note:
+        typer.echo(f"note: {res.note}", err=True)
+    topics = ", ".join(f"{t} ({n})" for t, n in res.counts.items())
+    typer.echo(f"wrote {res.path} (trial {res.trial}): {topics}")
 
 
 if __name__ == "__main__":

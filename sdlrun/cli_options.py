@@ -65,8 +65,13 @@ Pairs = _path("--pairs", "DIR", "Directory with pairs.csv (template, scene, H[, 
               "pairs.")
 AllowAbsolute = _flag("--allow-absolute-paths",
                       "With --pairs or --recorded: let pairs.csv / frames.csv name files outside the directory.")
-Recorded = _path("--recorded", "DIR", "Recorded RGB-D frames (camera_info.yaml, frames.csv, colour, depth; "
-                 "docs/vision.md) instead of rendered ones.")
+Recorded = _path("--recorded", "DIR|BAG", "Recorded RGB-D frames instead of rendered ones: a directory "
+                 "(camera_info.yaml, frames.csv, colour, depth; docs/vision.md) or a ROS bag (docs/ros2.md).")
+ColorTopic = Annotated[str, typer.Option("--color-topic", metavar="TOPIC", help="With --recorded BAG: colour images.")]
+DepthTopic = Annotated[str, typer.Option("--depth-topic", metavar="TOPIC",
+                                         help="With --recorded BAG: depth aligned to colour (16UC1 mm or 32FC1 m).")]
+InfoTopic = Annotated[str, typer.Option("--camera-info-topic", metavar="TOPIC",
+                                        help="With --recorded BAG: the colour camera's CameraInfo.")]
 SaveFrames = _path("--save-frames", "DIR", "Also write the rendered frames in the --recorded format.")
 
 # --- report -----------------------------------------------------------------------------------
@@ -74,3 +79,27 @@ RunDirsArg = Annotated[list[Path], typer.Argument(
     metavar="RUN_DIR...", help="Run directories of simulate and/or evaluate-vision.")]
 ReportOut = _path("--out", "DIR", "Output directory (default RUN_DIR/report for one run, else results/report/<time>).")
 Reference = _path("--reference", "FILE", "Paper figures YAML (default data/paper_reference.yaml).")
+
+# --- import, export ---------------------------------------------------------------------------
+RecordingsArg = Annotated[list[Path], typer.Argument(
+    metavar="RECORDING...", help="ROS 2 bag (directory, .mcap, .db3), ROS 1 .bag or ur_rtde .csv; one trial each.")]
+ImportConfig = Annotated[Path, typer.Option(
+    "--config", metavar="CONFIG", help="A task: hold experiment YAML: the gains of the closed form and the metric "
+    "settings.")]
+WrenchTopic = Annotated[str, typer.Option("--wrench-topic", metavar="TOPIC",
+                                          help="geometry_msgs/msg/WrenchStamped topic.")]
+TfPair = Annotated[str, typer.Option("--tf", metavar="PARENT:CHILD",
+                                     help="Base and tool frames in /tf (the tool's origin is the position x).")]
+PoseTopic = Annotated[str | None, typer.Option(
+    "--pose-topic", metavar="TOPIC", help="Tool pose topic (PoseStamped/PointStamped) instead of /tf.")]
+ReferenceTopic = Annotated[str | None, typer.Option(
+    "--reference-topic", metavar="TOPIC", help="Nominal pose x_d (default: the tool's mean pose before the push).")]
+JointStatesTopic = Annotated[str | None, typer.Option(
+    "--joint-states-topic", metavar="TOPIC", help="sensor_msgs/msg/JointState topic (default /joint_states if "
+    "present).")]
+TareS = Annotated[float, typer.Option("--tare-s", min=0.0, max=60.0, metavar="S",
+                                      help="The mean force over the first S seconds is taken as zero (0: no tare).")]
+Reaction = _flag("--reaction", "The sensor reports the reaction (-F_ext): flip the wrench's sign.")
+ExportRunArg = Annotated[Path, typer.Argument(metavar="RUN_DIR", help="A simulate run directory.")]
+McapOut = Annotated[Path, typer.Option("--mcap", metavar="FILE", help="The ROS 2 MCAP file to write.")]
+TrialOpt = Annotated[int, typer.Option("--trial", min=0, metavar="N", help="Which trial to export.")]

@@ -170,14 +170,14 @@ def test_a_trial_directory_that_cannot_be_written_is_a_recorded_error_and_the_ru
                                                                                        monkeypatch):
     import sdlrun.campaign.trial as trial_mod
 
-    real = trial_mod._fresh
+    real = trial_mod.fresh_trial_dir
 
     def fresh(tdir):
         if tdir.name == "0000":
             raise PermissionError(13, "Permission denied")
         real(tdir)
 
-    monkeypatch.setattr(trial_mod, "_fresh", fresh)
+    monkeypatch.setattr(trial_mod, "fresh_trial_dir", fresh)
     res = sim(runner, "--out", str(tmp_path / "run"))
     assert res.exit_code == 1  # an error outcome: the run says so, and finishes
     m = pd.read_csv(tmp_path / "run" / "metrics.csv")

@@ -37,7 +37,8 @@ EXAMPLES = readme_examples()
 
 
 def test_the_readme_has_examples_of_every_command():
-    assert {a[0] for a in EXAMPLES} == {"simulate", "evaluate-vision", "report", "validate", "schema"}
+    assert {a[0] for a in EXAMPLES} == {"simulate", "evaluate-vision", "report", "validate", "schema", "import",
+                                        "export"}
 
 
 @pytest.mark.parametrize("args", EXAMPLES, ids=[" ".join(a)[:60] for a in EXAMPLES])
@@ -48,14 +49,15 @@ def test_readme_example_parses_and_its_inputs_exist(args):
     sub = cmd.get_command(click.Context(cmd), args[0])
     ctx = sub.make_context(args[0], list(args[1:]))  # raises on an unknown option or a bad value
     p = ctx.params
-    written = {str(a[a.index(flag) + 1]) for a in EXAMPLES for flag in ("--out", "--save-frames") if flag in a}
+    written = {str(a[a.index(flag) + 1]) for a in EXAMPLES for flag in ("--out", "--save-frames", "--mcap")
+               if flag in a}
     config = p.get("config") or p.get("configs")
     for c in (config if isinstance(config, list) else [config]):
         if c is not None and c.suffix in (".yaml", ".yml"):
             load_experiment(ROOT / c, list(p.get("overrides") or []))
         elif c is not None:
             assert (ROOT / c).exists(), c
-    for key in ("pairs", "run_dirs", "resume", "recorded"):
+    for key in ("pairs", "run_dirs", "resume", "recorded", "recordings", "run_dir"):
         v = p.get(key)
         for path in (v if isinstance(v, list) else [v] if v else []):
             assert (ROOT / path).exists() or str(path) in written, path

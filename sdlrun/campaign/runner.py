@@ -25,7 +25,7 @@ from sdlrun.rundir.directory import RunDir, default_run_dir, write_csv_atomic
 from sdlrun.tasks.common import trial_seed
 from sdlrun.tasks.registry import task_spec
 
-__all__ = ["RunSummary", "run_experiment", "timing_row"]
+__all__ = ["RunSummary", "finish_run", "run_experiment", "timing_row"]
 
 
 def timing_row(r: TrialResult) -> dict:
@@ -45,7 +45,8 @@ def run_warnings(results: list[TrialResult]) -> list[str]:
     return [f"trial {r.trial}: {w}" for r in results for w in r.warnings]
 
 
-def _finish(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None) -> RunSummary:
+def finish_run(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None) -> RunSummary:
+    """Rebuild the run-level files from the trials' result.json files, write the final manifest, unlock."""
     results = [load_result(run.path, t) or TrialResult(t, trial_seed(exp.seed, t), Outcome.ERROR,
                                                        "no result.json: the trial's directory could not be written")
                for t in range(exp.trials.count)]
@@ -103,4 +104,4 @@ def run_experiment(exp: Experiment, out_dir: Path | None = None, echo: Callable[
     finally:
         if progress is not None:
             progress.close()
-    return _finish(run, exp, echo)
+    return finish_run(run, exp, echo)

@@ -19,8 +19,8 @@ from sdlrun.rundir.directory import write_atomic
 from sdlrun.tasks.common import TrialResult, trial_seed
 from sdlrun.tasks.registry import task_spec
 
-__all__ = ["TrialResult", "error_result", "load_result", "run_trial", "run_trial_json", "run_trial_packed",
-           "store_packed", "trial_dir", "trial_seed"]
+__all__ = ["TrialResult", "error_result", "fresh_trial_dir", "load_result", "run_trial", "run_trial_json",
+           "run_trial_packed", "store_packed", "trial_dir", "trial_seed", "write_result"]
 
 RESULT_FILE = "result.json"
 
@@ -29,7 +29,7 @@ def trial_dir(run_path: Path, trial: int) -> Path:
     return Path(run_path) / "trials" / f"{trial:04d}"
 
 
-def _fresh(tdir: Path) -> None:
+def fresh_trial_dir(tdir: Path) -> None:
     """An empty trial directory (the leftovers of an interrupted attempt, or a file in its place,
     removed first)."""
     if tdir.is_symlink() or (tdir.exists() and not tdir.is_dir()):
@@ -39,7 +39,8 @@ def _fresh(tdir: Path) -> None:
     tdir.mkdir(parents=True)
 
 
-def _write(result: TrialResult, tdir: Path) -> TrialResult:
+def write_result(result: TrialResult, tdir: Path) -> TrialResult:
+    """Write the trial's ``result.json`` (last, atomically: the trial is then complete)."""
     payload = {**result.row(), "timing": result.timing}
     write_atomic(tdir / RESULT_FILE, json.dumps(payload, indent=2, default=_json_default) + "\n")
     return result
@@ -58,14 +59,14 @@ def run_trial(exp: Experiment, trial: int, run_path: Path) -> TrialResult:
     seed = trial_seed(exp.seed, trial)
     tdir = trial_dir(run_path, trial)
     try:
-        _fresh(tdir)
+        fresh_trial_dir(tdir)
     except OSError as e:  # the run goes on; the run-level tables record it (runner: no result.json)
         return TrialResult(trial, seed, Outcome.ERROR, f"cannot write the trial directory {tdir}: {e.strerror}")
     try:
         result = task_spec(exp.task).run_trial()(exp, trial, seed, tdir, plots=exp.output.plots.draws(trial))
     except Exception as e:  # a trial that raises is a recorded outcome; the run goes on
         result = TrialResult(trial, seed, Outcome.ERROR, f"{type(e).__name__}: {e}")
-    return _write(result, tdir)
+    return write_result(result, tdir)
 
 
 @lru_cache(maxsize=4)
@@ -92,7 +93,7 @@ def run_trial_packed(exp_json: str, trial: int) -> tuple[TrialResult, dict[str, 
 def store_packed(run_path: Path, trial: int, files: dict[str, bytes]) -> None:
     """Write a packed trial's files into ``run_path/trials/<id>`` (atomically, ``result.json`` last)."""
     tdir = trial_dir(run_path, trial)
-    _fresh(tdir)
+    fresh_trial_dir(tdir)
     for rel in sorted(files, key=lambda r: r == RESULT_FILE):
         if Path(rel).is_absolute() or ".." in Path(rel).parts:
             raise ValueError(f"packed trial file outside its directory: {rel!r}")
@@ -103,7 +104,7 @@ def error_result(trial: int, seed: int, reason: str, run_path: Path) -> TrialRes
     """Record a trial that could not run (its worker died) as outcome ``error``."""
     tdir = trial_dir(run_path, trial)
     tdir.mkdir(parents=True, exist_ok=True)
-    return _write(TrialResult(trial, seed, Outcome.ERROR, reason), tdir)
+    return write_result(TrialResult(trial, seed, Outcome.ERROR, reason), tdir)
 
 
 def load_result(run_path: Path, trial: int) -> TrialResult | None:

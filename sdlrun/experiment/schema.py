@@ -773,6 +773,8 @@ class OutputConfig(_Model):
                                                 "parquet (pip install 'sdlrun[parquet]'; float32 but the clock)")
     mlflow_uri: str | None = Field(None, max_length=4096, description="log the run to MLflow at this tracking URI "
                                    "(e.g. sqlite:///mlruns.db; pip install 'sdlrun[mlflow]'); --mlflow overrides")
+    camera_frames: bool = Field(False, description="grasp: keep every look's RGB-D frame in trials/NNNN/camera (the "
+                                "recorded-frames format, ~1.7 MB a look; sdlrun export writes them as images)")
 
     @field_validator("plots", mode="before")
     @classmethod

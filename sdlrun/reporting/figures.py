@@ -17,6 +17,7 @@ from sdlrun.figures.style import draw_box, equal_3d, robust_ylim, shade_phases
 from sdlrun.figures.trial_plots import png_bytes
 from sdlrun.metrics.definitions import SWEEP_FIGURE
 from sdlrun.metrics.table import numeric, parse_bools
+from sdlrun.reporting.grouping import recording_label
 from sdlrun.reporting.runs import SimRun, VisionRun
 from sdlrun.tasks.registry import task_spec
 
@@ -60,10 +61,13 @@ def interaction_figure(run: SimRun) -> dict[str, bytes] | None:
     with the ideal model (eq10 with the run's gains) driven by that trial's logged push; each as
     mean ± std over the pushed trials on a common clock. Pushes whose direction is drawn per trial
     are thus compared along their own directions, not averaged away."""
+    rec = recording_label(run.manifest)
     rate = run.exp.controller.rate_hz
     logs = [a for a in run.timeseries if force_axis(a.f_ext).any()]
-    if not logs or not run.exp.forces:
+    if not logs or not (run.exp.forces or rec):
         return None
+    if rec:  # the recording's own rate (the log is on the wrench's grid)
+        rate = 1.0 / float(np.median(np.diff(logs[0].t_s)))
     t_end = min(float(a.t_s[-1]) for a in logs)
     t = np.arange(0.0, t_end, 1.0 / rate)
     if t.size < 2:
@@ -87,14 +91,17 @@ def interaction_figure(run: SimRun) -> dict[str, bytes] | None:
         shade_phases(ax, t, phase0, label=ax is a1)
     applied = [along(a, u, a.f_ext) for a, u in zip(logs, axes, strict=True)]
     measured = [along(a, u, a.f_meas) for a, u in zip(logs, axes, strict=True)]
-    _band(a1, t, measured, "measured", "tab:orange")
-    _band(a1, t, applied, "applied", "tab:blue")
+    _band(a1, t, measured, "measured (recorded, tared)" if rec else "measured", "tab:orange")
+    _band(a1, t, applied, "push: the measured force low-passed" if rec else "applied", "tab:blue")
     free = np.isin(phase0.astype(int), [int(p) for p in INTERACTION_PHASES])
     robust_ylim(a1, [np.ravel(applied)] + ([np.ravel(np.array(measured)[:, free])] if free.any() else []),
                 [np.mean(measured, axis=0)], t)
     a1.set_ylabel("force along u (N)")
-    a1.set_title(f"{run.exp.name}: (a) force, (b) displacement; {axis_text}; phases of trial 0 shaded", pad=14,
-                 fontsize=9)
+    name = f"{run.exp.name} ({rec})" if rec else run.exp.name
+    title = f"{name}: (a) force, (b) displacement; {axis_text}; phases of trial 0 shaded"
+    if len(title) > 95:  # the figure is ~100 characters wide at this size: the name on a line of its own
+        title = f"{name}\n(a) force, (b) displacement; {axis_text}; phases of trial 0 shaded"
+    a1.set_title(title, pad=14, fontsize=9)
     dev = [along(a, u, a.deviation) * 100 for a, u in zip(logs, axes, strict=True)]
     _band(a2, t, dev, "x − x_d", "tab:green")
     ideal = np.mean([model(a, u) for a, u in zip(logs, axes, strict=True)], axis=0)

@@ -12,11 +12,13 @@ from __future__ import annotations
 import hashlib
 import json
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from sdlrun.experiment.profiles import DEPTH_PROFILES, FT_PROFILES
 from sdlrun.tasks.registry import task_spec
 
-__all__ = ["Group", "config_key", "group_runs", "sensing_families", "sensing_label", "table1_splits"]
+__all__ = ["Group", "config_key", "group_runs", "recording_label", "sensing_families", "sensing_label",
+           "table1_splits"]
 
 #: top-level config sections that never change what a trial does
 _NOT_PHYSICS = ("name", "seed", "output", "sweep", "effort")
@@ -60,6 +62,18 @@ def _overrides(section, profile: dict) -> str:
     return f" ({', '.join(diff)})" if diff else ""
 
 
+def recording_label(manifest: dict) -> str:
+    """``recorded: <file names>`` for a run ``sdlrun import`` wrote (its manifest's ``recording``), ''
+    for a simulated one: a recording is never pooled with a simulation of the same config."""
+    rec = manifest.get("recording") if isinstance(manifest, dict) else None
+    if not isinstance(rec, dict):
+        return ""
+    files = rec.get("files") if isinstance(rec.get("files"), list) else []
+    names = [Path(str(f.get("file", "?"))).name for f in files if isinstance(f, dict)]
+    shown = ", ".join(names[:2]) + (f" +{len(names) - 2}" if len(names) > 2 else "")
+    return f"recorded: {shown or '?'}"
+
+
 def sensing_label(exp) -> str:
     """``F/T <profile>, depth <profile>``, each followed by the fields the config overrides."""
     ft = _overrides(exp.sensor, FT_PROFILES[exp.sensor.profile])
@@ -95,9 +109,11 @@ def group_runs(sims: list) -> list[Group]:
     (e.g. ``hold_step (controller.admittance.M_d=2)``)."""
     groups: dict[str, Group] = {}
     for r in sims:
-        k = config_key(r.exp)
+        src = recording_label(getattr(r, "manifest", {}))
+        k = config_key(r.exp) + (f":{src}" if src else "")
         if k not in groups:
-            groups[k] = Group(r.exp.name, [], k, config_key(r.exp, without_sensing=True), sensing_label(r.exp))
+            groups[k] = Group(f"{r.exp.name} ({src})" if src else r.exp.name, [], k,
+                              config_key(r.exp, without_sensing=True), src or sensing_label(r.exp))
         groups[k].runs.append(r)
     by_name: dict[str, list[Group]] = {}
     for g in groups.values():

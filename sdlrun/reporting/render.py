@@ -14,7 +14,7 @@ from markdown_it import MarkdownIt
 
 from sdlrun.reporting.contact import contact_lines, stability_lines, stability_map_figure
 from sdlrun.reporting.figures import interaction_figure, path3d_figure, sweep_figure, vision_figure
-from sdlrun.reporting.grouping import group_runs, sensing_families, sensing_label, table1_splits
+from sdlrun.reporting.grouping import group_runs, recording_label, sensing_families, sensing_label, table1_splits
 from sdlrun.reporting.latex import report_tex
 from sdlrun.reporting.outcomes import failure_table, outcome_counts
 from sdlrun.reporting.pairs import pair_figures, pairs_lines
@@ -59,7 +59,9 @@ def _runs_lines(sims: list[SimRun], visions: list[VisionRun], pair_runs=()) -> l
              f"git {str(r.manifest.get('git_commit'))[:10]}" for r in pair_runs]
     for r in [*sims, *visions]:
         m = r.manifest
-        kind = (f"evaluate-vision ({r.source})" if isinstance(r, VisionRun) else f"simulate (task: {r.exp.task})")
+        src = "" if isinstance(r, VisionRun) else recording_label(m)
+        kind = (f"evaluate-vision ({r.source})" if isinstance(r, VisionRun) else f"import ({src})" if src
+                else f"simulate (task: {r.exp.task})")
         n = len(r.frames) if isinstance(r, VisionRun) else len(r.metrics)
         lines.append(f"`{r.path}`: {r.exp.name}, {kind}, {n} {'frames' if isinstance(r, VisionRun) else 'trials'}, "
                      f"seed {r.exp.seed}, {_run_sensing(r)}, git {str(m.get('git_commit'))[:10]}")
@@ -71,7 +73,7 @@ def _run_sensing(r) -> str:
     configured F/T and depth profiles of a simulate run."""
     if isinstance(r, VisionRun):
         return "recorded RGB-D" if r.recorded_dir else f"depth {r.exp.camera.depth.profile}"
-    return sensing_label(r.exp)
+    return "a real sensor (recorded)" if recording_label(r.manifest) else sensing_label(r.exp)
 
 
 def _warnings(sims: list[SimRun]) -> list[str]:
@@ -94,7 +96,8 @@ def _figures(sims: list[SimRun], visions: list[VisionRun], sweeps) -> list[tuple
                              ("path3d", path3d_figure, "3-D TCP paths")):
             png = fn(r)
             if png:
-                figs.append((f"run{i}_{tag}.png", f"{r.exp.name}: {cap}", png))
+                rec = recording_label(r.manifest)
+                figs.append((f"run{i}_{tag}.png", f"{r.exp.name}{f' ({rec})' if rec else ''}: {cap}", png))
     for i, v in enumerate(visions):
         png = vision_figure(v)
         if png:
@@ -136,7 +139,14 @@ def _sensing_table(t2s: list[tuple[str, list[Row]]], sims: list[SimRun]) -> list
         head = ["Metric", "Unit"] + [g.label if g.sensing in g.label else f"{g.label} ({g.sensing})" for g in family]
         tables = [rows_of[g.label] for g in family]
         body = [[rows[0].label, rows[0].unit] + [r.ours for r in rows] for rows in zip(*tables, strict=True)]
-        md += [f"## Table II by sensing: {family[0].runs[0].exp.name}", "",
+        name = family[0].runs[0].exp.name
+        if any(g.sensing.startswith("recorded") for g in family):
+            md += [f"## Table II, simulation beside the robot: {name}", "",
+                   "Simulated trials beside recordings of a real arm (sdlrun import; docs/ros2.md), scored by the same "
+                   "code with the same gains and metric settings. A recording's pushes are the person's own: compare "
+                   "where the pushes agree (the Settings and the figures show them).", "", _md_table(head, body), ""]
+            continue
+        md += [f"## Table II by sensing: {name}", "",
                "The same configuration with only the sensing swapped (the F/T sensor and the depth camera; "
                "docs/sensors.md): what sensing alone changes.", "", _md_table(head, body), ""]
     return md

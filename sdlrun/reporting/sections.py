@@ -10,7 +10,7 @@ import os
 from pathlib import Path
 
 from sdlrun.campaign.trial import trial_dir
-from sdlrun.reporting.grouping import sensing_label
+from sdlrun.reporting.grouping import recording_label, sensing_label
 from sdlrun.reporting.numbers import fmt_pm
 from sdlrun.reporting.tables import table2
 from sdlrun.tasks.registry import task_spec
@@ -66,8 +66,9 @@ def settings_lines(sims, visions) -> list[str]:
             c = e.contact
             task = str(e.task) if e.task != "contact" else \
                 f"contact ({c.surface}, K_e {c.stiffness_N_m:g} N/m, D_e {c.damping_Ns_m:g} N s/m)"
-            rows.append([e.name, task, str(len(r.metrics)), str(e.seed), _gains(e), _pulses(e),
-                         sensing_label(e),
+            rec = recording_label(getattr(r, "manifest", {}))
+            rows.append([e.name, f"{task} ({rec})" if rec else task, str(len(r.metrics)), str(e.seed), _gains(e),
+                         "as recorded" if rec else _pulses(e), "a real sensor" if rec else sensing_label(e),
                          planner if e.task == "grasp" else "—", f"{e.controller.on_release}" if e.task == "grasp"
                          else "—"])
         else:  # evaluate-vision: frames, the detector and the camera matter

@@ -124,6 +124,11 @@ class GraspTrial:
                                                     f"{phase.name.lower()} phase")
         return res
 
+    @property
+    def t_s(self) -> float:
+        """The execution clock (s), the control log's ``t_s``."""
+        return self.executor.t_s
+
     def joints(self) -> np.ndarray:
         """The measured joint angles (rad)."""
         return self.world.read_arm().q
@@ -192,6 +197,7 @@ class GraspTrial:
         obs, look, why = observe(self, scene)
         self.record.take_look(look)
         self.files.vision = look.vision
+        self.files.camera = look.frames
         self.timing["render_s"] = self.timing.get("render_s", 0.0) + look.render_s
         if look.detection_latency_ms is not None:
             self.timing["detection_latency_ms"] = look.detection_latency_ms
@@ -356,7 +362,7 @@ def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plo
     tr.record.grasp_success = outcome is Outcome.SUCCESS
     t_write = time.perf_counter()
     metrics = write_grasp_outputs(trial_dir, tr.record, tr.files, tr.settings.gains, exp.output.timeseries_format,
-                                  plots, metric_settings(exp), targets)
+                                  plots, metric_settings(exp), targets, exp.output.camera_frames)
     if tr.files.plans:  # every plan's record (wall clock and counts): planner.log, timing.csv
         tr.timing["plans"] = [{"plan": i, **p.row()} for i, p in enumerate(tr.files.plans)]
     tr.timing["write_s"] = time.perf_counter() - t_write

@@ -81,6 +81,9 @@ class LookContext(Protocol):
     rng: np.random.Generator
     detector: Detector
 
+    @property
+    def t_s(self) -> float: ...  # the execution clock (s)
+
     def joints(self) -> np.ndarray: ...
 
     def solve_ik(self, T: np.ndarray, q_near: np.ndarray, frame: str, what: str, collision_free=None
@@ -99,6 +102,7 @@ def _look(ctx: LookContext, scene, record: LookRecord) -> tuple[object, Frame, n
     frame = render(w.cid, camera_spec(exp), w.T_W_B @ T_B_cam, ctx.rng, scene.light)
     record.render_s += time.perf_counter() - t0
     det = ctx.detector(frame.rgb, frame.depth_m, frame.K, T_B_cam)
+    record.frames.append((record.looks, ctx.t_s, frame, T_B_cam))
     record.detection_latency_ms = det.timings_ms.get("total", float("nan"))
     return det, frame, T_B_cam
 

@@ -44,12 +44,31 @@ def plan_metrics(plans) -> dict:
     return out
 
 
+def write_camera_frames(root: Path, looks, T_base_cover_true) -> None:
+    """Every look's frame in the recorded-frames format (``evaluate-vision --recorded root`` reads it;
+    the truth is the cover's pose in each look's camera frame), and ``stamps.csv``: frame, the
+    execution clock t_s at the look, T_base_cam (row-major 16)."""
+    from sdlrun.core.frames import inverse
+    from sdlrun.vision.recorded import write_recorded
+
+    T_true = None if T_base_cover_true is None else np.asarray(T_base_cover_true, float)
+    first = looks[0][2]
+    write_recorded(root, first.K, first.rgb.shape[1], first.rgb.shape[0],
+                   [(k, f.rgb, f.depth_m, True, None if T_true is None else inverse(T_B_cam) @ T_true)
+                    for k, _, f, T_B_cam in looks])
+    rows = [[k, t, *np.ravel(T_B_cam)] for k, t, _, T_B_cam in looks]
+    write_array_csv_atomic(root / "stamps.csv", ("frame", "t_s", *(f"T_base_cam_{i}{j}" for i in range(4)
+                                                                     for j in range(4))), np.asarray(rows, float))
+
+
 def write_grasp_outputs(trial_dir: Path, record: GraspRecord, files: GraspFiles, gains, timeseries_format,
-                        plots: bool, metric_settings: MetricSettings, targets=None) -> dict:
+                        plots: bool, metric_settings: MetricSettings, targets=None,
+                        camera_frames: bool = False) -> dict:
     """Write the trial's files; return its metrics row (``trial``/``seed``/``outcome`` added by the caller):
     the stages' ``record``, the first plan's figures, the deviation extent and Table II over the
     interaction phases. ``targets`` the trial's :class:`~sdlrun.tasks.grasp_targets.GraspTargets`,
-    None when the trial ended before them."""
+    None when the trial ended before them; ``camera_frames``: every look's RGB-D frame too
+    (:func:`write_camera_frames`)."""
     log = ControlLog.concat(files.logs)
     write_log(trial_dir / "timeseries.csv", log, timeseries_format)
     rows = [[i, k, *q] for i, p in enumerate(files.plans) for k, q in enumerate(p.waypoints)]
@@ -57,6 +76,8 @@ def write_grasp_outputs(trial_dir: Path, record: GraspRecord, files: GraspFiles,
     write_atomic(trial_dir / "vision.json", json.dumps(files.vision, indent=2, default=float) + "\n")
     if files.scene:
         write_atomic(trial_dir / "scene.json", json.dumps({"boxes": files.scene}, indent=1) + "\n")
+    if camera_frames and files.camera:
+        write_camera_frames(trial_dir / "camera", files.camera, files.vision.get("T_base_cover_true"))
     m = {**record.row(), **plan_metrics(files.plans)}
     dev = log.deviation
     m.update(deviation_extent(dev, log.in_phases(INTERACTION_PHASES)).row())

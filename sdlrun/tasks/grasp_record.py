@@ -35,6 +35,8 @@ class LookRecord:
     vision: dict = field(default_factory=dict)  # vision.json: the last look's detection and the truth
     render_s: float = 0.0  # wall clock
     detection_latency_ms: float | None = None  # wall clock, the last look's
+    #: every look's frame: (look number, execution clock t (s), the rendered Frame, T_base_cam, T_base_cover_true)
+    frames: list = field(default_factory=list)
 
 
 @dataclass
@@ -90,6 +92,7 @@ class GraspFiles:
     plans: list[PlanResult] = field(default_factory=list)
     vision: dict = field(default_factory=dict)
     scene: list[dict] = field(default_factory=list)
+    camera: list = field(default_factory=list)  #: :attr:`LookRecord.frames`
 
 
 @dataclass(frozen=True)

@@ -45,6 +45,22 @@ def deviation_metrics(log: ControlLog, gains) -> tuple[dict, np.ndarray, np.ndar
     return m, dev, model
 
 
+def write_hold_outputs(exp: Experiment, log: ControlLog, trial_dir: Path, plots: bool) -> dict:
+    """Write a hold log's ``timeseries`` and plots into ``trial_dir``; its metrics row (the deviation
+    against the closed form, Table II). Shared by simulated and imported (recorded) holds."""
+    gains = control_settings(exp).gains
+    write_log(trial_dir / "timeseries.csv", log, exp.output.timeseries_format)
+    metrics, dev, model = deviation_metrics(log, gains)
+    metrics.update(log_interaction_metrics(log, gains, metric_settings(exp)).row())
+    metrics["steps"] = len(log)
+    if plots and len(log) > 1:
+        from sdlrun.figures.trial_plots import displacement_plot, force_plot
+
+        force_plot(log.t_s, log.f_ext, log.f_meas, trial_dir / "force.png", log.phase)
+        displacement_plot(log.t_s, dev, model, trial_dir / "displacement.png", log.phase)
+    return metrics
+
+
 def run_hold_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plots: bool = True) -> TrialResult:
     t0 = time.perf_counter()
     with World(world_spec(exp)) as world:
@@ -58,15 +74,8 @@ def run_hold_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plot
         t_build = time.perf_counter() - t0
         res = executor.run(reference, force_profile(exp, seed), exp.sim.max_duration_s)
     t_exec = time.perf_counter() - t0 - t_build
-    write_log(trial_dir / "timeseries.csv", res.log, exp.output.timeseries_format)
-    metrics, dev, model = deviation_metrics(res.log, settings.gains)
-    metrics.update(log_interaction_metrics(res.log, settings.gains, metric_settings(exp)).row())
+    metrics = write_hold_outputs(exp, res.log, trial_dir, plots)
     metrics["steps"] = res.steps
-    if plots and res.steps > 1:
-        from sdlrun.figures.trial_plots import displacement_plot, force_plot
-
-        force_plot(res.log.t_s, res.log.f_ext, res.log.f_meas, trial_dir / "force.png", res.log.phase)
-        displacement_plot(res.log.t_s, dev, model, trial_dir / "displacement.png", res.log.phase)
     sim_s = res.steps / settings.rate_hz
     timing = {"build_s": t_build, "execute_s": t_exec, "real_time_factor": sim_s / t_exec if t_exec > 0 else None}
     return TrialResult(trial, seed, Outcome(str(res.outcome)), res.reason, metrics, timing)

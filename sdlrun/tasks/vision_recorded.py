@@ -24,7 +24,14 @@ from sdlrun.vision.overlay import cover_quad_px, overlay_png
 from sdlrun.vision.pipeline import Detector
 from sdlrun.vision.recorded import RecordedSet, index_recorded
 
-__all__ = ["run_recorded_eval"]
+__all__ = ["is_bag", "run_recorded_eval"]
+
+
+def is_bag(path: Path) -> bool:
+    """A ROS bag (a .mcap, .db3 or .bag file, or a directory with metadata.yaml), not a frames directory."""
+    path = Path(path)
+    return (path.is_dir() and (path / "metadata.yaml").is_file()) or \
+        (not path.is_dir() and path.suffix.lower() in (".mcap", ".db3", ".bag"))
 
 
 def evaluate_recorded(exp: Experiment, frames: RecordedSet, overlay_dir: Path | None = None) -> pd.DataFrame:
@@ -52,13 +59,24 @@ def evaluate_recorded(exp: Experiment, frames: RecordedSet, overlay_dir: Path | 
     return pd.DataFrame(rows)
 
 
-def run_recorded_eval(exp: Experiment, root: Path, out: Path, allow_absolute: bool = False
+def run_recorded_eval(exp: Experiment, root: Path, out: Path, allow_absolute: bool = False, camera_topics=None
                       ) -> tuple[Path, pd.DataFrame]:
-    frames = index_recorded(root, allow_absolute)  # a bad directory is refused before the run directory exists
+    """Evaluate a recorded-frames directory, or a ROS bag of RGB-D frames
+    (:mod:`sdlrun.recordings.bag_frames`; ``camera_topics`` its topics). The input is checked whole
+    before the run directory exists."""
+    if is_bag(root):
+        from sdlrun.recordings.bag_frames import CameraTopics, index_bag_frames
+
+        frames = index_bag_frames(root, camera_topics or CameraTopics())
+    else:
+        frames = index_recorded(root, allow_absolute)
     run = RunDir(out, exp)
     table = evaluate_recorded(exp, frames, run.path / "overlays")
     write_csv_atomic(run.path / "frames.csv", table)
     summary = summarise(table)
     write_csv_atomic(run.path / "summary.csv", summary)
-    run.write_manifest(complete=True, extra={"frames": len(table), "recorded_dir": str(root)})
+    extra = {"frames": len(table), "recorded_dir": str(root)}
+    if is_bag(root):
+        extra["recorded_bag"] = {"topics": vars(frames.topics), "unpaired_color_images": frames.unpaired}
+    run.write_manifest(complete=True, extra=extra)
     return run.path, summary
