@@ -21,6 +21,7 @@ controller:
   on_release: resume
   latency_s: 0.002                     # one 500 Hz cycle from command to torque
 planner:
+  straight_line_first: false           # the paper's RRT* plans every motion (the shortcut is an option)
   velocity_scale: 0.15                 # a transit long enough for the 1.5 s push
 grasp:
   push_threshold_N: 5.0                # above the built-in sensor's noise (sigma 1.75 N before filtering)

@@ -27,6 +27,7 @@ vision:
   pose_method: plane_fit
 planner:
   algorithm: rrt_star
+  straight_line_first: false                   # the paper's planner plans every motion (the shortcut is an option)
   velocity_scale: 0.15                         # of the joint velocity limits: a longer transit for the push
 controller:
   admittance: {M_d: 5.0, B_d: 50.0, K_d: 100.0}

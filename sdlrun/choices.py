@@ -86,6 +86,15 @@ class OnRelease(StrEnum):
 class PlannerAlgorithm(StrEnum):
     RRT_STAR = "rrt_star"
     RRT_CONNECT = "rrt_connect"
+    BIT_STAR = "bit_star"
+    INFORMED_RRT_STAR = "informed_rrt_star"
+
+
+class TimingMethod(StrEnum):
+    """How a planned joint path is timed (sdlrun/planning/timing.py)."""
+
+    TOPPRA = "toppra"  #: time-optimal along a spline through the waypoints (TOPP-RA), limits on the whole path
+    TRAPEZOID = "trapezoid"  #: a trapezoid per straight segment, at rest at every waypoint
 
 
 class FeatureDetector(StrEnum):

@@ -105,7 +105,7 @@ Q_A = np.array([-1.2, -1.6, 1.6, -1.571, -1.571, 0.0])
 Q_B = np.array([1.2, -1.6, 1.6, -1.571, -1.571, 0.0])
 
 
-@pytest.mark.parametrize("algorithm", ["rrt_star", "rrt_connect"])
+@pytest.mark.parametrize("algorithm", ["rrt_star", "rrt_connect", "bit_star", "informed_rrt_star"])
 def test_returned_path_is_collision_free_at_0_005_rad(wall_scene, algorithm):
     assert wall_scene.valid(Q_A) and wall_scene.valid(Q_B)
     direct = np.array([Q_A, Q_B])

@@ -36,7 +36,7 @@ from sdlrun.experiment.schema import Experiment
 from sdlrun.planning.rrt import OMPL_PLANNERS, STRAIGHT_LINE
 from sdlrun.rundir.directory import write_atomic
 
-__all__ = ["write_planner_log"]
+__all__ = ["TABLE_COLUMNS", "write_planner_log", "write_planner_table"]
 
 #: (log property, type, PlanResult.row() key)
 _PROPS = (
@@ -52,8 +52,13 @@ _PROPS = (
     ("iterations", "INTEGER", "iterations"),
     ("collision checks", "INTEGER", "collision_checks"),
     ("attempts", "INTEGER", "attempts"),
+    ("clearance", "REAL", "clearance_m"),
     ("trial", "INTEGER", "trial"),
+    ("problem", "INTEGER", "problem"),
 )
+#: planners.csv: one row per (trial, problem, planner) of planner.compare
+TABLE_COLUMNS = ("trial", "problem", "planner", "solved", "status", "time_to_first_solution_s", "planning_time_s",
+                 "length_rad", "clearance_m", "iterations", "collision_checks")
 
 
 def _value(v) -> str:
@@ -66,14 +71,40 @@ def _value(v) -> str:
     return f"{v:.9g}" if isinstance(v, float) else str(v)
 
 
+def _compared(results: list[TrialResult]) -> list[dict]:
+    """Every planner.compare run of the trials, with its trial id."""
+    return [{**c, "trial": r.trial} for r in results for c in (r.timing.get("compare") or [])]
+
+
+def write_planner_table(path: Path, results: list[TrialResult]) -> Path | None:
+    """planners.csv (:data:`TABLE_COLUMNS`) of the planner.compare runs; None (nothing written) without any."""
+    import pandas as pd
+
+    from sdlrun.rundir.directory import write_csv_atomic
+
+    rows = _compared(results)
+    if not rows:
+        return None
+    return write_csv_atomic(path, pd.DataFrame([{k: r.get(k) for k in TABLE_COLUMNS} for r in rows],
+                                               columns=list(TABLE_COLUMNS)))
+
+
 def write_planner_log(path: Path, exp: Experiment, results: list[TrialResult]) -> Path:
+    """Every executed plan of every trial, and every planner.compare run (``problem``: the plan's
+    index in its trial, so runs of the same problem line up across planners)."""
     by_planner: dict[str, list[dict]] = {}
     total = 0.0
     for r in results:
-        for p in r.timing.get("plans") or []:
-            by_planner.setdefault(p.get("planner", exp.planner.algorithm), []).append({**p, "trial": r.trial})
+        for i, p in enumerate(r.timing.get("plans") or []):
+            by_planner.setdefault(p.get("planner", exp.planner.algorithm), []).append({**p, "trial": r.trial,
+                                                                                       "problem": i})
             t = p.get("planning_time_s")
             total += t if isinstance(t, float) and math.isfinite(t) else 0.0
+    for c in _compared(results):
+        key = f"compare:{c.get('planner')}" if c.get("planner") in by_planner else str(c.get("planner"))
+        by_planner.setdefault(key, []).append(c)
+        t = c.get("planning_time_s")
+        total += t if isinstance(t, float) and math.isfinite(t) else 0.0
     pl = exp.planner
     try:
         version = metadata.version("ompl")
@@ -89,7 +120,10 @@ def write_planner_log(path: Path, exp: Experiment, results: list[TrialResult]) -
     for name, plans in by_planner.items():
         common = {"range": pl.range_rad, "goal_bias": pl.goal_bias, "max_iterations": pl.max_iterations,
                   "refine_iterations": pl.refine_iterations, "check_resolution_rad": pl.check_resolution_rad}
-        log_name = "StraightLine" if name == STRAIGHT_LINE else OMPL_PLANNERS[PlannerAlgorithm(name)]
+        plain = name.removeprefix("compare:")
+        log_name = "StraightLine" if plain == STRAIGHT_LINE else OMPL_PLANNERS[PlannerAlgorithm(plain)]
+        if name != plain:  # the executed planner's own runs (with its restarts) beside its compare runs
+            log_name += "_compare"
         lines += [f"geometric_{log_name}", f"{len(common)} common properties"]
         lines += [f"{k} = {v}" for k, v in common.items()]
         lines += [f"{len(_PROPS)} properties for each run"] + [f"{n} {t}" for n, t, _ in _PROPS]

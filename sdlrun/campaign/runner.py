@@ -13,7 +13,7 @@ from pathlib import Path
 import pandas as pd
 
 from sdlrun.campaign.executors import run_trials
-from sdlrun.campaign.planner_log import write_planner_log
+from sdlrun.campaign.planner_log import write_planner_log, write_planner_table
 from sdlrun.campaign.progress import Progress
 from sdlrun.campaign.run_summary import RunSummary, run_summary_frame
 from sdlrun.campaign.trial import TrialResult, load_result
@@ -56,6 +56,7 @@ def finish_run(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None)
     write_csv_atomic(run.path / "summary.csv", run_summary_frame(metrics))
     if task_spec(exp.task).plans:
         write_planner_log(run.path / "planner.log", exp, results)
+        write_planner_table(run.path / "planners.csv", results)
     extra = {"trials": exp.trials.count, "timing": {str(r.trial): r.timing for r in results},
              "warnings": run_warnings(results)}
     for w in extra["warnings"] if echo else []:

@@ -15,6 +15,8 @@ from sdlrun.robot.model import ArmModel
 
 class JointPathReference:
     def __init__(self, traj: JointTrajectory, arm: ArmModel, rate_hz: float):
+        """``traj``: a timed joint path (``duration_s``, ``sample(t) -> (q, q̇, q̈)``): a
+        :class:`JointTrajectory` or :class:`~sdlrun.planning.timing.SplineTrajectory`."""
         self.T = 1.0 / rate_hz
         n = int(np.ceil(traj.duration_s * rate_hz)) + 1
         self.n = n

@@ -48,6 +48,41 @@ def holder_boxes(size_m: tuple[float, float, float], g: HolderGeometry = HolderG
     return boxes
 
 
+@dataclass(frozen=True)
+class ShelfGeometry:
+    """A shelf compartment around the holder, in the holder frame (m): two side walls at
+    ``side_gap_m`` beyond the holder's sides, a back wall ``back_gap_m`` behind its back wall, and a
+    board ``board_clearance_m`` above the book's top edge (walls reach up to it); the front is open
+    (towards the robot, the cover's side). ``depth_m``: the walls' and the board's extent from the
+    back wall towards the robot."""
+
+    side_gap_m: float = 0.12
+    back_gap_m: float = 0.03
+    board_clearance_m: float = 0.45
+    depth_m: float = 0.16
+    thickness_m: float = 0.018
+
+
+def shelf_boxes(size_m: tuple[float, float, float], s: ShelfGeometry, g: HolderGeometry = HolderGeometry()
+                ) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """(name, half extents (3,), centre (3,) in the holder frame) of the compartment's walls and board."""
+    t, w, h = size_m
+    back_x = t / 2 + g.clearance_m + g.wall_thickness_m + s.back_gap_m  # the back wall's inner face
+    front_x = back_x - s.depth_m
+    inner_y = w / 2 + g.side_margin_m + s.side_gap_m
+    top = g.plate_thickness_m + h + s.board_clearance_m  # the board's underside
+    T = s.thickness_m
+    cx = (back_x + front_x) / 2
+    boxes = [("shelf_back", np.array([T / 2, inner_y + T, (top + T) / 2]),
+              np.array([back_x + T / 2, 0.0, (top + T) / 2])),
+             ("shelf_board", np.array([s.depth_m / 2 + T / 2, inner_y + T, T / 2]),
+              np.array([cx + T / 2, 0.0, top + T / 2]))]
+    for name, sign in (("shelf_left", 1.0), ("shelf_right", -1.0)):
+        boxes.append((name, np.array([s.depth_m / 2, T / 2, top / 2]),
+                      np.array([cx, sign * (inner_y + T / 2), top / 2])))
+    return boxes
+
+
 def book_centre_in_holder(size_m: tuple[float, float, float], g: HolderGeometry = HolderGeometry()) -> np.ndarray:
     return np.array([0.0, 0.0, g.plate_thickness_m + size_m[2] / 2])
 

@@ -37,6 +37,7 @@ from sdlrun.choices import (
     SweepMode,
     Task,
     TimeseriesFormat,
+    TimingMethod,
 )
 from sdlrun.core.admittance import AdmittanceGains, check_discrete_stability, eq14_violation
 from sdlrun.core.joint_loop import joint_loop_radius
@@ -183,6 +184,11 @@ class TrialsConfig(_Model):
         "light)")
     light_diffuse_range: tuple[NonNegFloat, NonNegFloat] = Field((0.2, 0.5), description="with light_ambient_range: "
                                                                  "diffuse coefficient drawn per trial")
+    docking_error_m: tuple[NonNegFloat, NonNegFloat] = Field(
+        (0.0, 0.0), description="task: grasp: the mobile base's docking error, ± x, y (base frame), drawn per trial: "
+        "the bench (holder, shelf, distractors) moves by it relative to the robot; vision must absorb it")
+    docking_error_deg: NonNegFloat = Field(0.0, le=45.0, description="± yaw of the docking error about the base's "
+                                           "vertical axis (deg)")
 
     @model_validator(mode="after")
     def _ranges(self) -> TrialsConfig:
@@ -242,6 +248,28 @@ class DistractorConfig(_Model):
                                "trial)")
 
 
+class ShelfConfig(_Model):
+    """A shelf compartment around the book's holder (a lab's shelf): side walls, a back wall and a
+    board above, open towards the robot; fixed to the holder, in the lab's map (the planner knows it).
+    Geometry: sdlrun/core/grasp.py (shelf_boxes)."""
+
+    side_gap_m: NonNegFloat = Field(0.12, le=1.0, description="each side wall this far beyond the holder's side")
+    back_gap_m: NonNegFloat = Field(0.03, le=1.0, description="the back wall this far behind the holder")
+    board_clearance_m: PosFloat = Field(0.45, le=2.0, description="the board's underside above the book's top edge")
+    board_clearance_range_m: NonNegFloat = Field(0.0, le=1.0, description="± range of the board's height, drawn per "
+                                                 "trial (the shelf height)")
+    depth_m: PosFloat = Field(0.16, le=2.0, description="walls and board reach this far from the back wall towards "
+                              "the robot (deeper walls meet the UR5e's forearm, which comes in from the side)")
+    thickness_m: PosFloat = Field(0.018, le=0.2, description="board thickness")
+
+    @model_validator(mode="after")
+    def _range(self) -> ShelfConfig:
+        if self.board_clearance_range_m >= self.board_clearance_m:
+            raise LocatedError(("board_clearance_range_m",), f"{self.board_clearance_range_m:g} m would put the board "
+                               f"on the book (board_clearance_m = {self.board_clearance_m:g} m)")
+        return self
+
+
 class ObjectConfig(_Model):
     """The textured book, standing upright in a holder on the table with its cover facing the robot."""
 
@@ -253,6 +281,8 @@ class ObjectConfig(_Model):
     mass_kg: PosFloat = Field(0.45, description="book mass (kg)")
     friction: PosFloat = Field(1.0, description="lateral friction coefficient of book and finger pads")
     distractors: list[DistractorConfig] = Field([], description="other objects on the table (task: grasp)")
+    shelf: ShelfConfig | None = Field(None, description="task: grasp: the holder stands in a shelf compartment "
+                                      "(null: on the open table)")
 
 
 _FT0 = FT_PROFILES[SensorProfile.IDEAL]  # the schema defaults of ``sensor`` are the ideal profile
@@ -418,7 +448,8 @@ class VisionConfig(_Model):
 class PlannerConfig(_Model):
     """OMPL planner in the UR5e joint space (URDF limits), observation pose → pre-grasp."""
 
-    algorithm: PlannerAlgorithm = Field(PlannerAlgorithm.RRT_STAR, description="rrt_star (the paper's) or rrt_connect")
+    algorithm: PlannerAlgorithm = Field(PlannerAlgorithm.RRT_STAR, description="rrt_star (the paper's), rrt_connect, "
+                                        "bit_star or informed_rrt_star (OMPL)")
     max_iterations: int = Field(
         5000, ge=1, le=10_000_000, description="planner iterations to find a solution (deterministic budget)")
     refine_iterations: int = Field(
@@ -439,8 +470,23 @@ class PlannerConfig(_Model):
                                       "it is blocked")
     velocity_scale: float = Field(0.25, gt=0.0, le=1.0, description="of robot.joint_velocity_limits_rad_s")
     acceleration_rad_s2: PosFloat = Field(1.5, description="joint acceleration limit of the time parameterisation")
+    timing: TimingMethod = Field(TimingMethod.TOPPRA, description="toppra: time-optimal along a spline through the "
+                                 "waypoints (re-checked; the trapezoid when it collides); trapezoid: per segment, at "
+                                 "rest at every waypoint (sdlrun/planning/timing.py)")
     max_replans: int = Field(2, ge=0, le=100, description="controller.on_release: replan")
     attempts: int = Field(2, ge=1, le=10, description="fresh seeded searches when one fails; time_limit_s is shared")
+    compare: list[PlannerAlgorithm] = Field([], max_length=8, description="also run each of these OMPL planners on "
+                                            "every planning problem of a trial (same scene, start, goal, seed, "
+                                            "budget; no straight line first): planner.log and planners.csv hold "
+                                            "them all, the configured planner is executed")
+
+    @field_validator("compare")
+    @classmethod
+    def _unique(cls, v):
+        seen = [a for i, a in enumerate(v) if a in v[:i]]
+        if seen:
+            raise ValueError(f"{seen[0]} is listed twice")
+        return v
 
 
 class GraspConfig(_Model):

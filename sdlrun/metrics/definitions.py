@@ -21,6 +21,7 @@ _LOOK = "sdlrun.tasks.grasp_look.observe"
 _TARGETS = "sdlrun.tasks.grasp.GraspTrial.targets"
 _GRASP = "sdlrun.tasks.grasp.GraspTrial.grasp"
 _PLAN = "sdlrun.tasks.grasp_outputs.plan_metrics"
+_TIMING = "sdlrun.planning.timing.parameterise"
 _HOLD = "sdlrun.tasks.hold.deviation_metrics"
 _NO_PULSE = "no force pulse was felt in the interaction phases (no window to score)"
 
@@ -192,6 +193,13 @@ GRASP = (
     _o("plan_collision_checks", "", INT, NO, _PLAN, "state validity checks"),
     _o("plan_hit_time_limit", "", B, NO, _PLAN, "the wall-clock cap ended a search (that plan then depends "
        "on machine load)"),
+    _o("path_clearance_m", "m", F, HI, _PLAN, "the first plan's least distance to an obstacle at its true size (the "
+       "mount and the floor left out), at 0.05 rad spacing"),
+    _o("plan_timing", "", T, NO, _TIMING, "how the first plan was timed: toppra or trapezoid (the trapezoid also "
+       "when the spline through the waypoints collided)"),
+    _o("planned_duration_s", "s", F, LO, _TIMING, "the first plan's timed duration"),
+    _o("planned_jerk_rad_s3", "rad/s³", F, LO, _TIMING, "the first plan's largest joint jerk as fed to the "
+       "controller (finite differences of q̈ at the control rate; bang-bang profiles: Δq̈ × rate)"),
     _o("plans", "", INT, NO, _PLAN, "plans in the trial"),
     _o("plan_attempts", "", INT, NO, _PLAN, "seeded searches over all plans (planner.attempts)"),
 )

@@ -41,11 +41,19 @@ if TYPE_CHECKING:
 
 #: the forked planner is killed this long after its own time limit (a hang or a crash inside OMPL)
 PLANNER_WALL_MARGIN_S = 30.0
+#: the spacing (max-norm, rad) of the states at which a returned path's clearance is measured
+CLEARANCE_RESOLUTION_RAD = 0.05
 #: the planner name of a plan that is the straight joint-space segment (no search was needed)
 STRAIGHT_LINE = "straight_line"
 #: OMPL's class (``ompl.geometric``) for each algorithm
 OMPL_PLANNERS: dict[PlannerAlgorithm, str] = {PlannerAlgorithm.RRT_STAR: "RRTstar",
-                                              PlannerAlgorithm.RRT_CONNECT: "RRTConnect"}
+                                              PlannerAlgorithm.RRT_CONNECT: "RRTConnect",
+                                              PlannerAlgorithm.BIT_STAR: "BITstar",
+                                              PlannerAlgorithm.INFORMED_RRT_STAR: "InformedRRTstar"}
+#: the asymptotically optimal planners: after the first solution they refine for ``refine_iterations``
+#: (PRM* is not offered: its roadmap thread calls the Python termination condition from C++ without
+#: the GIL being free, and the search never ends; measured: killed at the wall-clock guard.)
+ANYTIME = frozenset({PlannerAlgorithm.RRT_STAR, PlannerAlgorithm.BIT_STAR, PlannerAlgorithm.INFORMED_RRT_STAR})
 
 
 class PlanStatus(StrEnum):
@@ -97,6 +105,7 @@ class PlanResult:
     length_first_rad: float = float("nan")  # first solution
     length_raw_rad: float = float("nan")  # at the time limit, before simplification
     length_rad: float = float("nan")  # returned path
+    clearance_m: float = float("nan")  # the returned path's least distance to an obstacle (true size)
     states: int = 0  # planner graph vertices
     collision_checks: int = 0
     checks_per_s: float = float("nan")
@@ -156,10 +165,11 @@ def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: 
     pdef.setStartAndGoalStates(_state(space, q_start), _state(space, q_goal))
     objective = ob.PathLengthOptimizationObjective(si)
     pdef.setOptimizationObjective(objective)
-    star = name is PlannerAlgorithm.RRT_STAR
+    star = name in ANYTIME
     planner = getattr(og, OMPL_PLANNERS[name])(si)
-    planner.setRange(settings.range_rad)
-    if star:
+    if hasattr(planner, "setRange"):  # the tree planners; BIT* samples in batches, it has no step
+        planner.setRange(settings.range_rad)
+    if hasattr(planner, "setGoalBias"):
         planner.setGoalBias(settings.goal_bias)
     planner.setProblemDefinition(pdef)
     planner.setup()
@@ -168,12 +178,23 @@ def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: 
     checks0 = scene.checks
     t0 = time.perf_counter()
 
+    has_cost = hasattr(planner, "bestCost")
+
+    def first_cost() -> float:
+        """The best solution's cost so far (inf: none yet): the anytime planners keep it; others post
+        their solution to the problem definition."""
+        if has_cost:
+            return float(planner.bestCost().value())
+        return float(pdef.getSolutionPath().length()) if pdef.hasExactSolution() else math.inf
+
     def terminate() -> bool:
         res.iterations += 1
-        if star and res.iterations_to_first_solution < 0 and math.isfinite(planner.bestCost().value()):
-            res.iterations_to_first_solution = res.iterations
-            res.time_to_first_solution_s = time.perf_counter() - t0
-            res.length_first_rad = float(planner.bestCost().value())
+        if star and res.iterations_to_first_solution < 0:
+            cost = first_cost()
+            if math.isfinite(cost):
+                res.iterations_to_first_solution = res.iterations
+                res.time_to_first_solution_s = time.perf_counter() - t0
+                res.length_first_rad = cost
         if time.perf_counter() - t0 > limit:
             res.hit_time_limit = True
             return True
@@ -207,6 +228,7 @@ def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: 
             bad = scene.first_invalid(res.waypoints, settings.recheck_resolution_rad)
         if bad is None:
             res.status, res.reason = PlanStatus.SOLVED, "solved"
+            res.clearance_m = scene.clearance_m(res.waypoints, CLEARANCE_RESOLUTION_RAD)
         else:
             res.status = PlanStatus.RECHECK_FAILED
             res.reason = f"path failed the {settings.recheck_resolution_rad:g} rad re-check"
@@ -243,7 +265,8 @@ def straight_line(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray
             if free:
                 length = float(np.linalg.norm(q_goal - q_start))
                 res = PlanResult(PlanStatus.SOLVED, "solved", STRAIGHT_LINE, path, iterations_to_first_solution=0,
-                                 length_first_rad=length, length_raw_rad=length, length_rad=length, states=2)
+                                 length_first_rad=length, length_raw_rad=length, length_rad=length, states=2,
+                                 clearance_m=scene.clearance_m(path, CLEARANCE_RESOLUTION_RAD))
     res.planning_time_s = res.time_to_first_solution_s = time.perf_counter() - t0
     res.collision_checks = scene.checks - checks0
     res.checks_per_s = res.collision_checks / res.planning_time_s if res.planning_time_s > 0 else float("nan")

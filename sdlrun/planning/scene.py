@@ -123,6 +123,24 @@ class CollisionScene:
                 return False
         return True
 
+    def clearance_m(self, waypoints: np.ndarray, resolution_rad: float, max_m: float = 0.5) -> float:
+        """The path's clearance: the least distance (m) between the robot and any obstacle at its true
+        size (the mount the base stands in and the floor left out), over the states on the segments
+        through ``waypoints`` at ≤ ``resolution_rad`` (max-norm) spacing; ``max_m`` when nothing is
+        nearer; negative when a state penetrates."""
+        skip = {"mount", "floor"}
+        best = float(max_m)
+        with self.exact():
+            ids = [bid for bid, _, _ in self._sets[True] if self.boxes[bid] not in skip]
+            for q0, q1 in zip(waypoints[:-1], waypoints[1:], strict=True):
+                n = max(1, int(np.ceil(np.max(np.abs(q1 - q0)) / resolution_rad)))
+                for i in range(n + 1):
+                    self.set_q(q0 + (q1 - q0) * (i / n))
+                    for bid in ids:
+                        for p in pb.getClosestPoints(self.robot, bid, best, physicsClientId=self.cid):
+                            best = min(best, float(p[CONTACT_DISTANCE]))
+        return best
+
     def first_invalid(self, waypoints: np.ndarray, resolution_rad: float) -> np.ndarray | None:
         """The first state, on the straight segments through ``waypoints`` interpolated at ≤ resolution_rad
         (max-norm) spacing, that is in collision (None: the whole path is free)."""

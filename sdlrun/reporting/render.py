@@ -19,6 +19,7 @@ from sdlrun.reporting.latex import report_tex
 from sdlrun.reporting.outcomes import failure_table, outcome_counts
 from sdlrun.reporting.pairs import pair_figures, pairs_lines
 from sdlrun.reporting.physics import paper_vs_physics
+from sdlrun.reporting.planners import planner_lines
 from sdlrun.reporting.runs import SimRun, VisionRun
 from sdlrun.reporting.sections import links_lines, settings_lines, sweep_lines, sweep_table
 from sdlrun.reporting.tables import Row, fmt, table1, table2
@@ -214,6 +215,7 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
                "for the paper's conditions (below), which may differ from a run's pushes. Definitions: "
                "docs/metrics.md.", ""]
     md += _sensing_table(t2s, [r for r in sims if id(r) not in _points(sweeps)])
+    md += planner_lines([r for r in sims if id(r) not in _points(sweeps)])
     md += contact_lines([r for r in sims if id(r) not in _points(sweeps) and task_spec(r.exp.task).maps_stability])
     for sw in sweeps:
         md += sweep_lines(sw, ref)

@@ -50,6 +50,7 @@ class SimRun:
     timing: pd.DataFrame | None
     effort: pd.DataFrame | None
     manifest: dict = field(default_factory=dict, repr=False)  # manifest.json as read by the checks
+    planners: pd.DataFrame | None = None  # planners.csv (planner.compare), None without one
 
     @cached_property
     def timeseries(self) -> list[ControlLog]:
@@ -172,6 +173,9 @@ _FRAMES = {"frame": "int", "object_present": "bool", "detected": "bool", "correc
            "rot_error_deg": "num", "latency_ms": "num"}
 _STABILITY = {"point": "int", "M_d_kg": "num", "K_e_N_m": "num", "tau_s": "num", "predicted_stable": "bool",
               "stable": "bool", "margin": "num", "agree": "bool", "outcome": "str"}
+_PLANNERS = {"trial": "int", "problem": "int", "planner": "str", "solved": "bool", "status": "str",
+             "time_to_first_solution_s": "num", "planning_time_s": "num", "length_rad": "num", "clearance_m": "num",
+             "iterations": "int", "collision_checks": "int"}
 _SWEEP_RUN_DIR = re.compile(r"^points/p\d{3,}$")
 
 
@@ -224,9 +228,11 @@ def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRu
     timing = read_table(path / "timing.csv", problems, {"trial": "int"}) if (path / "timing.csv").is_file() else None
     effort = read_table(path / "effort.csv", problems, {"mode": "str", "effort_N": "num"}) \
         if (path / "effort.csv").is_file() else None
+    planners = read_table(path / "planners.csv", problems, _PLANNERS, unit_columns_numeric=False) \
+        if (path / "planners.csv").is_file() else None
     if len(problems) > before:
         return None
-    return SimRun(path, exp, typed(metrics), timing, effort, m)
+    return SimRun(path, exp, typed(metrics), timing, effort, m, planners)
 
 
 def _load_one(path: Path, problems: list[str], depth: int = 0) -> SimRun | VisionRun | SweepRun | PairsRun | None:

@@ -39,9 +39,20 @@ def _footprint_gap(c_xy: np.ndarray, half_xy: float, holder_xy: np.ndarray, hold
     return float(np.linalg.norm(c_xy - holder_xy)) - half_xy - holder_half
 
 
+def add_static_box(world: World, half_m, T_B: np.ndarray, rgba=(0.55, 0.35, 0.2, 1.0)) -> int:
+    """A static box body with half extents ``half_m`` at ``T_B`` (base frame); its body id."""
+    half = [float(h) for h in half_m]
+    T_W = world.T_W_B @ T_B
+    col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=world.cid)
+    vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=list(rgba), physicsClientId=world.cid)
+    q = quat_xyzw_from_wxyz(quaternion_wxyz(T_W[:3, :3]))
+    return pb.createMultiBody(0, col, vis, T_W[:3, 3].tolist(), q.tolist(), physicsClientId=world.cid)
+
+
 def place_distractors(world: World, cfgs, T_B_holder: np.ndarray, holder_half_m: float,
-                      rng: np.random.Generator) -> list[PlacedDistractor]:
-    """Add every configured distractor (in order, each drawn from ``rng``) to the world."""
+                      rng: np.random.Generator, T_dock: np.ndarray | None = None) -> list[PlacedDistractor]:
+    """Add every configured distractor (in order, each drawn from ``rng``) to the world; ``T_dock``
+    moves them with the bench (the docking error), after the clearance test in the map's frame."""
     out = []
     table_z_B = float((inverse(world.T_W_B) @ np.array([0.0, 0.0, world.table_top_z_world_m, 1.0]))[2])
     present = [rng.uniform() < c.probability for c in cfgs]
@@ -59,15 +70,13 @@ def place_distractors(world: World, cfgs, T_B_holder: np.ndarray, holder_half_m:
                 xy, yaw = cand, cand_yaw
                 break
         T_B = transform(rot_z(yaw), np.array([xy[0], xy[1], table_z_B + half[2]]))
+        if T_dock is not None:
+            T_B = T_dock @ T_B
         T_W = world.T_W_B @ T_B
         if c.kind is DistractorKind.BOOK:
             body = add_book(world.cid, tuple(c.size_m), T_W, cover_template(c.texture, c.size_m[1], c.size_m[2]),
                             mass_kg=0.0)
         else:
-            col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half.tolist(), physicsClientId=world.cid)
-            vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half.tolist(), rgbaColor=[0.55, 0.35, 0.2, 1],
-                                       physicsClientId=world.cid)
-            q = quat_xyzw_from_wxyz(quaternion_wxyz(T_W[:3, :3]))
-            body = pb.createMultiBody(0, col, vis, T_W[:3, 3].tolist(), q.tolist(), physicsClientId=world.cid)
+            body = add_static_box(world, half, T_B)
         out.append(PlacedDistractor(f"distractor{i}_{c.kind}", tuple(half), T_B, body, c.known))
     return out

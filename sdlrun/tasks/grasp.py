@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import time
 from contextlib import contextmanager
+from dataclasses import replace
 from functools import lru_cache
 from pathlib import Path
 
@@ -30,7 +31,6 @@ from sdlrun.choices import CameraMount, ForcePhase, OnRelease, Outcome
 from sdlrun.control.log import Phase
 from sdlrun.control.loop import AdmittanceExecutor, ExecutionResult, SegmentOutcome
 from sdlrun.control.reference import JointPathReference
-from sdlrun.core.joint_trajectory import JointTrajectory
 from sdlrun.core.trajectory import HoldPose, MinJerkLine
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.control import control_settings
@@ -39,11 +39,12 @@ from sdlrun.experiment.settings.planning import ik_settings, planner_settings
 from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.planning.ik import solve_ik
-from sdlrun.planning.rrt import plan_with_restarts
+from sdlrun.planning.rrt import plan_isolated, plan_with_restarts
 from sdlrun.planning.scene import CollisionScene
+from sdlrun.planning.timing import parameterise, planned_jerk_rad_s3
 from sdlrun.robot.model import ArmModel
 from sdlrun.sim.book import cover_template
-from sdlrun.sim.distractors import place_distractors
+from sdlrun.sim.distractors import add_static_box, place_distractors
 from sdlrun.sim.grasp_scene import add_book_in_holder, book_pose_base, couple_fingers, finger_contacts
 from sdlrun.sim.world import World
 from sdlrun.tasks import grasp_setup as gs
@@ -150,13 +151,26 @@ class GraspTrial:
         res = plan_with_restarts(scene, q_from, q_to, self.lo, self.hi, planner_settings(self.exp), seed,
                                  self.exp.planner.attempts)
         self.timing["plan_wall_s"] = self.timing.get("plan_wall_s", 0.0) + time.perf_counter() - t0
+        self._compare(scene, q_from, q_to, seed, len(self.files.plans))
         self.files.plans.append(res)
         if not res.solved:
             raise TrialFailed(Outcome.PLAN_FAILED, res.reason)
         p = self.exp.planner
         vmax = np.asarray(self.exp.robot.joint_velocity_limits_rad_s) * p.velocity_scale
-        traj = JointTrajectory(res.waypoints, vmax, np.full(6, p.acceleration_rad_s2))
-        return JointPathReference(traj, self.arm, self.settings.rate_hz)
+        timed = parameterise(res.waypoints, vmax, np.full(6, p.acceleration_rad_s2), p.timing, scene,
+                             p.recheck_resolution_rad)
+        self.files.timings.append({"method": str(timed.method), "note": timed.note,
+                                   "duration_s": timed.trajectory.duration_s,
+                                   "jerk_rad_s3": planned_jerk_rad_s3(timed.trajectory, self.settings.rate_hz)})
+        return JointPathReference(timed.trajectory, self.arm, self.settings.rate_hz)
+
+    def _compare(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray, seed: int, problem: int) -> None:
+        """``planner.compare``: each listed planner on this problem (one search each, the same seed and
+        budget, no straight line first), recorded in ``timing["compare"]`` (planner.log, planners.csv)."""
+        base = replace(planner_settings(self.exp), straight_line_first=False)
+        for alg in self.exp.planner.compare:
+            r = plan_isolated(scene, q_from, q_to, self.lo, self.hi, replace(base, algorithm=alg), seed)
+            self.timing.setdefault("compare", []).append({"problem": problem, **r.row()})
 
     @contextmanager
     def _phase(self, phase: ForcePhase):
@@ -174,10 +188,15 @@ class GraspTrial:
         pose, settled and tared."""
         exp, w = self.exp, self.world
         o = exp.object
-        T_B_holder = gs.sample_holder(exp, w, self.rng)
+        T_dock = gs.sample_docking(exp, self.rng)
+        T_B_holder_map = gs.sample_holder(exp, w, self.rng)  # where the lab's map puts it
+        T_B_holder = T_dock @ T_B_holder_map
         book = add_book_in_holder(w, w.T_W_B @ T_B_holder, o.size_m, self.template, o.mass_kg, o.friction)
+        fixtures = tuple(gs.shelf_fixtures(exp, T_B_holder, self.rng))
+        for f in fixtures:
+            add_static_box(w, f.half_extents_m, f.T_B_box, rgba=(0.72, 0.62, 0.45, 1.0))
         holder_half = float(np.hypot(o.size_m[0] / 2 + 0.013, o.size_m[1] / 2 + 0.01))
-        distractors = tuple(place_distractors(w, o.distractors, T_B_holder, holder_half, self.rng))
+        distractors = tuple(place_distractors(w, o.distractors, T_B_holder_map, holder_half, self.rng, T_dock))
         self.record.distractors = len(distractors)
         light = gs.sample_light(exp, self.rng)
         couple_fingers(w)
@@ -190,7 +209,7 @@ class GraspTrial:
         pre = self.executor.settle(HoldPose(p0, R0))
         if pre.outcome is not SegmentOutcome.OK:
             raise TrialFailed(_SEGMENT_FAILURES[pre.outcome], pre.reason)
-        return GraspScene(book, book_pose_base(w, book), distractors, light)
+        return GraspScene(book, book_pose_base(w, book), distractors, light, fixtures)
 
     def observe(self, scene: GraspScene) -> Observation:
         """The detected book (:func:`sdlrun.tasks.grasp_look.observe`: looks again when needed)."""
@@ -347,11 +366,12 @@ def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plo
         tr = GraspTrial(exp, seed, world)
         try:
             scene = tr.setup()
-            tr.files.scene = gs.scene_record(world, scene.T_B_book0, exp.object.size_m, scene.distractors)
+            tr.files.scene = gs.scene_record(world, scene.T_B_book0, exp.object.size_m, scene.distractors,
+                                             scene.fixtures)
             tr.timing["setup_s"] = time.perf_counter() - t0
             obs = tr.observe(scene)
             with CollisionScene(world.urdf, gs.planning_boxes(world, obs.T_B_book, exp.object.size_m,
-                                                              scene.distractors),
+                                                              scene.distractors, fixtures=scene.fixtures),
                                 exp.planner.collision_margin_m, exp.gripper.stroke_m) as planning_scene:
                 targets = tr.targets(obs, planning_scene)
                 tr.transit(planning_scene, targets)

@@ -110,7 +110,7 @@ def _look(ctx: LookContext, scene, record: LookRecord) -> tuple[object, Frame, n
 def _move_camera(ctx: LookContext, scene, eye_m, target_m) -> str | None:
     """Take the camera to a viewpoint; a reason when it cannot go there (the next one is tried)."""
     exp, w = ctx.exp, ctx.world
-    boxes = gs.known_boxes(w, scene.distractors) + [gs.placement_region(exp, w, 0.03)]
+    boxes = gs.known_boxes(w, scene.distractors, scene.fixtures) + [gs.placement_region(exp, w, 0.03)]
     with CollisionScene(w.urdf, boxes, exp.planner.collision_margin_m, exp.gripper.stroke_m) as ps:
         try:
             q_goal = ctx.solve_ik(gs.observation_tool0(exp, eye_m, target_m), ctx.joints(), "tool0", "viewpoint",

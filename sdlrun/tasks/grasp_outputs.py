@@ -23,7 +23,8 @@ from sdlrun.tasks.scoring import log_interaction_metrics
 PLAN_COLUMNS = ("plan", "waypoint", *(f"q{j}_rad" for j in range(1, 7)))
 
 
-def plan_metrics(plans) -> dict:
+def plan_metrics(plans, timings=()) -> dict:
+    """The first plan's figures (and how it was timed), counts over all plans."""
     if not plans:
         return {}
     first = plans[0]
@@ -38,9 +39,13 @@ def plan_metrics(plans) -> dict:
         "plan_states": first.states,
         "plan_collision_checks": first.collision_checks,
         "plan_hit_time_limit": any(p.hit_time_limit for p in plans),
+        "path_clearance_m": first.clearance_m,
         "plans": len(plans),
         "plan_attempts": sum(p.attempts for p in plans),
     }
+    if timings:
+        out.update(plan_timing=timings[0]["method"], planned_duration_s=timings[0]["duration_s"],
+                   planned_jerk_rad_s3=timings[0]["jerk_rad_s3"])
     return out
 
 
@@ -78,7 +83,7 @@ def write_grasp_outputs(trial_dir: Path, record: GraspRecord, files: GraspFiles,
         write_atomic(trial_dir / "scene.json", json.dumps({"boxes": files.scene}, indent=1) + "\n")
     if camera_frames and files.camera:
         write_camera_frames(trial_dir / "camera", files.camera, files.vision.get("T_base_cover_true"))
-    m = {**record.row(), **plan_metrics(files.plans)}
+    m = {**record.row(), **plan_metrics(files.plans, files.timings)}
     dev = log.deviation
     m.update(deviation_extent(dev, log.in_phases(INTERACTION_PHASES)).row())
     m.update(log_interaction_metrics(log, gains, metric_settings).row())

@@ -93,6 +93,7 @@ class GraspFiles:
     vision: dict = field(default_factory=dict)
     scene: list[dict] = field(default_factory=list)
     camera: list = field(default_factory=list)  #: :attr:`LookRecord.frames`
+    timings: list[dict] = field(default_factory=list)  #: per plan: method, note, duration_s, jerk_rad_s3
 
 
 @dataclass(frozen=True)
@@ -104,6 +105,7 @@ class GraspScene:
     T_B_book0: np.ndarray  # (4, 4) the simulator's book pose after settling, base frame
     distractors: tuple[PlacedDistractor, ...]
     light: object  # sdlrun.sim.camera.Light or None
+    fixtures: tuple = ()  # planning.scene.Box: the shelf's walls and board (the lab's map), base frame
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ import numpy as np
 
 from sdlrun.choices import CameraMount
 from sdlrun.core.frames import inverse, rot_z, rpy_to_matrix, transform
-from sdlrun.core.grasp import book_centre_in_holder, holder_boxes
+from sdlrun.core.grasp import ShelfGeometry, book_centre_in_holder, holder_boxes, shelf_boxes
 from sdlrun.experiment.schema import Experiment
 from sdlrun.planning.scene import Box
 from sdlrun.sim.camera import Light, look_at
@@ -70,9 +70,36 @@ def placement_region(exp: Experiment, world: World, margin_m: float) -> Box:
                transform(np.eye(3), centre))
 
 
-def sample_holder(exp: Experiment, world: World, rng: np.random.Generator) -> np.ndarray:
+def sample_docking(exp: Experiment, rng: np.random.Generator) -> np.ndarray:
+    """T_dock (4, 4), base frame: where the bench stands relative to where the robot's map puts it
+    after docking, ± ``trials.docking_error_m`` (x, y) and ± ``docking_error_deg`` about the base's
+    vertical; identity (and no draw: the trial's other draws unchanged) when both are zero."""
+    t = exp.trials
+    if not any(t.docking_error_m) and t.docking_error_deg == 0:
+        return np.eye(4)
+    dx, dy = rng.uniform(-1.0, 1.0, 2) * np.asarray(t.docking_error_m, float)
+    yaw = math.radians(rng.uniform(-1.0, 1.0) * t.docking_error_deg)
+    return transform(rot_z(yaw), np.array([dx, dy, 0.0]))
+
+
+def shelf_fixtures(exp: Experiment, T_B_holder: np.ndarray, rng: np.random.Generator) -> list[Box]:
+    """The shelf compartment's boxes at the holder (base frame), its board height drawn within
+    ``board_clearance_range_m``; [] without ``object.shelf``."""
+    s = exp.object.shelf
+    if s is None:
+        return []
+    clearance = s.board_clearance_m + (rng.uniform(-1.0, 1.0) * s.board_clearance_range_m
+                                       if s.board_clearance_range_m > 0 else 0.0)
+    geo = ShelfGeometry(s.side_gap_m, s.back_gap_m, clearance, s.depth_m, s.thickness_m)
+    return [Box(name, tuple(float(h) for h in half), T_B_holder @ transform(np.eye(3), centre))
+            for name, half, centre in shelf_boxes(tuple(exp.object.size_m), geo)]
+
+
+def sample_holder(exp: Experiment, world: World, rng: np.random.Generator, T_dock: np.ndarray | None = None
+                  ) -> np.ndarray:
     """T_B_holder: object.position_m (x, y in the base frame; z above the table top) plus a uniform
-    offset within trials.object_position_range_m, yaw object.yaw_deg ± trials.object_yaw_range_deg."""
+    offset within trials.object_position_range_m, yaw object.yaw_deg ± trials.object_yaw_range_deg;
+    then moved by the docking error ``T_dock`` (:func:`sample_docking`)."""
     o, t = exp.object, exp.trials
     pos = np.asarray(o.position_m, float) + rng.uniform(-1.0, 1.0, 3) * np.asarray(t.object_position_range_m)
     yaw = math.radians(o.yaw_deg + rng.uniform(-1.0, 1.0) * t.object_yaw_range_deg)
@@ -80,29 +107,30 @@ def sample_holder(exp: Experiment, world: World, rng: np.random.Generator) -> np
     p_w = world.T_W_B[:3, :3] @ np.array([pos[0], pos[1], 0.0]) + world.T_W_B[:3, 3]
     T_W_holder[:3, 3] = [p_w[0], p_w[1], world.table_top_z_world_m + pos[2]]
     T_W_holder[:3, :3] = world.R_W_B @ T_W_holder[:3, :3]
-    return inverse(world.T_W_B) @ T_W_holder
+    T_B_holder = inverse(world.T_W_B) @ T_W_holder
+    return T_B_holder if T_dock is None else T_dock @ T_B_holder
 
 
-def known_boxes(world: World, distractors) -> list[Box]:
-    """What the robot knows before it looks: the static world (mount, floor, table) and the known
-    distractors (the lab's map)."""
+def known_boxes(world: World, distractors, fixtures=()) -> list[Box]:
+    """What the robot knows before it looks: the static world (mount, floor, table), the fixtures
+    (the shelf) and the known distractors (the lab's map, registered to the bench after docking)."""
     T_B_W = inverse(world.T_W_B)
-    boxes = [Box(name, tuple(half), T_B_W @ T) for name, half, T in world.static_boxes]
+    boxes = [Box(name, tuple(half), T_B_W @ T) for name, half, T in world.static_boxes] + list(fixtures)
     return boxes + [Box(d.name, d.half_extents_m, d.T_B_obj) for d in distractors if d.known]
 
 
-def scene_record(world: World, T_B_book: np.ndarray, size_m, distractors=()) -> list[dict]:
-    """The true scene for figures (``scene.json``): table, holder, book and distractors as boxes
+def scene_record(world: World, T_B_book: np.ndarray, size_m, distractors=(), fixtures=()) -> list[dict]:
+    """The true scene for figures (``scene.json``): table, shelf, holder, book and distractors as boxes
     {name, half_m (3,), T_base (4, 4)}, base frame (the floor and the robot's mount left out)."""
-    boxes = planning_boxes(world, T_B_book, size_m, distractors, inflation_m=0.0)
+    boxes = planning_boxes(world, T_B_book, size_m, distractors, inflation_m=0.0, fixtures=fixtures)
     return [{"name": b.name, "half_m": [float(h) for h in b.half_extents_m], "T_base": np.asarray(b.T_B_box).tolist()}
             for b in boxes if b.name not in ("floor", "mount")]
 
 
-def planning_boxes(world: World, T_B_book: np.ndarray, size_m, distractors=(), inflation_m: float = BOOK_INFLATION_M
-                   ) -> list[Box]:
+def planning_boxes(world: World, T_B_book: np.ndarray, size_m, distractors=(), inflation_m: float = BOOK_INFLATION_M,
+                   fixtures=()) -> list[Box]:
     """The known boxes, plus the holder and the (inflated) book placed at the detected book pose."""
-    boxes = known_boxes(world, distractors)
+    boxes = known_boxes(world, distractors, fixtures)
     T_B_holder = T_B_book @ transform(np.eye(3), -book_centre_in_holder(size_m))
     for name, half, centre in holder_boxes(size_m):
         boxes.append(Box(name, tuple(half), T_B_holder @ transform(np.eye(3), centre)))
