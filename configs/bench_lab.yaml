@@ -65,6 +65,8 @@ controller:
 planner:
   algorithm: rrt_star
   velocity_scale: 0.15
+  time_limit_s: 60.0                          # a cap only: the iteration budget ends the searches (reproducible
+                                              # under load; at 5 s, 11/200 plans ended on the clock)
 forces:
   - {direction: random_horizontal, magnitude_N: [8.0, 15.0], phase: transit, start_s: [0.2, 1.8],
      duration_s: 1.0, shape: ramp, ramp_s: 0.1}

@@ -91,11 +91,14 @@ def _no_display() -> str | None:
 
 
 def _echo_summary(summary) -> None:
-    """A one-row summary frame as ``name  value`` lines: counts as integers, the rest to 3 decimals."""
+    """A one-row summary frame as ``name  value`` lines: counts as integers, the rest to four
+    significant digits (sdlrun.core.numbers, as simulate's console)."""
+    from sdlrun.core.numbers import fmt
+
     width = max(len(str(c)) for c in summary.columns)
     for c in summary.columns:
         v = summary[c].iloc[0]
-        text = str(int(v)) if summary[c].dtype.kind in "iu" else "n/a" if v != v else f"{v:.3f}" \
+        text = str(int(v)) if summary[c].dtype.kind in "iu" else fmt(float(v), 4) \
             if summary[c].dtype.kind == "f" else str(v)
         typer.echo(f"{c:<{width}}  {text}")
 

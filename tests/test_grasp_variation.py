@@ -60,7 +60,8 @@ def test_a_collision_with_an_unknown_box_in_transit_is_a_protective_stop(runner,
     m = simulate(runner, tmp_path / "r", UNKNOWN_BOX % "false", "forces=[]", *FIXED)
     row = m.iloc[0]
     assert row.outcome == "protective_stop"
-    assert row.reason.startswith("measured force ") and row.reason.endswith(" (transit)"), row.reason
+    assert row.reason.startswith("measured force ") and row.reason.endswith(
+        " (transit); touching distractor0_box (not in the map)"), row.reason  # what it ran into, named
     # the same box, in the robot's map: the planner goes around it
     m = simulate(runner, tmp_path / "k", UNKNOWN_BOX % "true", "forces=[]", *FIXED)
     assert m.iloc[0].outcome == "success", m.iloc[0].reason

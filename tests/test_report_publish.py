@@ -7,12 +7,13 @@ import re
 import shutil
 import subprocess
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import pytest
 
 from sdlrun.cli import app
+from sdlrun.core.numbers import fmt_like, fmt_pm
 from sdlrun.reporting.latex import escape
-from sdlrun.reporting.numbers import fmt_pm
 from tests.conftest import ROOT
 
 HOLD = str(ROOT / "configs" / "smoke" / "hold_step.yaml")
@@ -39,6 +40,24 @@ def test_numbers_have_the_digits_their_std_supports():
     assert fmt_pm(36.1, 12.3) == "36 ± 12"
     assert fmt_pm(0.387, 0.0) == "0.387 ± 0"
     assert fmt_pm(5.0, float("nan")) == "5"
+    # a p95 beside a mean ± std at the mean's decimal place (was "12" beside "11.9684")
+    assert fmt_like(12.0, 11.96843, 0.0034) == "12.0000"
+    assert fmt_like(48.0, 36.1, 12.3) == "48"
+    assert fmt_like(0.4, 0.387, 0.0) == "0.4"
+
+
+def test_the_console_uses_the_same_formatter_and_says_when_trials_repeat():
+    import pandas as pd
+
+    from sdlrun.campaign.run_summary import RunSummary
+
+    m = pd.DataFrame({"trial": [0, 1, 2], "outcome": ["ok"] * 3, "max_deviation_cm": [11.9684, 11.9690, 11.9620],
+                      "damping_ratio": [1.1, 1.1, 1.1]})
+    text = RunSummary(Path("."), m).table()
+    assert "max_deviation_cm  11.9665 ± 0.0039 cm  (n=3)" in text  # sample std 0.00387
+    assert "note: the 3 trials gave identical figures" not in text
+    same = RunSummary(Path("."), m.assign(max_deviation_cm=11.9684)).table()
+    assert "note: the 3 trials gave identical figures" in same
 
 
 def test_latex_escapes_specials_and_the_tables_are_tabulars(reports):

@@ -19,6 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from sdlrun.choices import Outcome
+from sdlrun.core.numbers import fmt, fmt_pm
 from sdlrun.core.stats import describe, wilson_interval
 from sdlrun.metrics import lookup
 from sdlrun.metrics.definitions import CONSOLE, VERBOSE
@@ -111,11 +112,14 @@ class RunSummary:
         empty = [r["name"] for r in self.metric_rows() if not r["n"]]
         if rows:
             w = max(len(r["name"]) for r in rows)
-            for r in rows:
-                std = r["std"] if abs(r["std"]) > 1e-12 * max(1.0, abs(r["mean"])) else 0.0  # float noise
-                sd = f" ± {_fmt(std)}" if math.isfinite(r["std"]) else ""
+            for r in rows:  # the report's formatter: the std to two significant digits, the mean to its place
                 unit = f" {r['unit']}" if r["unit"] else ""
-                lines.append(f"  {r['name']:<{w}}  {_fmt(r['mean'])}{sd}{unit}  (n={r['n']})")
+                value = fmt_pm(r["mean"], r["std"]) if r["n"] > 1 else fmt(r["mean"], 4)
+                lines.append(f"  {r['name']:<{w}}  {value}{unit}  (n={r['n']})")
+        if len(rows) and all(r["n"] > 1 and r["std"] == 0 for r in rows):
+            lines.append(f"  note: the {c['trials']} trials gave identical figures: the config draws nothing per trial "
+                         "(no randomised push, placement, light or noise), so they repeat one another and the "
+                         "interval is not a spread of conditions")
         by_reason: dict[str, list[str]] = {}
         for name in empty:  # no trial has a value: one line per reason (the metric's definition says what)
             by_reason.setdefault(lookup(name).missing, []).append(name)

@@ -38,12 +38,22 @@ class MlflowUnavailable(RuntimeError):
     """mlflow is not installed (pip install 'sdlrun[mlflow]')."""
 
 
+def quiet_mlflow() -> None:
+    """MLflow's and alembic's INFO lines (store migrations, "Creating initial MLflow database") stay out
+    of sdlrun's console; their warnings and errors still show."""
+    import logging
+
+    for name in ("mlflow", "alembic"):
+        logging.getLogger(name).setLevel(logging.WARNING)
+
+
 def check_mlflow(uri: str | None = None) -> None:
     """mlflow importable and, with ``uri``, its tracking store reachable (before anything runs)."""
     try:
         from mlflow.tracking import MlflowClient
     except ImportError:
         raise MlflowUnavailable("--mlflow needs mlflow: pip install 'sdlrun[mlflow]'") from None
+    quiet_mlflow()
     if uri is not None:
         try:
             MlflowClient(tracking_uri=uri).search_experiments(max_results=1)

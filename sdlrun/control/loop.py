@@ -147,6 +147,11 @@ class AdmittanceExecutor:
         self.deadline_monotonic: float | None = None
         self.timeout_s = 0.0  # the guard's length, for the reason
 
+    def _touching(self) -> str:
+        """'; touching <names>' for a protective stop's reason (what the arm ran into), '' when nothing."""
+        names = self.world.touching()
+        return f"; touching {', '.join(names)}" if names else ""
+
     @property
     def t_s(self) -> float:
         """The execution clock (s): 0 at the end of the settle phase."""
@@ -233,14 +238,14 @@ class AdmittanceExecutor:
             if f_meas @ f_meas > stop2:
                 outcome = SegmentOutcome.PROTECTIVE_STOP
                 reason = (f"measured force {np.linalg.norm(f_meas):.1f} N > {stop_N:g} N at t = {t_abs:.3f} s "
-                          f"({phase.name.lower()})")
+                          f"({phase.name.lower()}){self._touching()}")
                 k_done = k + 1
                 break
             over_limit = over_limit + 1 if sat else 0
             if over_limit > max_over:
                 outcome = SegmentOutcome.PROTECTIVE_STOP
                 reason = (f"torque limit saturated for more than {s.limit_violation_s:g} s at t = {t_abs:.3f} s "
-                          f"({phase.name.lower()})")
+                          f"({phase.name.lower()}){self._touching()}")
                 k_done = k + 1
                 break
             if guard is not None:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import re
 
-from sdlrun.reporting.numbers import fmt
+from sdlrun.core.numbers import fmt
 
 __all__ = ["escape", "report_tex"]
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from sdlrun.core.detection_metrics import PAIR_RECOVERED_PX, pair_error_px
-from sdlrun.reporting.numbers import fmt
+from sdlrun.core.numbers import fmt
 
 __all__ = ["PAIR_OVERLAYS", "pair_figures", "pairs_lines"]
 

@@ -12,6 +12,7 @@ from pathlib import Path
 import pandas as pd
 from markdown_it import MarkdownIt
 
+from sdlrun.core.numbers import fmt_like
 from sdlrun.reporting.contact import contact_lines, stability_lines, stability_map_figure
 from sdlrun.reporting.figures import interaction_figure, path3d_figure, sweep_figure, vision_figure
 from sdlrun.reporting.grouping import group_runs, recording_label, sensing_families, sensing_label, table1_splits
@@ -44,7 +45,8 @@ def _cell(text: str) -> str:
 
 def _cells(r: Row) -> list[str]:
     note = "; ".join(x for x in (r.source, r.model_note) if x)
-    return [r.label, r.unit, r.ours, fmt(r.p95), fmt(r.model), fmt(r.paper_simulation), fmt(r.paper_experiment), note]
+    p95 = fmt_like(r.p95, r.mean, r.std) if r.n and r.n > 1 else fmt(r.p95)
+    return [r.label, r.unit, r.ours, p95, fmt(r.model), fmt(r.paper_simulation), fmt(r.paper_experiment), note]
 
 
 def _md_table(head, rows: list[list[str]]) -> str:

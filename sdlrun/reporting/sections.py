@@ -10,8 +10,8 @@ import os
 from pathlib import Path
 
 from sdlrun.campaign.trial import trial_dir
+from sdlrun.core.numbers import fmt_pm
 from sdlrun.reporting.grouping import recording_label, sensing_label
-from sdlrun.reporting.numbers import fmt_pm
 from sdlrun.reporting.tables import table2
 from sdlrun.tasks.registry import task_spec
 

@@ -15,11 +15,11 @@ import numpy as np
 import pandas as pd
 
 from sdlrun.choices import EffortBaseline
+from sdlrun.core.numbers import fmt, fmt_pm
 from sdlrun.core.stats import describe, reduction_pct, wilson_interval
 from sdlrun.metrics import METRIC, lookup
 from sdlrun.metrics.definitions import TABLE_I, TABLE_II
 from sdlrun.metrics.table import numeric, parse_bools
-from sdlrun.reporting.numbers import fmt, fmt_pm
 from sdlrun.reporting.runs import SimRun, VisionRun
 from sdlrun.tasks.registry import task_spec
 from sdlrun.tasks.scoring import frames_summary

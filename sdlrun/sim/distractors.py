@@ -39,14 +39,17 @@ def _footprint_gap(c_xy: np.ndarray, half_xy: float, holder_xy: np.ndarray, hold
     return float(np.linalg.norm(c_xy - holder_xy)) - half_xy - holder_half
 
 
-def add_static_box(world: World, half_m, T_B: np.ndarray, rgba=(0.55, 0.35, 0.2, 1.0)) -> int:
-    """A static box body with half extents ``half_m`` at ``T_B`` (base frame); its body id."""
+def add_static_box(world: World, half_m, T_B: np.ndarray, rgba=(0.55, 0.35, 0.2, 1.0), name: str = "") -> int:
+    """A static box body with half extents ``half_m`` at ``T_B`` (base frame), named ``name``; its body id."""
     half = [float(h) for h in half_m]
     T_W = world.T_W_B @ T_B
     col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=world.cid)
     vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=list(rgba), physicsClientId=world.cid)
     q = quat_xyzw_from_wxyz(quaternion_wxyz(T_W[:3, :3]))
-    return pb.createMultiBody(0, col, vis, T_W[:3, 3].tolist(), q.tolist(), physicsClientId=world.cid)
+    body = pb.createMultiBody(0, col, vis, T_W[:3, 3].tolist(), q.tolist(), physicsClientId=world.cid)
+    if name:
+        world.name_body(body, name)
+    return body
 
 
 def place_distractors(world: World, cfgs, T_B_holder: np.ndarray, holder_half_m: float,
@@ -78,5 +81,7 @@ def place_distractors(world: World, cfgs, T_B_holder: np.ndarray, holder_half_m:
                             mass_kg=0.0)
         else:
             body = add_static_box(world, half, T_B)
-        out.append(PlacedDistractor(f"distractor{i}_{c.kind}", tuple(half), T_B, body, c.known))
+        name = f"distractor{i}_{c.kind}"
+        world.name_body(body, name if c.known else f"{name} (not in the map)")
+        out.append(PlacedDistractor(name, tuple(half), T_B, body, c.known))
     return out

@@ -41,6 +41,9 @@ def add_book_in_holder(world: World, T_W_holder: np.ndarray, size_m, template: n
         ids.append(pb.createMultiBody(0, col, vis, p.tolist(), q.tolist(), physicsClientId=c))
     T_W_book = T_W_holder @ transform(np.eye(3), book_centre_in_holder(size_m, geometry) + [0, 0, 5e-4])
     book = add_book(c, size_m, T_W_book, template, mass_kg)
+    world.name_body(book, "book")
+    for i in ids:
+        world.name_body(i, "holder")
     pb.changeDynamics(book, -1, lateralFriction=friction, frictionAnchor=1, physicsClientId=c)
     for j in world.finger_idx:
         pb.changeDynamics(world.robot, j, lateralFriction=friction, frictionAnchor=1, physicsClientId=c)

@@ -96,6 +96,16 @@ class WorldLike(Protocol):
         """The engine's normal contact force (N) between the tool and that surface after the last step."""
         ...
 
+    # --- contacts ------------------------------------------------------------------------------
+    def name_body(self, body: int, name: str) -> None:
+        """Give a scene body a name for :meth:`touching` (the engine's own handle, ``body``)."""
+        ...
+
+    def touching(self) -> list[str]:
+        """The names of the scene bodies the robot touches after the last step (sorted), e.g. to say
+        what a protective stop ran into."""
+        ...
+
     # --- time ----------------------------------------------------------------------------------
     def step(self) -> None:
         """Advance one physics step of ``spec.dt_s``."""

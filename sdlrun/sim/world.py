@@ -61,10 +61,14 @@ class World:
         self.hold_fingers(opening_m=spec.gripper.stroke_m)
         self._zero6 = [0.0] * 6
         self.surface: int | None = None  # the compliant surface of task: contact (add_surface)
+        self.body_names.update({self.table: "table", self.floor: "floor"})
+        if self.spec.mount_height_m > 0:
+            self.body_names[self.base_box] = "mount"
 
     def _build_static(self, bx: float, by: float, bz: float) -> None:
         c = self.cid
         h = self.spec.mount_height_m
+        self.body_names: dict[int, str] = {}  # scene bodies by engine id (touching)
         #: static boxes (name, half extents, T_W_box), mirrored by the planning scene
         self.static_boxes: list[tuple[str, list[float], np.ndarray]] = []
         yaw = rot_z(self.spec.base_yaw_rad)
@@ -132,6 +136,13 @@ class World:
         return 0.0 if self.surface is None else surface_normal_force_N(self, self.surface)
 
     # --- actuation -------------------------------------------------------------------------
+    def name_body(self, body: int, name: str) -> None:
+        self.body_names[int(body)] = str(name)
+
+    def touching(self) -> list[str]:
+        pts = pb.getContactPoints(bodyA=self.robot, physicsClientId=self.cid)
+        return sorted({self.body_names.get(p[2], f"body {p[2]}") for p in pts if p[2] != self.robot})
+
     def command_torques(self, tau_Nm: np.ndarray) -> None:
         """TORQUE_CONTROL for one physics step (PyBullet clears it after every step: re-send per step)."""
         pb.setJointMotorControlArray(self.robot, self.arm_idx, pb.TORQUE_CONTROL, forces=tau_Nm.tolist(),

@@ -194,7 +194,7 @@ class GraspTrial:
         book = add_book_in_holder(w, w.T_W_B @ T_B_holder, o.size_m, self.template, o.mass_kg, o.friction)
         fixtures = tuple(gs.shelf_fixtures(exp, T_B_holder, self.rng))
         for f in fixtures:
-            add_static_box(w, f.half_extents_m, f.T_B_box, rgba=(0.72, 0.62, 0.45, 1.0))
+            add_static_box(w, f.half_extents_m, f.T_B_box, rgba=(0.72, 0.62, 0.45, 1.0), name=f.name)
         holder_half = float(np.hypot(o.size_m[0] / 2 + 0.013, o.size_m[1] / 2 + 0.01))
         distractors = tuple(place_distractors(w, o.distractors, T_B_holder_map, holder_half, self.rng, T_dock))
         self.record.distractors = len(distractors)

@@ -120,9 +120,11 @@ def known_boxes(world: World, distractors, fixtures=()) -> list[Box]:
 
 
 def scene_record(world: World, T_B_book: np.ndarray, size_m, distractors=(), fixtures=()) -> list[dict]:
-    """The true scene for figures (``scene.json``): table, shelf, holder, book and distractors as boxes
-    {name, half_m (3,), T_base (4, 4)}, base frame (the floor and the robot's mount left out)."""
+    """The true scene for figures (``scene.json``): table, shelf, holder, book and distractors (those
+    not in the map too) as boxes {name, half_m (3,), T_base (4, 4)}, base frame (the floor and the
+    robot's mount left out)."""
     boxes = planning_boxes(world, T_B_book, size_m, distractors, inflation_m=0.0, fixtures=fixtures)
+    boxes += [Box(d.name, d.half_extents_m, d.T_B_obj) for d in distractors if not d.known]
     return [{"name": b.name, "half_m": [float(h) for h in b.half_extents_m], "T_base": np.asarray(b.T_B_box).tolist()}
             for b in boxes if b.name not in ("floor", "mount")]
 

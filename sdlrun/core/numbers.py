@@ -1,8 +1,10 @@
-"""How the report writes numbers: to the digits that mean something.
+"""How sdlrun writes numbers, everywhere (console, report, LaTeX, MLflow tags): to the digits that
+mean something. Pure Python.
 
 * a single value: three significant digits (``fmt``; large values without a fraction);
-* mean ± std: the std to two significant digits and the mean to the same decimal place
-  (``11.9684 ± 0.00065``, ``1.1003 ± 0.0077``, ``36 ± 12``); a zero std is written ``± 0``;
+* mean ± std: the std to two significant digits and the mean to the same decimal place, as the GUM
+  recommends (``11.9684 ± 0.00065``, ``1.1003 ± 0.0077``, ``36 ± 12``); a zero std is written ``± 0``;
+* a figure beside a mean ± std (a p95): at the mean's decimal place (``fmt_like``);
 * n/a for a missing or non-finite value.
 """
 
@@ -10,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["fmt", "fmt_pm"]
+__all__ = ["fmt", "fmt_like", "fmt_pm"]
 
 
 def fmt(v: float | None, digits: int = 3) -> str:
@@ -37,3 +39,18 @@ def fmt_pm(mean: float, std: float | None) -> str:
         return f"{mean:.{d}f} ± {std:.{d}f}"
     step = 10 ** (-d)
     return f"{round(mean / step) * step:.0f} ± {round(std / step) * step:.0f}"
+
+
+def fmt_like(v: float | None, mean: float | None, std: float | None) -> str:
+    """``v`` at the decimal place :func:`fmt_pm` gives ``mean`` (a p95 beside ``mean ± std``);
+    :func:`fmt` when the std is n/a or zero."""
+    if v is None or not math.isfinite(v):
+        return "n/a"
+    if std is None or not math.isfinite(std) or mean is None or not math.isfinite(mean) or \
+            std <= 1e-12 * max(1.0, abs(mean)):
+        return fmt(v)
+    d = _decimals_for(std)
+    if d > 0:
+        return f"{v:.{d}f}"
+    step = 10 ** (-d)
+    return f"{round(v / step) * step:.0f}"
