@@ -201,8 +201,11 @@ class GraspTrial:
         light = gs.sample_light(exp, self.rng)
         couple_fingers(w)
         q_start = np.asarray(exp.robot.start_joints_rad, float)
-        if exp.camera.mount is CameraMount.EYE_IN_HAND:
-            q_start = self.solve_ik(gs.observation_tool0(exp), q_start, "tool0", "observation pose")
+        if exp.camera.mount is CameraMount.EYE_IN_HAND:  # among the poses that clear what the map shows
+            boxes = gs.known_boxes(w, distractors, fixtures) + [gs.placement_region(exp, w, 0.03)]
+            with CollisionScene(w.urdf, boxes, exp.planner.collision_margin_m, exp.gripper.stroke_m) as ps:
+                q_start = self.solve_ik(gs.observation_tool0(exp), q_start, "tool0", "observation pose",
+                                        collision_free=ps.valid)
         w.reset_arm(q_start)
         w.hold_fingers(exp.gripper.stroke_m, exp.gripper.force_N)
         p0, R0 = self.arm.fk(q_start)
