@@ -132,13 +132,23 @@ def validate(
     bad = 0
     for f in files:
         try:
-            load_experiment(f, overrides or [])
+            exp = load_experiment(f, overrides or [])
         except ConfigError as e:
             bad += 1
             for line in e.problems:
                 typer.echo(line, err=True)
-        else:
+            continue
+        if exp.sweep is None:
             typer.echo(f"ok {f}")
+            continue
+        from sdlrun.campaign.sweep import MAX_SWEEP_POINTS, sweep_size
+
+        n = sweep_size(exp)
+        if n > MAX_SWEEP_POINTS:
+            bad += 1
+            typer.echo(f"{f}: sweep: {n} points, more than {MAX_SWEEP_POINTS} (each is a run directory)", err=True)
+        else:
+            typer.echo(f"ok {f} (sweep: {n} points, each validated when simulate expands it)")
     if bad:
         typer.echo(f"{bad} of {len(files)} file(s) invalid", err=True)
         raise typer.Exit(EXIT_BAD_CONFIG) from None

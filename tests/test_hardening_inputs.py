@@ -43,3 +43,21 @@ def test_sweeps_that_would_silently_do_nothing_are_refused(runner, tmp_path, swe
     res = runner.invoke(app, args)
     assert res.exit_code == 2 and needle in res.output, res.output
     assert not (tmp_path / "r").exists()
+
+
+def test_a_million_point_sweep_is_refused_before_it_expands(runner, tmp_path):
+    """--sweep a=(1000 values) --sweep b=(1000 values) is a 10⁶-point grid: once it was expanded and
+    validated point by point (607 MB after 90 s); now it is counted first and refused in one line."""
+    a = ",".join(f"{20 + 0.01 * i:.2f}" for i in range(1000))
+    b = ",".join(f"{1 + 0.01 * i:.2f}" for i in range(1000))
+    out = tmp_path / "sw"
+    res = runner.invoke(app, ["simulate", HOLD, "--out", str(out), "--sweep", f"controller.admittance.B_d={a}",
+                              "--sweep", f"forces.0.magnitude_N={b}"])
+    assert res.exit_code == 2 and not out.exists()
+    assert res.output.strip().endswith("the sweep has 1000000 points, more than 10000 (each is a run directory); "
+                                       "sweep fewer values or split it")
+
+
+def test_validate_states_a_sweeps_point_count(runner):
+    res = runner.invoke(app, ["validate", str(ROOT / "configs" / "sweep_gains.yaml")])
+    assert res.exit_code == 0 and "(sweep: 9 points, each validated when simulate expands it)" in res.output

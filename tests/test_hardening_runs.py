@@ -231,3 +231,17 @@ def test_report_never_writes_into_a_run_directory(runner, finished):
     res = runner.invoke(app, ["report", str(finished), "--out", str(finished)])
     assert res.exit_code == 2 and f"{finished}: a run directory" in res.output
     assert (finished / "summary.csv").read_bytes() == before
+
+
+def test_a_pool_worker_dies_with_its_parent_before_any_heavy_import():
+    """The initializer a spawned worker unpickles first imports the standard library only, so
+    PR_SET_PDEATHSIG is set before numpy, OpenCV, pydantic or pandas load (~1.5 s, once a window in
+    which a killed parent left its workers orphaned)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, sdlrun.campaign.worker_init as w; "
+            "print(sorted({m.split('.')[0] for m in sys.modules} & {'numpy', 'pandas', 'pydantic', 'cv2', "
+            "'scipy', 'typer', 'yaml', 'pybullet'})); print(w.one_thread_per_worker.__module__)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split("\n")
+    assert out[0] == "[]" and out[1] == "sdlrun.campaign.worker_init"

@@ -65,6 +65,10 @@ def test_latex_escapes_specials_and_the_tables_are_tabulars(reports):
                                                      r"\textasciicircum{} \$\textbackslash{}")
     tex = (reports / "rep" / "report.tex").read_text()
     assert tex.count(r"\begin{tabular}") == tex.count(r"\end{tabular}") >= 2
+    # each shrinks to the text width when wider (Table II ran 56 pt past 17 cm), at its own width otherwise
+    fit = r"\resizebox{\ifdim\width>\linewidth\linewidth\else\width\fi}{!}{%"
+    assert tex.count(fit) == tex.count(r"\begin{tabular}")
+    assert tex.count(r"\end{tabular}}") == tex.count(r"\end{tabular}")
     assert r"\toprule" in tex and r"\midrule" in tex and r"\bottomrule" in tex
     body = "\n".join(line for line in tex.splitlines() if not line.startswith("%"))
     assert not re.search(r"(?<!\\)[%_#&](?![^$]*\$)", body.replace(" & ", " ").replace(r"\\", "")), \

@@ -31,6 +31,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from sdlrun.campaign.trial import TrialResult, error_result, run_trial_json, run_trial_packed, store_packed, trial_seed
+from sdlrun.campaign.worker_init import one_thread_per_worker as _one_thread_per_worker
 from sdlrun.choices import Executor
 
 __all__ = ["ExecutorUnavailable", "run_trials"]
@@ -58,42 +59,6 @@ def _worker_env():
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
-
-
-def _die_with_parent() -> None:
-    """A pool worker ends when the process that started it dies (Linux: PR_SET_PDEATHSIG; elsewhere
-    a watchdog thread that polls the parent's pid), so killing a run stops its queued trials too."""
-    import signal
-    import sys
-    import threading
-    import time
-
-    parent = os.getppid()
-    if sys.platform.startswith("linux"):
-        import ctypes
-
-        try:
-            ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGKILL))  # PR_SET_PDEATHSIG = 1
-            if os.getppid() != parent:  # the parent died before the call
-                os._exit(1)
-            return
-        except (OSError, AttributeError):
-            pass
-
-    def watch() -> None:
-        while os.getppid() == parent:
-            time.sleep(1.0)
-        os._exit(1)
-
-    threading.Thread(target=watch, daemon=True).start()
-
-
-def _one_thread_per_worker() -> None:
-    """Pool worker initializer: dies with its parent, one OpenCV thread (see WORKER_THREAD_ENV)."""
-    import cv2
-
-    _die_with_parent()
-    cv2.setNumThreads(1)
 
 
 def _serial(exp_json: str, run_path: Path, trials: list[int]) -> Iterator[TrialResult]:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -90,6 +91,24 @@ def _combos(mode: SweepMode, axes: dict[str, list[Any]]) -> list[dict[str, Any]]
     return [dict(zip(keys, vals, strict=True)) for vals in itertools.product(*axes.values())]
 
 
+#: sweep points at most: each is a run directory, validated before anything runs (a 10⁶-point grid
+#: once expanded without bound: 607 MB after 90 s)
+MAX_SWEEP_POINTS = 10_000
+
+
+def _count(mode: SweepMode, axes: dict[str, list[Any]]) -> int:
+    """How many points ``_combos`` would give, without building them."""
+    if not axes:
+        return 1
+    sizes = [len(v) for v in axes.values()]
+    return min(sizes) if SweepMode(mode) is SweepMode.ZIP else math.prod(sizes)
+
+
+def sweep_size(exp: Experiment) -> int:
+    """The points of the config's own sweep (``sweep.parameters``; 1 without one)."""
+    return _count(exp.sweep.mode, dict(exp.sweep.parameters)) if exp.sweep else 1
+
+
 def expand_sweep(config: Path, overrides: list[str], cli: list[str], exp: Experiment) -> list[SweepPoint]:
     """The sweep's points, each validated; [] when neither the config nor the CLI sweeps anything."""
     bad = [f"{config}: sweep.parameters.{why}" for k in (exp.sweep.parameters if exp.sweep else {})
@@ -101,6 +120,10 @@ def expand_sweep(config: Path, overrides: list[str], cli: list[str], exp: Experi
     if both:
         raise SweepError([f"--sweep {k}: also swept by the config's sweep.parameters; sweep it in one place"
                           for k in both])
+    n = sweep_size(exp) * _count(SweepMode.GRID, axes)
+    if n > MAX_SWEEP_POINTS:
+        raise SweepError([f"{config}: the sweep has {n} points, more than {MAX_SWEEP_POINTS} (each is a run "
+                          "directory); sweep fewer values or split it"])
     yaml_points = _combos(exp.sweep.mode, dict(exp.sweep.parameters)) if exp.sweep else [{}]
     cli_points = _combos(SweepMode.GRID, axes)
     combos = [{**a, **b} for a in yaml_points for b in cli_points]
