@@ -245,3 +245,15 @@ def test_a_pool_worker_dies_with_its_parent_before_any_heavy_import():
             "'scipy', 'typer', 'yaml', 'pybullet'})); print(w.one_thread_per_worker.__module__)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split("\n")
     assert out[0] == "[]" and out[1] == "sdlrun.campaign.worker_init"
+
+
+@pytest.mark.parametrize("address, expected", [
+    ("127.0.0.1:1", "--address 127.0.0.1:1: cannot reach the Ray cluster within 5 s (connection refused)"),
+    ("localhost", "--address localhost: expected HOST:PORT (or ray://HOST:PORT, or auto)"),
+])
+def test_a_ray_address_is_checked_before_anything_is_written(runner, tmp_path, address, expected):
+    pytest.importorskip("ray")
+    out = tmp_path / "r"
+    res = runner.invoke(app, ["simulate", str(ROOT / "configs" / "smoke" / "hold_step.yaml"), "--executor", "ray",
+                              "--address", address, "--out", str(out)])
+    assert res.exit_code == 2 and res.output.strip() == expected and not out.exists()

@@ -34,7 +34,7 @@ from sdlrun.campaign.trial import TrialResult, error_result, run_trial_json, run
 from sdlrun.campaign.worker_init import one_thread_per_worker as _one_thread_per_worker
 from sdlrun.choices import Executor
 
-__all__ = ["ExecutorUnavailable", "run_trials"]
+__all__ = ["ENDPOINT_TIMEOUT_S", "ExecutorUnavailable", "check_ray", "run_trials"]
 
 
 class ExecutorUnavailable(RuntimeError):
@@ -111,19 +111,71 @@ def trial_seed_of(exp_json: str, trial: int) -> int:
     return trial_seed(int(json.loads(exp_json)["seed"]), trial)
 
 
+#: how long an endpoint (a Ray cluster's address) may take to answer before the run is refused
+ENDPOINT_TIMEOUT_S = 5.0
+
+
+_RAY_STARTED_BY_CHECK = False  # check_ray connected: the run's Ray executor shuts the connection down
+
+
+def _ray_init(ray, address: str | None) -> None:
+    if address is None and not any(k in os.environ for k in ("RAY_AUTH_TOKEN", "RAY_AUTH_TOKEN_PATH")):
+        # a throwaway local cluster: give it a fresh in-memory token so that Ray does not write one
+        # to ~/.ray/auth_token (its session files stay under the system temp dir)
+        os.environ["RAY_AUTH_TOKEN"] = secrets.token_hex(32)
+    ray.init(address=address, include_dashboard=False, log_to_driver=False, configure_logging=False,
+             runtime_env={"env_vars": WORKER_THREAD_ENV})
+
+
+def check_ray(address: str | None, timeout_s: float = ENDPOINT_TIMEOUT_S) -> None:
+    """Ray importable and, with ``address`` (``host:port``, ``ray://host:port`` or ``auto``), a TCP
+    connection to it within ``timeout_s`` and then Ray's own connection (kept for the run); raises
+    :class:`ExecutorUnavailable` naming the endpoint. Called before the run directory is written:
+    ``ray.init`` on a wrong address used to fail (a traceback) after it."""
+    import socket
+
+    global _RAY_STARTED_BY_CHECK
+    try:
+        import ray
+    except ImportError:
+        raise ExecutorUnavailable("--executor ray needs Ray: pip install 'sdlrun[ray]'") from None
+    if address is None or ray.is_initialized():
+        return
+    if address != "auto":
+        _reach(address, timeout_s, socket)
+    try:
+        _ray_init(ray, address)
+    except Exception as e:  # noqa: BLE001 - Ray raises its own errors (auth, version, connection)
+        first = (str(e).strip().split(". ") or [type(e).__name__])[0][:240]
+        raise ExecutorUnavailable(f"--address {address}: Ray could not connect: {type(e).__name__}: {first}"
+                                  ) from None
+    _RAY_STARTED_BY_CHECK = True
+
+
+def _reach(address: str, timeout_s: float, socket) -> None:
+    """A TCP connection to ``address`` within ``timeout_s``, or :class:`ExecutorUnavailable`."""
+    hostport = address.removeprefix("ray://")
+    host, sep, port = hostport.rpartition(":")
+    if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise ExecutorUnavailable(f"--address {address}: expected HOST:PORT (or ray://HOST:PORT, or auto)")
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=timeout_s):
+            pass
+    except OSError as e:
+        why = "no answer" if isinstance(e, TimeoutError) else (e.strerror or type(e).__name__).lower()
+        raise ExecutorUnavailable(f"--address {address}: cannot reach the Ray cluster within {timeout_s:g} s "
+                                  f"({why})") from None
+
+
 def _ray(exp_json: str, run_path: Path, trials: list[int], address: str | None, retries: int) -> Iterator[TrialResult]:
     try:
         import ray
     except ImportError as e:
         raise ExecutorUnavailable("--executor ray needs Ray: pip install 'sdlrun[ray]'") from e
-    started = False
+    global _RAY_STARTED_BY_CHECK
+    started, _RAY_STARTED_BY_CHECK = _RAY_STARTED_BY_CHECK, False
     if not ray.is_initialized():
-        if address is None and not any(k in os.environ for k in ("RAY_AUTH_TOKEN", "RAY_AUTH_TOKEN_PATH")):
-            # a throwaway local cluster: give it a fresh in-memory token so that Ray does not write one
-            # to ~/.ray/auth_token (its session files stay under the system temp dir)
-            os.environ["RAY_AUTH_TOKEN"] = secrets.token_hex(32)
-        ray.init(address=address, include_dashboard=False, log_to_driver=False, configure_logging=False,
-                 runtime_env={"env_vars": WORKER_THREAD_ENV})
+        _ray_init(ray, address)
         started = True
     try:
         remote = ray.remote(max_retries=retries)(run_trial_packed)

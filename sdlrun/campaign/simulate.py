@@ -93,6 +93,10 @@ def plan(config: str | Path | Experiment | dict | None, options: SimulateOptions
         else []
     if not points and exp.sweep is not None:
         raise ConfigError(["sweep: a sweep needs its config as a YAML path (each point is loaded from it)"])
+    if Executor(options.executor) is Executor.RAY:
+        from sdlrun.campaign.executors import check_ray
+
+        check_ray(options.address)  # before anything is written (ExecutorUnavailable: one line, exit 2)
     uri = options.mlflow_uri or exp.output.mlflow_uri
     if uri:
         from sdlrun.campaign.tracking import MlflowUnavailable, check_mlflow
