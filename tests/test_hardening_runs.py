@@ -257,3 +257,39 @@ def test_a_ray_address_is_checked_before_anything_is_written(runner, tmp_path, a
     res = runner.invoke(app, ["simulate", str(ROOT / "configs" / "smoke" / "hold_step.yaml"), "--executor", "ray",
                               "--address", address, "--out", str(out)])
     assert res.exit_code == 2 and res.output.strip() == expected and not out.exists()
+
+
+def test_trial_ids_come_from_the_directory(runner, finished, tmp_path):
+    """A result.json inside trials/0000 that says it is trial 1 once gave trial 1 twice in metrics.csv;
+    a result.json that is a symlink (or a FIFO) is not trusted either: resume reruns those trials."""
+    import shutil
+
+    run = tmp_path / "run"
+    shutil.copytree(finished, run)
+    n = json.loads((run / "manifest.json").read_text())["trials"]
+    r0 = run / "trials" / "0000" / "result.json"
+    r0.write_text(r0.read_text().replace('"trial": 0', '"trial": 1'))
+    if n > 1:
+        r1 = run / "trials" / "0001" / "result.json"
+        (tmp_path / "elsewhere.json").write_text(r1.read_text())
+        r1.unlink()
+        r1.symlink_to(tmp_path / "elsewhere.json")
+    res = runner.invoke(app, ["simulate", "--resume", str(run), "--quiet"])
+    assert res.exit_code == 0, res.output
+    assert list(pd.read_csv(run / "metrics.csv").trial) == list(range(n))
+    assert json.loads(r0.read_text())["trial"] == 0  # rerun, rewritten
+    if n > 1:
+        assert not (run / "trials" / "0001" / "result.json").is_symlink()
+
+
+def test_report_never_follows_a_symlinked_trial(runner, finished, tmp_path):
+    import shutil
+
+    run = tmp_path / "run"
+    shutil.copytree(finished, run)
+    t0 = run / "trials" / "0000"
+    shutil.move(t0, tmp_path / "outside")
+    t0.symlink_to(tmp_path / "outside")
+    res = runner.invoke(app, ["report", str(run), "--out", str(tmp_path / "rep")])
+    assert res.exit_code == 2 and not (tmp_path / "rep").exists()
+    assert res.output.strip() == f"{t0}: a symlink (a report reads only the run directory's own files)"

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import shutil
 import tempfile
 from functools import lru_cache
@@ -107,12 +108,28 @@ def error_result(trial: int, seed: int, reason: str, run_path: Path) -> TrialRes
     return write_result(TrialResult(trial, seed, Outcome.ERROR, reason), tdir)
 
 
+def _regular_inside(f: Path) -> bool:
+    """``f`` and its trial directory are what they say (a regular file in a real directory), never a
+    symlink out of the run directory, a FIFO (which would hang the read) or a device."""
+    import stat
+
+    try:
+        return not f.parent.is_symlink() and stat.S_ISREG(os.lstat(f).st_mode)
+    except OSError:
+        return False
+
+
 def load_result(run_path: Path, trial: int) -> TrialResult | None:
-    """The trial's recorded result, or None when it is missing or unreadable (incomplete trial)."""
+    """The trial's recorded result, or None when it is missing, unreadable, not a regular file in its
+    own directory, or records another trial id (an incomplete trial: ``--resume`` reruns it)."""
     f = trial_dir(run_path, trial) / RESULT_FILE
+    if not _regular_inside(f):
+        return None
     try:
         d = json.loads(f.read_text())
     except (OSError, ValueError):
+        return None
+    if not isinstance(d, dict):
         return None
     timing = d.pop("timing", {})
     keys = ("trial", "seed", "outcome", "reason")
@@ -121,7 +138,10 @@ def load_result(run_path: Path, trial: int) -> TrialResult | None:
     base = [d.pop(k) for k in keys]
     try:
         outcome = Outcome(str(base[2]))
-    except ValueError:
+        if int(base[0]) != trial or isinstance(base[0], bool):  # the id is the directory's
+            return None
+        int(base[1])
+    except (ValueError, TypeError, OverflowError):
         return None
     metrics = {k: (math.nan if v is None else v) for k, v in d.items()}
     if METRIC.force_warnings.name in metrics:  # a list (written before lists: a '; '-joined string)

@@ -212,7 +212,10 @@ def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRu
     before = len(problems)
     for t in ids:
         d = trial_dir(path, t)
-        if not d.is_dir():
+        linked = [f for f in (d, d / "timeseries.csv", d / "timeseries.parquet", d / "scene.json") if f.is_symlink()]
+        if linked:
+            problems.append(f"{linked[0]}: a symlink (a report reads only the run directory's own files)")
+        elif not d.is_dir():
             problems.append(f"{d}: missing (metrics.csv lists trial {t})")
         elif (d / "timeseries.csv").is_file():
             why = _timeseries_problem(d / "timeseries.csv")
