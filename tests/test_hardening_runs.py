@@ -293,3 +293,14 @@ def test_report_never_follows_a_symlinked_trial(runner, finished, tmp_path):
     res = runner.invoke(app, ["report", str(run), "--out", str(tmp_path / "rep")])
     assert res.exit_code == 2 and not (tmp_path / "rep").exists()
     assert res.output.strip() == f"{t0}: a symlink (a report reads only the run directory's own files)"
+
+
+def test_temporary_env_restores_set_and_unset_variables_even_when_the_block_raises(monkeypatch):
+    from sdlrun.campaign.environ import temporary_env
+
+    monkeypatch.setenv("SDLRUN_T_SET", "old")
+    monkeypatch.delenv("SDLRUN_T_UNSET", raising=False)
+    with pytest.raises(RuntimeError), temporary_env({"SDLRUN_T_SET": "new", "SDLRUN_T_UNSET": "x"}):
+        assert os.environ["SDLRUN_T_SET"] == "new" and os.environ["SDLRUN_T_UNSET"] == "x"
+        raise RuntimeError("inside")
+    assert os.environ["SDLRUN_T_SET"] == "old" and "SDLRUN_T_UNSET" not in os.environ

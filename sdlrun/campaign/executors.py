@@ -30,6 +30,7 @@ from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from pathlib import Path
 
+from sdlrun.campaign.environ import temporary_env
 from sdlrun.campaign.trial import TrialResult, error_result, run_trial_json, run_trial_packed, store_packed, trial_seed
 from sdlrun.campaign.worker_init import one_thread_per_worker as _one_thread_per_worker
 from sdlrun.choices import Executor
@@ -49,16 +50,8 @@ WORKER_THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_N
 @contextmanager
 def _worker_env():
     """Set :data:`WORKER_THREAD_ENV` while workers are spawned (they read it before importing numpy)."""
-    old = {k: os.environ.get(k) for k in WORKER_THREAD_ENV}
-    os.environ.update(WORKER_THREAD_ENV)
-    try:
+    with temporary_env(WORKER_THREAD_ENV):
         yield
-    finally:
-        for k, v in old.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
 
 
 def _serial(exp_json: str, run_path: Path, trials: list[int]) -> Iterator[TrialResult]:

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from pathlib import Path
 
 import pandas as pd
@@ -57,21 +56,16 @@ def check_mlflow(uri: str | None = None) -> None:
     quiet_mlflow()
     if uri is not None:
         # a remote store answers within ENDPOINT_TIMEOUT_S, once (MLflow's defaults: 120 s, 7 retries)
+        from sdlrun.campaign.environ import temporary_env
+
         limits = {"MLFLOW_HTTP_REQUEST_TIMEOUT": "5", "MLFLOW_HTTP_REQUEST_MAX_RETRIES": "0"}
-        old = {k: os.environ.get(k) for k in limits}
-        os.environ.update(limits)
         try:
-            MlflowClient(tracking_uri=uri).search_experiments(max_results=1)
+            with temporary_env(limits):
+                MlflowClient(tracking_uri=uri).search_experiments(max_results=1)
         except Exception as e:  # noqa: BLE001 - any store error is the user's URI or setup
             first = (str(e).strip().splitlines() or [type(e).__name__])[0][:300]
             raise MlflowUnavailable(f"--mlflow {uri}: the tracking store cannot be used within 5 s: {first}"
                                     ) from None
-        finally:
-            for k, v in old.items():
-                if v is None:
-                    os.environ.pop(k, None)
-                else:
-                    os.environ[k] = v
 
 
 def flatten(data, prefix: str = "") -> dict[str, str]:
