@@ -216,11 +216,9 @@ def import_recordings(recordings: Sequence[str | Path], config: str | Path | Exp
                     joint_states=joint_states_topic or "/joint_states",
                     joint_states_required=joint_states_topic is not None)
     options = ImportOptions(topics, base, tool, reaction, tare_s)
-    summary = run(config, list(overrides), [Path(p) for p in recordings], options,
-                  Path(out) if out is not None else None, echo)
-    from sdlrun.experiment.loader import load_experiment
-
-    return SimulateRun(summary.run_dir, load_experiment(summary.run_dir / "config.resolved.yaml"), summary)
+    summary, exp = run(config, list(overrides), [Path(p) for p in recordings], options,
+                       Path(out) if out is not None else None, echo)
+    return SimulateRun(summary.run_dir, exp, summary)
 
 
 def export_mcap(run_dir: str | Path, mcap: str | Path, trial: int = 0):

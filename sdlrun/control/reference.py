@@ -25,8 +25,9 @@ class JointPathReference:
         self.R = np.zeros((n, 3, 3))
         self.v = np.zeros((n, 3))
         self.w = np.zeros((n, 3))
+        self.qdd = np.zeros((n, 6))  # the planned joint accelerations (rad/s²), for the planned jerk
         for k in range(n):
-            q, qd, _ = traj.sample(k * self.T)
+            q, qd, self.qdd[k] = traj.sample(k * self.T)
             self.q[k] = q
             self.p[k], self.R[k] = arm.fk(q)
             tw = arm.jacobian(q) @ qd

@@ -61,13 +61,21 @@ def quat_xyzw_from_wxyz(q) -> np.ndarray:
     return np.array([x, y, z, w], dtype=float)
 
 
+def quat_wxyz_to_matrices(q_wxyz) -> np.ndarray:
+    """Rotation matrices (n, 3, 3) of quaternions (n, 4) in w, x, y, z order (normalised here)."""
+    q = np.asarray(q_wxyz, float).reshape(-1, 4)
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    w, x, y, z = q.T
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], axis=-1),
+        np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], axis=-1),
+        np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], axis=-1),
+    ], axis=1)
+
+
 def quat_to_matrix(q_wxyz) -> np.ndarray:
-    w, x, y, z = np.asarray(q_wxyz, float) / np.linalg.norm(q_wxyz)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    """The rotation matrix (3, 3) of one quaternion w, x, y, z (normalised here)."""
+    return quat_wxyz_to_matrices(q_wxyz)[0]
 
 
 def rotation_log(R: np.ndarray) -> np.ndarray:

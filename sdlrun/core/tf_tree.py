@@ -18,23 +18,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sdlrun.core.frames import quat_wxyz_to_matrices
+
 __all__ = ["TransformBuffer", "TransformError", "quat_wxyz_to_matrices", "slerp_wxyz"]
 
 
 class TransformError(ValueError):
     """No path between two frames, a frame with two parents, or a lookup outside the stamps."""
-
-
-def quat_wxyz_to_matrices(q_wxyz: np.ndarray) -> np.ndarray:
-    """Rotation matrices (n, 3, 3) of quaternions (n, 4) in w, x, y, z order (normalised here)."""
-    q = np.asarray(q_wxyz, float).reshape(-1, 4)
-    q = q / np.linalg.norm(q, axis=1, keepdims=True)
-    w, x, y, z = q.T
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], axis=-1),
-        np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], axis=-1),
-        np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], axis=-1),
-    ], axis=1)
 
 
 def slerp_wxyz(q0: np.ndarray, q1: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -70,19 +60,15 @@ class _Edge:
 
     def at(self, t_s: np.ndarray, child: str, tolerance_s: float) -> np.ndarray:
         """T_parent_child (m, 4, 4) at times t (m,)."""
-        m = t_s.size
-        T = np.tile(np.eye(4), (m, 1, 1))
-        if self.static:
-            T[:, :3, :3] = quat_wxyz_to_matrices(self.q_wxyz[:1])[0]
-            T[:, :3, 3] = self.p_m[0]
-            return T
+        T = np.tile(np.eye(4), (t_s.size, 1, 1))
         s = self.stamps_s
-        lo, hi = float(t_s.min()), float(t_s.max())
-        if lo < s[0] - tolerance_s or hi > s[-1] + tolerance_s:
-            raise TransformError(f"{self.parent} -> {child}: lookup at t = {lo:.3f}..{hi:.3f} s outside its "
-                                 f"stamps {s[0]:.3f}..{s[-1]:.3f} s (extrapolation)")
-        if s.size == 1:
-            T[:, :3, :3] = quat_wxyz_to_matrices(self.q_wxyz)[0]
+        if not self.static:
+            lo, hi = float(t_s.min()), float(t_s.max())
+            if lo < s[0] - tolerance_s or hi > s[-1] + tolerance_s:
+                raise TransformError(f"{self.parent} -> {child}: lookup at t = {lo:.3f}..{hi:.3f} s outside its "
+                                     f"stamps {s[0]:.3f}..{s[-1]:.3f} s (extrapolation)")
+        if s.size <= 1:  # static, or one sample: the same transform at every t
+            T[:, :3, :3] = quat_wxyz_to_matrices(self.q_wxyz[:1])[0]
             T[:, :3, 3] = self.p_m[0]
             return T
         k = np.clip(np.searchsorted(s, t_s, side="right") - 1, 0, s.size - 2)

@@ -21,7 +21,7 @@ _LOOK = "sdlrun.tasks.grasp_look.observe"
 _TARGETS = "sdlrun.tasks.grasp.GraspTrial.targets"
 _GRASP = "sdlrun.tasks.grasp.GraspTrial.grasp"
 _PLAN = "sdlrun.tasks.grasp_outputs.plan_metrics"
-_TIMING = "sdlrun.planning.timing.parameterise"
+_TIMING = "sdlrun.planning.timing.parameterise"  # and peak_jerk_rad_s3 on the reference's samples
 _HOLD = "sdlrun.tasks.hold.deviation_metrics"
 _NO_PULSE = "no force pulse was felt in the interaction phases (no window to score)"
 

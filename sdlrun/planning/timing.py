@@ -25,7 +25,8 @@ import numpy as np
 from sdlrun.choices import TimingMethod
 from sdlrun.core.joint_trajectory import JointTrajectory
 
-__all__ = ["GRID", "LIMIT_SCALE", "SplineTrajectory", "TimedPath", "parameterise", "planned_jerk_rad_s3"]
+__all__ = ["GRID", "LIMIT_SCALE", "SplineTrajectory", "TimedPath", "parameterise", "peak_jerk_rad_s3",
+           "planned_jerk_rad_s3"]
 
 GRID = 200
 LIMIT_SCALE = 0.995
@@ -97,12 +98,16 @@ def parameterise(waypoints: np.ndarray, vmax: np.ndarray, amax: np.ndarray, meth
     return TimedPath(spline, TimingMethod.TOPPRA)
 
 
+def peak_jerk_rad_s3(qdd_rad_s2: np.ndarray, period_s: float) -> float:
+    """The largest joint jerk (rad/s³) of joint accelerations (n, 6) sampled every ``period_s``, by
+    finite differences; a bang-bang profile gives Δq̈ / period."""
+    qdd = np.asarray(qdd_rad_s2, float)
+    return float(np.max(np.abs(np.diff(qdd, axis=0))) / period_s) if len(qdd) >= 3 else 0.0
+
+
 def planned_jerk_rad_s3(trajectory, rate_hz: float) -> float:
-    """The largest joint jerk (rad/s³) of the planned motion, by finite differences of q̈ sampled at
-    the control rate (what the controller is fed); a bang-bang profile gives ~Δq̈ · rate."""
+    """:func:`peak_jerk_rad_s3` of the planned motion sampled at the control rate (what the controller
+    is fed; :class:`~sdlrun.control.reference.JointPathReference` keeps the same samples as ``qdd``)."""
     T = 1.0 / rate_hz
     n = int(np.ceil(trajectory.duration_s * rate_hz)) + 1
-    if n < 3:
-        return 0.0
-    qdd = np.array([trajectory.sample(k * T)[2] for k in range(n)])
-    return float(np.max(np.abs(np.diff(qdd, axis=0))) / T)
+    return peak_jerk_rad_s3(np.array([trajectory.sample(k * T)[2] for k in range(n)]), T)

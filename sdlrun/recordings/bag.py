@@ -16,12 +16,12 @@ from pathlib import Path
 import numpy as np
 
 from sdlrun.core.tf_tree import TransformBuffer, TransformError
-from sdlrun.recordings.streams import RecordingError, Series, Streams
+from sdlrun.recordings.streams import BAG_SUFFIXES, RecordingError, Series, Streams
 from sdlrun.robot.ur5e import ARM_JOINTS
 
-__all__ = ["BAG_SUFFIXES", "MAX_MESSAGES", "Topics", "read_bag", "require_rosbags"]
+__all__ = ["BAG_SUFFIXES", "MAX_MESSAGES", "Topics", "bag_messages", "header_stamp_ns", "open_bag", "read_bag",
+           "require_rosbags"]
 
-BAG_SUFFIXES = (".mcap", ".db3", ".bag")
 #: messages read per topic, at most (a 10-minute recording at 1 kHz is 600 000)
 MAX_MESSAGES = 2_000_000
 
@@ -53,19 +53,43 @@ def require_rosbags() -> None:
         raise RecordingError(["ROS bags need rosbags: pip install 'sdlrun[ros]'"]) from None
 
 
-def _stamp_ns(msg, logtime_ns: int) -> int:
+def header_stamp_ns(msg, logtime_ns: int = 0) -> int:
+    """A message's header stamp (ns); ``logtime_ns`` (the bag's receive time) where it is zero."""
     st = msg.header.stamp
     ns = int(st.sec) * 1_000_000_000 + int(getattr(st, "nanosec", getattr(st, "nsec", 0)))
     return ns if ns > 0 else int(logtime_ns)
 
 
-def _open(path: Path):
+def open_bag(path: Path):
+    """An open ``rosbags`` AnyReader of ``path``; :class:`RecordingError` naming the file when it
+    cannot be opened (rosbags, mcap, sqlite and zstd each raise their own errors for a damaged file)."""
+    require_rosbags()
     from rosbags.highlevel import AnyReader
     from rosbags.typesys import Stores, get_typestore
 
-    reader = AnyReader([path], default_typestore=get_typestore(Stores.ROS2_HUMBLE))
-    reader.open()
+    try:
+        reader = AnyReader([Path(path)], default_typestore=get_typestore(Stores.ROS2_HUMBLE))
+        reader.open()
+    except Exception as e:  # noqa: BLE001 - any reader error is a damaged or foreign file
+        raise RecordingError([f"{path}: not a readable bag, or truncated ({type(e).__name__}: {str(e)[:160]})"]
+                             ) from None
     return reader
+
+
+def bag_messages(reader, connections, source: str):
+    """(topic, deserialised message, receive time ns) of ``connections`` in time order; a chunk that
+    does not read or a message that does not decode as its type is :class:`RecordingError` naming
+    ``source`` (errors raised by the caller's loop body pass through untouched)."""
+    it = reader.messages(connections=connections)
+    while True:
+        try:
+            c, t_log, raw = next(it)
+            msg = reader.deserialize(raw, c.msgtype)
+        except StopIteration:
+            return
+        except Exception as e:  # noqa: BLE001 - a truncated chunk, a message that does not decode
+            raise RecordingError([f"{source}: damaged or truncated ({type(e).__name__}: {str(e)[:160]})"]) from None
+        yield c.topic, msg, t_log
 
 
 class _Collect:
@@ -82,18 +106,19 @@ class _Collect:
         t = self.topics
         if topic == t.wrench:
             f = msg.wrench.force
-            self.wrench.append((_stamp_ns(msg, t_log), (f.x, f.y, f.z), msg.header.frame_id))
+            self.wrench.append((header_stamp_ns(msg, t_log), (f.x, f.y, f.z), msg.header.frame_id))
         if topic in (t.tf, t.tf_static):
             for tr in msg.transforms:
                 key = (tr.header.frame_id.lstrip("/"), tr.child_frame_id.lstrip("/"), topic == t.tf_static)
                 p, q = tr.transform.translation, tr.transform.rotation
-                self.tf.setdefault(key, []).append((_stamp_ns(tr, t_log), (p.x, p.y, p.z), (q.w, q.x, q.y, q.z)))
+                self.tf.setdefault(key, []).append((header_stamp_ns(tr, t_log), (p.x, p.y, p.z),
+                                                    (q.w, q.x, q.y, q.z)))
         if topic in (t.pose, t.reference):
             p = msg.pose.position if hasattr(msg, "pose") else msg.point
-            self.pose.setdefault(topic, []).append((_stamp_ns(msg, t_log), (p.x, p.y, p.z),
+            self.pose.setdefault(topic, []).append((header_stamp_ns(msg, t_log), (p.x, p.y, p.z),
                                                     msg.header.frame_id.lstrip("/")))
         if topic == t.joint_states:
-            self.joints.append((_stamp_ns(msg, t_log), list(msg.name), list(msg.position), list(msg.velocity),
+            self.joints.append((header_stamp_ns(msg, t_log), list(msg.name), list(msg.position), list(msg.velocity),
                                 list(msg.effort)))
 
 
@@ -146,20 +171,11 @@ def read_bag(path: Path, topics: Topics) -> Streams:
     """The :class:`Streams` of a bag (module docstring); raises :class:`RecordingError` naming the
     file and topic for a file that cannot be read, a missing topic, a wrong type or bad transforms."""
     source = str(path)
-    require_rosbags()
+    reader = open_bag(path)
     try:
-        reader = _open(path)
-    except Exception as e:  # rosbags, mcap, sqlite and zstd each raise their own errors for a damaged file
-        raise RecordingError([f"{source}: not a readable bag, or truncated ({type(e).__name__}: {str(e)[:160]})"]
-                             ) from None
-    try:
-        conns = _check_topics(source, reader, topics)
         got = _Collect(topics)
-        try:
-            for c, t_log, raw in reader.messages(connections=conns):
-                got.take(c.topic, reader.deserialize(raw, c.msgtype), t_log)
-        except Exception as e:  # a truncated chunk, a message that does not decode as its type
-            raise RecordingError([f"{source}: damaged or truncated ({type(e).__name__}: {str(e)[:160]})"]) from None
+        for topic, msg, t_log in bag_messages(reader, _check_topics(source, reader, topics), source):
+            got.take(topic, msg, t_log)
         duration_s = reader.duration * 1e-9
     finally:
         reader.close()

@@ -20,7 +20,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from sdlrun.recordings.bag import _open, require_rosbags
+from sdlrun.recordings.bag import bag_messages, header_stamp_ns, open_bag
 from sdlrun.recordings.streams import RecordingError, recording_kind
 from sdlrun.vision.recorded import RecordedFrame
 
@@ -40,10 +40,6 @@ class CameraTopics:
     depth: str = "/camera/aligned_depth_to_color/image_raw"
     info: str = "/camera/color/camera_info"
     max_skew_s: float = 0.02
-
-
-def _stamp(msg) -> int:
-    return int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
 
 
 def _color(msg, where: str) -> np.ndarray:
@@ -99,17 +95,16 @@ class BagFrames:
         need = Counter(want_color.values())  # colour images still to come per depth image
         colors: dict[int, np.ndarray] = {}
         depths: dict[int, np.ndarray] = {}
-        reader = _open(self.path)
+        reader = open_bag(self.path)
         try:
             conns = [c for c in reader.connections if c.topic in (self.topics.color, self.topics.depth)]
             k = 0
-            for c, _, raw in reader.messages(connections=conns):
-                msg = reader.deserialize(raw, c.msgtype)
-                s = _stamp(msg)
-                if c.topic == self.topics.color and s in want_color and s not in colors:
-                    colors[s] = _color(msg, f"{self.path}: {c.topic}")
-                elif c.topic == self.topics.depth and need.get(s, 0) > 0:
-                    depths[s] = _depth(msg, f"{self.path}: {c.topic}")
+            for topic, msg, _ in bag_messages(reader, conns, str(self.path)):
+                s = header_stamp_ns(msg)
+                if topic == self.topics.color and s in want_color and s not in colors:
+                    colors[s] = _color(msg, f"{self.path}: {topic}")
+                elif topic == self.topics.depth and need.get(s, 0) > 0:
+                    depths[s] = _depth(msg, f"{self.path}: {topic}")
                 for cs in sorted(cs for cs in colors if want_color[cs] in depths):
                     ds = want_color.pop(cs)
                     yield RecordedFrame(k, colors.pop(cs), depths[ds], self.K, True, None)
@@ -124,15 +119,10 @@ class BagFrames:
 def index_bag_frames(path: Path, topics: CameraTopics = CameraTopics()) -> BagFrames:
     """Check a bag of RGB-D frames (module docstring); raises :class:`RecordingError` naming the
     file and topic."""
-    require_rosbags()
     src = str(path)
     if recording_kind(Path(path)) != "bag":
         raise RecordingError([f"{src}: not a ROS bag (.mcap, .db3, .bag or a bag directory)"])
-    try:
-        reader = _open(Path(path))
-    except Exception as e:  # rosbags, mcap, sqlite each raise their own errors for a damaged file
-        raise RecordingError([f"{src}: not a readable bag, or truncated ({type(e).__name__}: {str(e)[:160]})"]
-                             ) from None
+    reader = open_bag(Path(path))
     try:
         by_topic = {c.topic: c for c in reader.connections}
         known = ", ".join(sorted(by_topic)[:12]) or "none"
@@ -147,23 +137,17 @@ def index_bag_frames(path: Path, topics: CameraTopics = CameraTopics()) -> BagFr
         if problems:
             raise RecordingError(problems)
         info, color_st, depth_st, shapes = None, [], [], set()
-        try:
-            for c, _, raw in reader.messages(connections=[by_topic[t] for t in (topics.color, topics.depth,
-                                                                                  topics.info)]):
-                msg = reader.deserialize(raw, c.msgtype)
-                where = f"{src}: {c.topic}"
-                if c.topic == topics.info and info is None:
-                    info = msg
-                elif c.topic == topics.color:
-                    color_st.append(_stamp(msg))
-                    shapes.add(_color(msg, where).shape[:2])
-                elif c.topic == topics.depth:
-                    depth_st.append(_stamp(msg))
-                    shapes.add(_depth(msg, where).shape[:2])
-        except RecordingError:
-            raise
-        except Exception as e:  # a truncated chunk, a message that does not decode as its type
-            raise RecordingError([f"{src}: damaged or truncated ({type(e).__name__}: {str(e)[:160]})"]) from None
+        conns = [by_topic[t] for t in (topics.color, topics.depth, topics.info)]
+        for topic, msg, _ in bag_messages(reader, conns, src):
+            where = f"{src}: {topic}"
+            if topic == topics.info and info is None:
+                info = msg
+            elif topic == topics.color:
+                color_st.append(header_stamp_ns(msg))
+                shapes.add(_color(msg, where).shape[:2])
+            elif topic == topics.depth:
+                depth_st.append(header_stamp_ns(msg))
+                shapes.add(_depth(msg, where).shape[:2])
     finally:
         reader.close()
     if info is None:

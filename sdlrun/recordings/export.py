@@ -83,7 +83,8 @@ def _inputs(run_dir: Path, trial: int):
 
 
 def _camera(tdir: Path):
-    """Each look's (t_s, rgb, depth_m, K, width, height) from trials/NNNN/camera, [] without one."""
+    """Each look's (execution clock t_s, :class:`~sdlrun.vision.recorded.RecordedFrame`) from
+    trials/NNNN/camera, [] without one."""
     from sdlrun.vision.recorded import RecordedInputError, read_recorded
 
     root = tdir / "camera"
@@ -107,6 +108,7 @@ def export_mcap(run_dir: Path, out: Path, trial: int = 0) -> ExportResult:
     from sdlrun.robot.model import ArmModel
     from sdlrun.robot.ur5e import ARM_JOINTS, TCP_LINK, TOOL0_LINK
     from sdlrun.tasks.grasp_setup import T_tool0_cam
+    from sdlrun.tasks.registry import task_spec
 
     require_rosbags()
     run_dir, out = Path(run_dir), Path(out)
@@ -122,12 +124,13 @@ def export_mcap(run_dir: Path, out: Path, trial: int = 0) -> ExportResult:
     arm = ArmModel(build_robot_urdf(gripper_spec(exp)))
     T_tool0_tcp = arm.T_tool0_frame(TCP_LINK)
     cams = _camera(tdir)
-    note = "" if cams or exp.task != "grasp" else \
+    grasps = task_spec(exp.task).grasps
+    note = "" if cams or not grasps else \
         "no camera images: the run kept no frames (output.camera_frames: true keeps them)"
     stamps = t0 + np.round(log.t_s * 1e9).astype(np.int64)
     with McapWriter(out) as w:
         static = [(TOOL0_LINK, TCP_LINK, T_tool0_tcp[:3, 3], quaternion_wxyz(T_tool0_tcp[:3, :3]))]
-        if exp.task == "grasp":
+        if grasps:
             Tc = T_tool0_cam(exp)
             static.append((TOOL0_LINK, CAMERA_FRAME, Tc[:3, 3], quaternion_wxyz(Tc[:3, :3])))
         _scene(w, tdir, int(stamps[0]) if stamps.size else t0, static)

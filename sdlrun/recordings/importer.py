@@ -85,8 +85,8 @@ def _sha256(path: Path) -> str | None:
 
 def import_recordings(config, overrides: Sequence[str], recordings: Sequence[Path], options: ImportOptions,
                       out: Path | None = None, echo: Callable[[str], None] | None = None, plots: bool = True):
-    """Score ``recordings`` (one trial each) into a run directory; the
-    :class:`~sdlrun.campaign.run_summary.RunSummary`. Raises :class:`RecordingError` or
+    """Score ``recordings`` (one trial each) into a run directory; its
+    :class:`~sdlrun.campaign.run_summary.RunSummary` and the experiment as resolved. Raises :class:`RecordingError` or
     :class:`~sdlrun.experiment.loader.ConfigError` before anything is written."""
     from sdlrun.campaign.runner import finish_run
     from sdlrun.campaign.trial import fresh_trial_dir, trial_dir, write_result
@@ -129,4 +129,4 @@ def import_recordings(config, overrides: Sequence[str], recordings: Sequence[Pat
                                  {"source": provenance[i]["file"]}), tdir)
         if echo:
             echo(f"trial {i}: {provenance[i]['file']}: {len(log)} samples over {log.t_s[-1]:.2f} s, {outcome}")
-    return finish_run(run, exp, echo)
+    return finish_run(run, exp, echo), exp

@@ -16,7 +16,11 @@ import numpy as np
 from sdlrun.core.tf_tree import TransformBuffer
 from sdlrun.errors import InputProblems
 
-__all__ = ["MAX_GAP_PERIODS", "RecordingError", "Series", "Streams", "check_stamps", "recording_kind"]
+__all__ = ["BAG_SUFFIXES", "MAX_GAP_PERIODS", "RecordingError", "Series", "Streams", "check_stamps",
+           "recording_kind"]
+
+#: the file suffixes of a bag: MCAP and SQLite 3 (ROS 2), ROS 1
+BAG_SUFFIXES = (".mcap", ".db3", ".bag")
 
 #: a gap longer than this many median periods of a stream is refused
 MAX_GAP_PERIODS = 5.0
@@ -36,9 +40,6 @@ class Series:
     values: np.ndarray
     frame: str = ""
 
-    def __len__(self) -> int:
-        return int(self.t_s.size)
-
 
 @dataclass
 class Streams:
@@ -55,7 +56,7 @@ class Streams:
     provenance: dict = field(default_factory=dict)
 
 
-def recording_kind(path: Path, suffixes: tuple[str, ...] = (".mcap", ".db3", ".bag")) -> str:
+def recording_kind(path: Path) -> str:
     """'bag' or 'csv' by what ``path`` is; raises :class:`RecordingError` for what cannot be a
     recording. Only ``stat`` is called: a FIFO or device is refused, never opened (no hang)."""
     try:
@@ -68,7 +69,7 @@ def recording_kind(path: Path, suffixes: tuple[str, ...] = (".mcap", ".db3", ".b
         raise RecordingError([f"{path}: a directory without metadata.yaml (not a ROS 2 bag)"])
     if not stat.S_ISREG(st.st_mode):
         raise RecordingError([f"{path}: not a regular file (a FIFO, device or socket is never read)"])
-    if path.suffix.lower() in suffixes:
+    if path.suffix.lower() in BAG_SUFFIXES:
         return "bag"
     if path.suffix.lower() == ".csv":
         return "csv"

@@ -114,16 +114,16 @@ def recording_log(st: Streams, frames: Frames) -> ControlLog:
         raise RecordingError(problems)
     t = _grid(st, frames, required)
     F = _in_base(st, st.wrench, frames, t, point=False) * (-1.0 if frames.reaction else 1.0)
-    dt = float(t[1] - t[0])
+    push = push_estimate(F, float(t[1] - t[0]), frames.push_filter_hz)
     if frames.tare_s > 0:
         tare = t - t[0] < frames.tare_s
-        smooth = push_estimate(F, dt, frames.push_filter_hz)[tare]
-        spread = float(np.linalg.norm(smooth.max(axis=0) - smooth.min(axis=0)))  # peak to peak
+        spread = float(np.linalg.norm(push[tare].max(axis=0) - push[tare].min(axis=0)))  # peak to peak
         if spread > frames.force_threshold_N:
             raise RecordingError([f"{st.source}: {st.wrench.topic}: the force varies by {spread:.2f} N (peak to peak) "
                                   f"within the tare window (the first {frames.tare_s:g} s, whose mean is taken as "
                                   "zero): a push there? give --tare-s 0 or a shorter one"])
-        F = F - F[tare].mean(axis=0)
+        bias = F[tare].mean(axis=0)
+        F, push = F - bias, push - bias  # the filter is linear with unit DC gain: tare before or after alike
     if st.pose is not None:
         x = _in_base(st, st.pose, frames, t, point=True)
     else:
@@ -135,7 +135,7 @@ def recording_log(st: Streams, frames: Frames) -> ControlLog:
     log.t_s[:] = t - t[0]
     log.x[:] = x
     log.f_meas[:] = F  # a recording has one force: what the sensor measured (the controller's input)
-    log.f_ext[:] = push_estimate(F, dt, frames.push_filter_hz)
+    log.f_ext[:] = push
     if st.reference is not None:
         log.x_d[:] = _in_base(st, st.reference, frames, t, point=True)
     else:

@@ -41,7 +41,7 @@ from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.planning.ik import solve_ik
 from sdlrun.planning.rrt import plan_isolated, plan_with_restarts
 from sdlrun.planning.scene import CollisionScene
-from sdlrun.planning.timing import parameterise, planned_jerk_rad_s3
+from sdlrun.planning.timing import parameterise, peak_jerk_rad_s3
 from sdlrun.robot.model import ArmModel
 from sdlrun.sim.book import cover_template
 from sdlrun.sim.distractors import add_static_box, place_distractors
@@ -159,10 +159,11 @@ class GraspTrial:
         vmax = np.asarray(self.exp.robot.joint_velocity_limits_rad_s) * p.velocity_scale
         timed = parameterise(res.waypoints, vmax, np.full(6, p.acceleration_rad_s2), p.timing, scene,
                              p.recheck_resolution_rad)
+        ref = JointPathReference(timed.trajectory, self.arm, self.settings.rate_hz)
         self.files.timings.append({"method": str(timed.method), "note": timed.note,
                                    "duration_s": timed.trajectory.duration_s,
-                                   "jerk_rad_s3": planned_jerk_rad_s3(timed.trajectory, self.settings.rate_hz)})
-        return JointPathReference(timed.trajectory, self.arm, self.settings.rate_hz)
+                                   "jerk_rad_s3": peak_jerk_rad_s3(ref.qdd, ref.T)})
+        return ref
 
     def _compare(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray, seed: int, problem: int) -> None:
         """``planner.compare``: each listed planner on this problem (one search each, the same seed and

@@ -29,9 +29,11 @@ __all__ = ["is_bag", "run_recorded_eval"]
 
 def is_bag(path: Path) -> bool:
     """A ROS bag (a .mcap, .db3 or .bag file, or a directory with metadata.yaml), not a frames directory."""
+    from sdlrun.recordings.streams import BAG_SUFFIXES
+
     path = Path(path)
     return (path.is_dir() and (path / "metadata.yaml").is_file()) or \
-        (not path.is_dir() and path.suffix.lower() in (".mcap", ".db3", ".bag"))
+        (not path.is_dir() and path.suffix.lower() in BAG_SUFFIXES)
 
 
 def evaluate_recorded(exp: Experiment, frames: RecordedSet, overlay_dir: Path | None = None) -> pd.DataFrame:
@@ -64,7 +66,8 @@ def run_recorded_eval(exp: Experiment, root: Path, out: Path, allow_absolute: bo
     """Evaluate a recorded-frames directory, or a ROS bag of RGB-D frames
     (:mod:`sdlrun.recordings.bag_frames`; ``camera_topics`` its topics). The input is checked whole
     before the run directory exists."""
-    if is_bag(root):
+    bag = is_bag(root)
+    if bag:
         from sdlrun.recordings.bag_frames import CameraTopics, index_bag_frames
 
         frames = index_bag_frames(root, camera_topics or CameraTopics())
@@ -76,7 +79,7 @@ def run_recorded_eval(exp: Experiment, root: Path, out: Path, allow_absolute: bo
     summary = summarise(table)
     write_csv_atomic(run.path / "summary.csv", summary)
     extra = {"frames": len(table), "recorded_dir": str(root)}
-    if is_bag(root):
+    if bag:
         extra["recorded_bag"] = {"topics": vars(frames.topics), "unpaired_color_images": frames.unpaired}
     run.write_manifest(complete=True, extra=extra)
     return run.path, summary
