@@ -151,11 +151,8 @@ class Engine(StrEnum):
     """The physics engine a simulated trial runs in (``sim.engine``; docs/engines.md)."""
 
     PYBULLET = "pybullet"  #: Bullet through PyBullet (every task)
-    MUJOCO = "mujoco"  #: MuJoCo (task hold, PID mode; the grasp and contact scenes are not built yet)
+    MUJOCO = "mujoco"  #: MuJoCo (every task; no viewer)
 
-
-#: the tasks each engine runs
-ENGINE_TASKS = {Engine.PYBULLET: ("hold", "grasp", "contact"), Engine.MUJOCO: ("hold",)}
 
 
 class DepthProfile(StrEnum):

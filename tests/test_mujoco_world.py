@@ -111,13 +111,23 @@ def test_a_report_puts_the_engines_side_by_side(hold_pair, runner, tmp_path):
     assert "smoke_hold_step (sim.engine=mujoco)" in md and "smoke_hold_step (sim.engine=pybullet)" in md
 
 
-@pytest.mark.parametrize("sets, needle", [
-    (["task=grasp"], "sim.engine: mujoco runs task hold, not task: grasp"),
-    (["controller.mode=ideal"], "sim.engine: mujoco runs controller.mode: pid without sim.gui"),
-])
-def test_what_the_mujoco_world_does_not_run_yet_is_refused_at_validation(runner, sets, needle):
-    res = runner.invoke(app, ["validate", HOLD, "--set", "sim.engine=mujoco", *[f"--set={s}" for s in sets]])
-    assert res.exit_code == 2 and needle in res.output, res.output
+def test_what_the_mujoco_world_does_not_have_is_refused_at_validation(runner):
+    res = runner.invoke(app, ["validate", HOLD, "--set", "sim.engine=mujoco", "--set", "sim.gui=true"])
+    assert res.exit_code == 2 and "sim.gui: sim.engine: mujoco has no viewer here (run without sim.gui)" in res.output
+
+
+def test_the_ideal_velocity_servo_in_mujoco_matches_the_closed_form_and_pybullet(runner, tmp_path):
+    """controller.mode: ideal (a velocity servo reaching q̇* each step within the torque limits)."""
+    rows = {}
+    for engine in ("pybullet", "mujoco"):
+        res = runner.invoke(app, ["simulate", HOLD, "--out", str(tmp_path / engine), *FAST, "--set",
+                                  f"sim.engine={engine}", "--set", "controller.mode=ideal"])
+        assert res.exit_code == 0, res.output
+        rows[engine] = pd.read_csv(tmp_path / engine / "metrics.csv").iloc[0]
+    mj, pb = rows["mujoco"], rows["pybullet"]
+    assert mj.outcome == "ok" and mj.model_rmse_pct_of_peak < 1.0
+    assert mj.max_deviation_cm == pytest.approx(pb.max_deviation_cm, rel=0.01)
+    assert mj.force_tracking_rmse_N == pytest.approx(pb.force_tracking_rmse_N, rel=0.05)
 
 
 def test_a_mujoco_run_is_the_same_on_ray_and_after_a_killed_run_is_resumed(hold_pair, runner, tmp_path):

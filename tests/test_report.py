@@ -233,15 +233,26 @@ def test_failure_taxonomy_counts_outcomes_and_groups_reasons_by_pattern():
                       "reason": ["book lifted and held", "measured force 61.2 N > 60 N at t = 6.7 s (close)",
                                  "measured force 75.0 N > 60 N at t = 2.1 s (close)",
                                  "look 1: too few matches (3 < 15)", "book lifted and held"]})
-    runs = [SimpleNamespace(exp=SimpleNamespace(name="hard"), metrics=m, path=Path("/runs/a"))]
+    def exp(name, engine="pybullet"):
+        return SimpleNamespace(name=name, sim=SimpleNamespace(engine=engine))
+
+    runs = [SimpleNamespace(exp=exp("hard"), metrics=m, path=Path("/runs/a"))]
     counts = outcome_counts(runs)
     assert counts.loc["hard"].to_dict() == {"success": 2, "protective_stop": 2, "no_detection": 1, "total": 5}
     f = failure_table(runs)
     assert list(f.trials) == [2, 1] and list(f.outcome) == ["protective_stop", "no_detection"]
     assert f.pattern[0] == "measured force # N > # N at t = # s (close)" and f.share_pct[0] == 40.0
     assert f.example_trial[0] == 1 and f.example_run[0] == "/runs/a"
-    assert failure_table([SimpleNamespace(exp=SimpleNamespace(name="ok"), metrics=m[m.outcome == "success"],
+    assert failure_table([SimpleNamespace(exp=exp("ok"), metrics=m[m.outcome == "success"],
                                           path=Path("/r"))]).empty
+    # the same experiment in two engines is never pooled: each is named with its engine
+    both = runs + [SimpleNamespace(exp=exp("hard", "mujoco"), metrics=m.iloc[:2], path=Path("/runs/b"))]
+    counts = outcome_counts(both)
+    assert list(counts.index) == ["hard (pybullet)", "hard (mujoco)"]
+    assert counts.loc["hard (mujoco)"].to_dict() == {"success": 1, "protective_stop": 1, "no_detection": 0,
+                                                     "total": 2}
+    f = failure_table(both)
+    assert f[f.experiment == "hard (mujoco)"].share_pct.tolist() == [50.0]
 
 
 def test_table2_says_how_many_interacting_trials_lack_a_settling_time(tmp_path):

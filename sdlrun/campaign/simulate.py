@@ -21,6 +21,7 @@ from sdlrun.errors import InputProblems
 from sdlrun.experiment.loader import ConfigError, experiment_from
 from sdlrun.experiment.schema import Experiment
 from sdlrun.rundir.directory import read_manifest
+from sdlrun.tasks.registry import task_spec
 
 __all__ = ["ExecutorUnavailable", "Plan", "SimulateOptions", "flag_overrides", "plan", "run"]
 
@@ -80,6 +81,17 @@ def _resumed(resume: Path, options: SimulateOptions, has_config: bool) -> tuple[
     return config, ()
 
 
+def _check_renderer(exps: list[Experiment]) -> None:
+    """A grasp trial in MuJoCo renders its eye-in-hand frame with MuJoCo: where no OpenGL platform
+    loads, a MuJoCo renderer aborts the process, so that is probed (in a child) before anything runs."""
+    if any(str(e.sim.engine) == "mujoco" and task_spec(e.task).grasps for e in exps):
+        from sdlrun.sim.mujoco_import import rendering_problem
+
+        why = rendering_problem()
+        if why:
+            raise InputProblems([f"sim.engine: mujoco: {why}"])
+
+
 def plan(config: str | Path | Experiment | dict | None, options: SimulateOptions) -> Plan:
     """Check everything before anything runs: the config (or the resumed run's), the sweep, MLflow."""
     sweep, out = tuple(options.sweep), options.out
@@ -93,6 +105,7 @@ def plan(config: str | Path | Experiment | dict | None, options: SimulateOptions
         else []
     if not points and exp.sweep is not None:
         raise ConfigError(["sweep: a sweep needs its config as a YAML path (each point is loaded from it)"])
+    _check_renderer([exp, *(p.exp for p in points)])
     if Executor(options.executor) is Executor.RAY:
         from sdlrun.campaign.executors import check_ray
 

@@ -16,7 +16,6 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field, field_validat
 
 from sdlrun.choices import (
     COVER_PHOTOS,
-    ENGINE_TASKS,
     CameraMount,
     ContactSurface,
     ControlMode,
@@ -692,8 +691,8 @@ class ForcePulse(_Model):
 class SimConfig(_Model):
     """The physics engine and its stepping."""
 
-    engine: Engine = Field(Engine.PYBULLET, description="physics engine: pybullet (every task) or mujoco (task "
-                           "hold, controller.mode pid; pip install 'sdlrun[mujoco]'); docs/engines.md")
+    engine: Engine = Field(Engine.PYBULLET, description="physics engine: pybullet or mujoco (every task, no "
+                           "viewer; pip install 'sdlrun[mujoco]'); docs/engines.md")
     dt_s: float = Field(0.002, ge=1e-5, le=0.05, description="physics step (s); 1/dt_s must be a multiple of rate_hz")
     max_duration_s: PosFloat = Field(10.0, le=3600.0, description="simulated time of a trial after the settle phase "
                                      "(s; every task stops there)")
@@ -890,12 +889,8 @@ class Experiment(_Model):
                     ("forces", i, "duration_s"),
                     f"pulse ends at {p.end_s:g} s, after sim.max_duration_s = {self.sim.max_duration_s:g} s",
                 )
-        engine = self.sim.engine
-        if self.task not in ENGINE_TASKS[engine]:
-            raise LocatedError(("sim", "engine"), f"{engine} runs task {' or '.join(ENGINE_TASKS[engine])}, not "
-                               f"task: {self.task} (its scene is not built in {engine} yet)")
-        if engine is Engine.MUJOCO and (self.controller.mode is not ControlMode.PID or self.sim.gui):
-            raise LocatedError(("sim", "engine"), "mujoco runs controller.mode: pid without sim.gui")
+        if self.sim.engine is Engine.MUJOCO and self.sim.gui:
+            raise LocatedError(("sim", "gui"), "sim.engine: mujoco has no viewer here (run without sim.gui)")
         if self.task is Task.CONTACT and self.contact.duration_s > self.sim.max_duration_s + 1e-9:
             raise LocatedError(("contact", "press_s"), f"approach_s + press_s + retract_s = {self.contact.duration_s:g}"
                                f" s exceeds sim.max_duration_s = {self.sim.max_duration_s:g} s")

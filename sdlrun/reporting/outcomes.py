@@ -14,7 +14,7 @@ import pandas as pd
 
 from sdlrun.choices import Outcome
 
-__all__ = ["FAILURE_COLUMNS", "failure_table", "outcome_counts", "reason_pattern"]
+__all__ = ["FAILURE_COLUMNS", "experiment_labels", "failure_table", "outcome_counts", "reason_pattern"]
 
 FAILURE_COLUMNS = ("experiment", "outcome", "pattern", "trials", "share_pct", "example_run", "example_trial",
                    "example_reason")
@@ -26,12 +26,21 @@ def reason_pattern(reason: str) -> str:
     return _NUMBER.sub("#", str(reason)).strip()
 
 
+def experiment_labels(sims) -> list[str]:
+    """Each run's experiment as the outcome tables name it: its name, with its engine when runs of
+    that name ran in more than one engine (``bench_hard (mujoco)``), so engines are never pooled."""
+    engines: dict[str, set[str]] = {}
+    for r in sims:
+        engines.setdefault(r.exp.name, set()).add(str(r.exp.sim.engine))
+    return [f"{r.exp.name} ({r.exp.sim.engine})" if len(engines[r.exp.name]) > 1 else r.exp.name for r in sims]
+
+
 def outcome_counts(sims) -> pd.DataFrame:
     """experiment × outcome trial counts (rows: experiments in order; columns: outcomes seen, total)."""
     rows = []
-    for r in sims:
+    for r, name in zip(sims, experiment_labels(sims), strict=True):
         for o in r.metrics["outcome"].astype(str):
-            rows.append((r.exp.name, o))
+            rows.append((name, o))
     if not rows:
         return pd.DataFrame()
     df = pd.DataFrame(rows, columns=["experiment", "outcome"])
@@ -44,13 +53,13 @@ def failure_table(sims, top: int = 8) -> pd.DataFrame:
     """The ``top`` most frequent (experiment, outcome, pattern) of failed trials, most frequent first
     (ties: experiment, outcome, pattern in order), with each one's share of its experiment's trials."""
     rows, totals = [], {}
-    for r in sims:
+    for r, name in zip(sims, experiment_labels(sims), strict=True):
         m = r.metrics
-        totals[r.exp.name] = totals.get(r.exp.name, 0) + len(m)
+        totals[name] = totals.get(name, 0) + len(m)
         for t, o, why in zip(m["trial"], m["outcome"].astype(str), m.get("reason", pd.Series([""] * len(m))),
                              strict=True):
             if not Outcome(o).completed:
-                rows.append((r.exp.name, o, reason_pattern(why), str(r.path), int(t), str(why)))
+                rows.append((name, o, reason_pattern(why), str(r.path), int(t), str(why)))
     if not rows:
         return pd.DataFrame(columns=list(FAILURE_COLUMNS))
     df = pd.DataFrame(rows, columns=["experiment", "outcome", "pattern", "example_run", "example_trial",

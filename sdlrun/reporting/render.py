@@ -14,9 +14,9 @@ from markdown_it import MarkdownIt
 
 from sdlrun.core.numbers import fmt_like
 from sdlrun.reporting.contact import contact_lines, stability_lines, stability_map_figure
+from sdlrun.reporting.engines import engine_of, engine_sections
 from sdlrun.reporting.figures import interaction_figure, path3d_figure, sweep_figure, vision_figure
 from sdlrun.reporting.grouping import (
-    engine_families,
     group_runs,
     recording_label,
     sensing_families,
@@ -24,6 +24,7 @@ from sdlrun.reporting.grouping import (
     table1_splits,
 )
 from sdlrun.reporting.latex import report_tex
+from sdlrun.reporting.markdown import md_table, side_by_side
 from sdlrun.reporting.outcomes import failure_table, outcome_counts
 from sdlrun.reporting.pairs import pair_figures, pairs_lines
 from sdlrun.reporting.physics import paper_vs_physics
@@ -50,22 +51,10 @@ _STYLE = ("body{font-family:sans-serif;max-width:min(1600px,94vw);margin:1.5em a
           "img{max-width:100%}em{color:#444}")
 
 
-def _cell(text: str) -> str:
-    return text.replace("|", "/").replace("\n", " ")
-
-
 def _cells(r: Row) -> list[str]:
     note = "; ".join(x for x in (r.source, r.model_note) if x)
     p95 = fmt_like(r.p95, r.mean, r.std) if r.n and r.n > 1 else fmt(r.p95)
     return [r.label, r.unit, r.ours, p95, fmt(r.model), fmt(r.paper_simulation), fmt(r.paper_experiment), note]
-
-
-def _md_table(head, rows: list[list[str]]) -> str:
-    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    out += ["| " + " | ".join(_cell(c) for c in r) + " |" for r in rows]
-    return "\n".join(out)
-
-
 
 
 def _runs_lines(sims: list[SimRun], visions: list[VisionRun], pair_runs=()) -> list[str]:
@@ -144,36 +133,21 @@ def _groups(sims: list[SimRun]) -> list[tuple[str, list[SimRun]]]:
     return [(g.label, g.runs) for g in group_runs(sims)]
 
 
-def _side_by_side(t2s: list[tuple[str, list[Row]]], families, column) -> list[tuple[list, list[str], list]]:
-    """(family, header, body) of Table II side by side for each family (groups to compare) with at
-    least two groups that have rows; ``column(group)`` heads a group's column."""
-    rows_of = dict(t2s)
-    out = []
-    for family in families:
-        family = [g for g in family if g.label in rows_of]
-        if len(family) < 2:
-            continue
-        tables = [rows_of[g.label] for g in family]
-        body = [[rows[0].label, rows[0].unit] + [r.ours for r in rows] for rows in zip(*tables, strict=True)]
-        out.append((family, ["Metric", "Unit"] + [column(g) for g in family], body))
-    return out
-
-
 def _sensing_table(t2s: list[tuple[str, list[Row]]], sims: list[SimRun]) -> list[str]:
     """Table II side by side for groups whose configs differ in their sensing only, or nothing."""
     md = []
-    for family, head, body in _side_by_side(t2s, sensing_families(group_runs(sims)), lambda g: g.label if g.sensing
+    for family, head, body in side_by_side(t2s, sensing_families(group_runs(sims)), lambda g: g.label if g.sensing
                                             in g.label else f"{g.label} ({g.sensing})"):
         name = family[0].runs[0].exp.name
         if any(g.sensing.startswith("recorded") for g in family):
             md += [f"## Table II, simulation beside the robot: {name}", "",
                    "Simulated trials beside recordings of a real arm (sdlrun import; docs/ros2.md), scored by the same "
                    "code with the same gains and metric settings. A recording's pushes are the person's own: compare "
-                   "where the pushes agree (the Settings and the figures show them).", "", _md_table(head, body), ""]
+                   "where the pushes agree (the Settings and the figures show them).", "", md_table(head, body), ""]
             continue
         md += [f"## Table II by sensing: {name}", "",
                "The same configuration with only the sensing swapped (the F/T sensor and the depth camera; "
-               "docs/sensors.md): what sensing alone changes.", "", _md_table(head, body), ""]
+               "docs/sensors.md): what sensing alone changes.", "", md_table(head, body), ""]
     return md
 
 
@@ -182,29 +156,7 @@ def _made_by(r, recorded: str) -> str:
     recorded data."""
     if isinstance(r, VisionRun):
         return str(r.manifest.get("renderer") or "")
-    return "" if recorded else _engine_of(r)
-
-
-def _engine_of(run) -> str:
-    """``mujoco 4.1.0``: a simulate run's engine and its version as the manifest recorded it."""
-    engine = str(run.exp.sim.engine)
-    return f"{engine} {(run.manifest.get('versions') or {}).get(engine) or '?'}"
-
-
-def _engine_column(g) -> str:
-    """``mujoco 4.1.0 (n=2)``: a group's engine and version and its trials."""
-    return f"{_engine_of(g.runs[0])} (n={sum(len(r.metrics) for r in g.runs)})"
-
-
-def _engine_table(t2s: list[tuple[str, list[Row]]], sims: list[SimRun]) -> list[str]:
-    """Table II side by side for groups whose configs differ in ``sim.engine`` only: the same
-    experiment in PyBullet and MuJoCo, each column headed by its engine and version."""
-    md = []
-    for family, head, body in _side_by_side(t2s, engine_families(group_runs(sims)), _engine_column):
-        md += [f"## Table II by engine: {family[0].runs[0].exp.name}", "",
-               "The same configuration run in each physics engine (docs/engines.md): the arm, its gains and the "
-               "push are the same; the contact and joint models are each engine's own.", "", _md_table(head, body), ""]
-    return md
+    return "" if recorded else engine_of(r)
 
 
 def _points(sweeps) -> set[int]:
@@ -217,7 +169,7 @@ def _outcomes(sims: list[SimRun], failures: pd.DataFrame) -> list[str]:
     if counts.empty:
         return []
     cols = list(counts.columns)
-    md = ["## Outcomes and failures", "", _md_table(["Experiment", *cols],
+    md = ["## Outcomes and failures", "", md_table(["Experiment", *cols],
                                                     [[name, *[str(v) for v in row]] for name, row in
                                                      zip(counts.index, counts.values.tolist(), strict=True)]), ""]
     if failures.empty:
@@ -225,7 +177,7 @@ def _outcomes(sims: list[SimRun], failures: pd.DataFrame) -> list[str]:
     body = [[f.experiment, f.outcome, str(f.trials), f"{f.share_pct:.1f} %", f"`{f.pattern}`",
              f"trial {f.example_trial} of `{f.example_run}`"] for f in failures.itertuples()]
     return md + ["Most frequent failure reasons (numbers replaced by #; all of them in failures.csv):", "",
-                 _md_table(["Experiment", "Outcome", "Trials", "Share", "Reason", "Example"], body), ""]
+                 md_table(["Experiment", "Outcome", "Trials", "Share", "Reason", "Example"], body), ""]
 
 
 def _has_vision(sims: list[SimRun], visions: list[VisionRun]) -> bool:
@@ -247,7 +199,7 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
     if _has_vision(sims, visions):
         for label, t1 in t1s:  # one per sensing when the grasp runs differ in it (grouping.table1_splits)
             title = "## Table I: vision and grasping" + ("" if label == "all" else f" ({label})")
-            md += [title, "", _md_table(_HEAD, [_cells(r) for r in t1]), ""]
+            md += [title, "", md_table(_HEAD, [_cells(r) for r in t1]), ""]
     elif pair_sections:
         md += ["Table I (vision and grasping) is left out: image-pair runs estimate homographies, not cover poses "
                "(their section follows).", ""]
@@ -255,7 +207,7 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
         md += ["Table I (vision and grasping) is left out: no run here detects anything (no grasp or evaluate-vision "
                "run).", ""]
     md += list(pair_sections or [])
-    md += [f"## Table II: compliant interaction ({name})\n\n{_md_table(_HEAD, [_cells(r) for r in t2])}\n"
+    md += [f"## Table II: compliant interaction ({name})\n\n{md_table(_HEAD, [_cells(r) for r in t2])}\n"
            for name, t2 in t2s]
     if not sims:
         md += ["Table II (compliant interaction) is left out: no simulate run among the inputs.", ""]
@@ -267,7 +219,7 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
     points = _points(sweeps)
     own = [r for r in sims if id(r) not in points]  # the runs outside sweeps (a sweep has its own tables)
     md += _sensing_table(t2s, own)
-    md += _engine_table(t2s, own)
+    md += engine_sections(t1s, t2s, own)
     md += planner_lines(own)
     md += contact_lines([r for r in own if task_spec(r.exp.task).maps_stability])
     for sw in sweeps:

@@ -24,7 +24,7 @@ from sdlrun.core.frames import rot_z, transform
 from sdlrun.sim.bullet import contact_points
 from sdlrun.sim.native import pb
 
-__all__ = ["SURFACE_HALF_THICKNESS_M", "SurfaceSpec", "add_surface", "surface_normal_force_N"]
+__all__ = ["SURFACE_HALF_THICKNESS_M", "SurfaceSpec", "add_surface", "surface_box", "surface_normal_force_N"]
 
 SURFACE_HALF_THICKNESS_M = 0.05
 _HALF_SPAN_M = 0.12
@@ -41,20 +41,25 @@ class SurfaceSpec:
     friction: float  # lateral friction coefficient
 
 
+def surface_box(T_W_B: np.ndarray, spec: SurfaceSpec) -> tuple[np.ndarray, np.ndarray, float]:
+    """The surface's box in W: (half extents (3,) m, centre (3,) m, yaw about z (rad)), its face
+    through ``point_B_m``, SURFACE_HALF_THICKNESS_M thick behind it, the base's yaw."""
+    n_B = np.asarray(spec.normal_B, float)
+    half = np.full(3, _HALF_SPAN_M)
+    half[int(np.argmax(np.abs(n_B)))] = SURFACE_HALF_THICKNESS_M
+    centre_B = np.asarray(spec.point_B_m, float) - SURFACE_HALF_THICKNESS_M * n_B
+    yaw = float(np.arctan2(T_W_B[1, 0], T_W_B[0, 0]))
+    return half, T_W_B[:3, :3] @ centre_B + T_W_B[:3, 3], yaw
+
+
 def add_surface(world, spec: SurfaceSpec) -> int:
     """Build the surface in ``world`` (a :class:`sdlrun.sim.world.World`); returns its body id.
     Only the robot's TCP link (the probe) collides with it."""
     c = world.cid
-    n_B = np.asarray(spec.normal_B, float)
-    half = np.full(3, _HALF_SPAN_M)
-    axis = int(np.argmax(np.abs(n_B)))
-    half[axis] = SURFACE_HALF_THICKNESS_M
-    centre_B = np.asarray(spec.point_B_m, float) - SURFACE_HALF_THICKNESS_M * n_B
-    centre_W = world.T_W_B[:3, :3] @ centre_B + world.T_W_B[:3, 3]
+    half, centre_W, yaw = surface_box(world.T_W_B, spec)
     col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half.tolist(), physicsClientId=c)
     vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half.tolist(), rgbaColor=[0.35, 0.55, 0.75, 1],
                                physicsClientId=c)
-    yaw = float(np.arctan2(world.R_W_B[1, 0], world.R_W_B[0, 0]))
     q = pb.getQuaternionFromEuler((0.0, 0.0, yaw))
     body = pb.createMultiBody(0, col, vis, centre_W.tolist(), q, physicsClientId=c)
     pb.changeDynamics(body, -1, contactStiffness=float(spec.stiffness_N_m), contactDamping=float(spec.damping_Ns_m),

@@ -16,11 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from sdlrun.choices import DistractorKind
-from sdlrun.core.frames import inverse, quat_xyzw_from_wxyz, rot_z, transform
-from sdlrun.core.planar_pose import quaternion_wxyz
-from sdlrun.sim.book import add_book, cover_template
-from sdlrun.sim.native import pb
-from sdlrun.sim.world import World
+from sdlrun.core.frames import inverse, rot_z, transform
+from sdlrun.sim.book import cover_template
+from sdlrun.sim.protocol import WorldLike
 
 MAX_DRAWS = 50
 
@@ -39,20 +37,12 @@ def _footprint_gap(c_xy: np.ndarray, half_xy: float, holder_xy: np.ndarray, hold
     return float(np.linalg.norm(c_xy - holder_xy)) - half_xy - holder_half
 
 
-def add_static_box(world: World, half_m, T_B: np.ndarray, rgba=(0.55, 0.35, 0.2, 1.0), name: str = "") -> int:
-    """A static box body with half extents ``half_m`` at ``T_B`` (base frame), named ``name``; its body id."""
-    half = [float(h) for h in half_m]
-    T_W = world.T_W_B @ T_B
-    col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=world.cid)
-    vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=list(rgba), physicsClientId=world.cid)
-    q = quat_xyzw_from_wxyz(quaternion_wxyz(T_W[:3, :3]))
-    body = pb.createMultiBody(0, col, vis, T_W[:3, 3].tolist(), q.tolist(), physicsClientId=world.cid)
-    if name:
-        world.name_body(body, name)
-    return body
+def add_static_box(world: WorldLike, half_m, T_B: np.ndarray, rgba=(0.55, 0.35, 0.2, 1.0), name: str = "") -> int:
+    """A static box with half extents ``half_m`` at ``T_B`` (base frame), named ``name``; its handle."""
+    return world.add_box(half_m, world.T_W_B @ T_B, rgba, name)
 
 
-def place_distractors(world: World, cfgs, T_B_holder: np.ndarray, holder_half_m: float,
+def place_distractors(world: WorldLike, cfgs, T_B_holder: np.ndarray, holder_half_m: float,
                       rng: np.random.Generator, T_dock: np.ndarray | None = None) -> list[PlacedDistractor]:
     """Add every configured distractor (in order, each drawn from ``rng``) to the world; ``T_dock``
     moves them with the bench (the docking error), after the clearance test in the map's frame."""
@@ -76,12 +66,12 @@ def place_distractors(world: World, cfgs, T_B_holder: np.ndarray, holder_half_m:
         if T_dock is not None:
             T_B = T_dock @ T_B
         T_W = world.T_W_B @ T_B
-        if c.kind is DistractorKind.BOOK:
-            body = add_book(world.cid, tuple(c.size_m), T_W, cover_template(c.texture, c.size_m[1], c.size_m[2]),
-                            mass_kg=0.0)
-        else:
-            body = add_static_box(world, half, T_B)
         name = f"distractor{i}_{c.kind}"
-        world.name_body(body, name if c.known else f"{name} (not in the map)")
+        shown = name if c.known else f"{name} (not in the map)"
+        if c.kind is DistractorKind.BOOK:
+            body = world.add_book(tuple(c.size_m), T_W, cover_template(c.texture, c.size_m[1], c.size_m[2]),
+                                  mass_kg=0.0, name=shown)
+        else:
+            body = add_static_box(world, half, T_B, name=shown)
         out.append(PlacedDistractor(name, tuple(half), T_B, body, c.known))
     return out

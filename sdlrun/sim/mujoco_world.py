@@ -15,7 +15,12 @@ the two engines read the same at rest (tests/test_mujoco_world.py). Joint fricti
 ``frictionloss`` (a constraint, like PyBullet's velocity motor held at zero), joint damping
 ``damping``. The robot's geoms collide with the scene, not with each other (as PyBullet loads a URDF
 without self-collision); the mount box is drawn and planned around but, as in PyBullet, the base
-links sitting in it do not touch it.
+links sitting in it do not touch it. Scene bodies collide with the robot and with each other.
+Contacts use elliptic friction cones with ``impratio`` = IMPRATIO (MuJoCo's advice for grasping).
+
+The fingers: a speed-limited, force-limited servo (:meth:`MujocoWorld.hold_fingers`), coupled
+q_left = q_right by a joint equality once :meth:`couple_fingers` is called (PyBullet: a gear
+constraint).
 """
 
 from __future__ import annotations
@@ -29,20 +34,27 @@ from sdlrun.core.constants import GRAVITY_WORLD_M_S2
 from sdlrun.core.frames import rot_z, transform
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.ur5e import ARM_JOINTS, FINGER_JOINTS
+from sdlrun.sim import mujoco_surface
+from sdlrun.sim.mujoco_camera import add_camera
 from sdlrun.sim.mujoco_import import mujoco as import_mujoco
+from sdlrun.sim.mujoco_scene import SceneMembers
 from sdlrun.sim.protocol import ArmReading, WorldSpec
 from sdlrun.sim.workcell import static_boxes, table_top_z_world_m
 
-__all__ = ["FINGER_KP_N_M", "MujocoWorld"]
+__all__ = ["FINGER_SPEED_M_S", "MujocoWorld"]
 
-#: the fingers' position servo (PD in this module, force-limited): N/m and N s/m
-FINGER_KP_N_M = 500.0
-FINGER_KD_NS_M = 10.0
-_COMPILER = ('<mujoco><compiler balanceinertia="true" discardvisual="true" fusestatic="false" '
+#: the fingers' servo: closing speed v* = clip(FINGER_GAIN_1_S · (q_target − q), ±FINGER_SPEED_M_S)
+FINGER_SPEED_M_S = 0.15  # the URDF's finger velocity limit
+FINGER_GAIN_1_S = 20.0
+#: MuJoCo's friction-to-normal impedance ratio (elliptic cones): soft friction lets a held book creep
+#: down 1.4 cm in a 10 cm lift at 1, 0.45 mm at 10 (configs/smoke/grasp.yaml, three seeds)
+IMPRATIO = 10.0
+_COMPILER = ('<mujoco><compiler balanceinertia="true" discardvisual="false" fusestatic="false" '
              'strippath="false"/></mujoco>')
 #: robot geoms collide with scene geoms only (contype & conaffinity masks)
 _ROBOT, _SCENE = 1, 2
-FLANGE_BODY, TCP_BODY = "flange", "tcp"
+FLANGE_BODY, TCP_BODY, ROBOT_ROOT = "flange", "tcp", "base_link"
+FINGER_BODIES = ("finger_left", "finger_right")
 _RGBA = {"mount": [0.25, 0.25, 0.28, 1], "table": [0.6, 0.5, 0.4, 1]}
 _FLOOR = [0.5, 0.5, 0.5, 1]
 _ZERO6 = np.zeros(6)
@@ -55,12 +67,27 @@ def _sensor_range(m, name: str) -> np.ndarray:
     return np.arange(adr, adr + 3)
 
 
+def _drop_urdf_visuals(ms) -> None:
+    """Delete the URDF's visual geoms (MuJoCo's URDF import: group 1, no collision) and the meshes only
+    they use: the arm is drawn and collides with its collision meshes, as ``discardvisual`` would do.
+    (``discardvisual`` itself also drops the scene's drawn-only elements: the sky, the book covers.)"""
+    visual = [g for g in ms.geoms if g.group == 1 and g.contype == 0 and g.conaffinity == 0]
+    kept = {g.meshname for g in ms.geoms if g not in visual}
+    for mesh in {g.meshname for g in visual if g.meshname} - kept:
+        ms.delete(ms.mesh(mesh))
+    for g in visual:
+        ms.delete(g)
+
+
 def _quat_z(yaw: float) -> list[float]:
     return [float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2))]
 
 
-class MujocoWorld:
-    """Owns one MuJoCo model and its data."""
+class MujocoWorld(SceneMembers):
+    """Owns one MuJoCo model, its data and the MjSpec they are compiled from (scene bodies are added
+    to it: :mod:`sdlrun.sim.mujoco_scene`)."""
+
+    _ROBOT, _SCENE = _ROBOT, _SCENE
 
     def __init__(self, spec: WorldSpec, urdf: Path | None = None):
         mujoco = import_mujoco()
@@ -74,12 +101,15 @@ class MujocoWorld:
         ms.option.timestep = spec.dt_s
         ms.option.gravity = list(GRAVITY_WORLD_M_S2)
         ms.option.iterations = spec.solver_iterations
+        ms.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC  # with impratio: a grasped book does not creep out
+        ms.option.impratio = IMPRATIO
         bx, by, bz = spec.base_position_m
         self.T_W_B = transform(rot_z(spec.base_yaw_rad), np.array([bx, by, bz + spec.mount_height_m]))
         self.R_W_B = self.T_W_B[:3, :3]
         root = ms.body("base_link")
         root.pos = self.T_W_B[:3, 3].tolist()
         root.quat = _quat_z(spec.base_yaw_rad)
+        _drop_urdf_visuals(ms)
         for g in ms.geoms:
             g.contype, g.conaffinity = _ROBOT, _SCENE
         for name, damping, friction in zip(ARM_JOINTS, spec.joint_damping_Nms, spec.joint_friction_Nm, strict=True):
@@ -87,13 +117,33 @@ class MujocoWorld:
             j.damping = [float(damping), 0.0, 0.0]  # MuJoCo 4: linear coefficient first
             j.frictionloss = float(friction)
         self._build_static(ms)
+        add_camera(mujoco, ms)
         ms.body(FLANGE_BODY).add_site(name="ft_site")
         ms.add_sensor(name="ft_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=mujoco.mjtObj.mjOBJ_SITE,
                       objname="ft_site")
         ms.add_sensor(name="ft_torque", type=mujoco.mjtSensor.mjSENS_TORQUE, objtype=mujoco.mjtObj.mjOBJ_SITE,
                       objname="ft_site")
+        ms.add_equality(name="finger_coupling", type=mujoco.mjtEq.mjEQ_JOINT, objtype=mujoco.mjtObj.mjOBJ_JOINT,
+                        name1=FINGER_JOINTS[0], name2=FINGER_JOINTS[1], data=[0.0, 1.0] + [0.0] * 10, active=False)
+        self._ms = ms
         self.model = ms.compile()
         self.data = mujoco.MjData(self.model)
+        self._next_body = self.model.nbody
+        self._pending, self._coupled, self._camera = False, False, None
+        self._surface = None  # the contact task's SurfaceSpec (add_surface)
+        self._velocity_target: tuple[np.ndarray, np.ndarray] | None = None  # command_velocities
+        self._M = None  # the dense mass matrix (nv, nv) of the velocity servo
+        self._tau = _ZERO6
+        self._f_tcp: np.ndarray | None = None
+        self._finger_target = np.zeros(2)
+        self._finger_force = 100.0
+        self.body_names: dict[int, str] = {}  # scene bodies by handle (touching)
+        self._resolve()
+        self.reset_arm(np.asarray(spec.start_joints_rad, dtype=float))
+        self.hold_fingers(opening_m=spec.gripper.stroke_m)
+
+    def _resolve(self) -> None:
+        """Indices into the (newly) compiled model; the settings that live in the model."""
         m = self.model
         self._arm_q = np.array([m.jnt_qposadr[m.joint(n).id] for n in ARM_JOINTS])
         self._arm_v = np.array([m.jnt_dofadr[m.joint(n).id] for n in ARM_JOINTS])
@@ -101,14 +151,32 @@ class MujocoWorld:
         self._fin_v = np.array([m.jnt_dofadr[m.joint(n).id] for n in FINGER_JOINTS])
         self._tcp = m.body(TCP_BODY).id
         self._ft = np.r_[_sensor_range(m, "ft_force"), _sensor_range(m, "ft_torque")]  # [F; tau] (6,)
-        self._robot_bodies = set(range(1, m.nbody))  # every body but the world's is the robot's
-        self._tau = _ZERO6
-        self._f_tcp: np.ndarray | None = None
-        self._finger_target = np.zeros(2)
-        self._finger_force = 100.0
-        self.reset_arm(np.asarray(spec.start_joints_rad, dtype=float))
-        self.hold_fingers(opening_m=spec.gripper.stroke_m)
-        self.body_names: dict[int, str] = {m.geom(n).id: n for n in ("floor", "table")}
+        self._robot_root = m.body(ROBOT_ROOT).id
+        self._finger_bodies = [m.body(n).id for n in FINGER_BODIES]
+        self._static_names = {m.geom(n).id: n for n in ("floor", "table")}
+        for handle in self.body_names:
+            if m.body(f"scene{handle}").id != handle:  # pragma: no cover - MuJoCo's body order changed
+                raise RuntimeError(f"scene body {handle} compiled as body {m.body(f'scene{handle}').id}")
+        self.data.eq_active[m.equality("finger_coupling").id] = self._coupled
+        m.dof_damping[self._fin_v] = self._finger_force / FINGER_SPEED_M_S
+        if self._surface is not None:
+            mujoco_surface.set_surface_law(m, self._surface, self._tcp)
+        if self._velocity_target is not None:
+            m.dof_frictionloss[self._arm_v] = 0.0
+
+    def _sync(self) -> None:
+        """Compile the bodies added since the last compilation (the state of the rest kept)."""
+        if self._pending:
+            self.model, self.data = self._ms.recompile(self.model, self.data)
+            self._pending = False
+            if self._camera is not None:
+                self._camera.close()
+                self._camera = None
+            self._resolve()
+            self._mj.mj_forward(self.model, self.data)
+
+    def _finger_geoms_spec(self):
+        return [g for g in self._ms.geoms if g.parent.name in FINGER_BODIES]
 
     def _build_static(self, ms) -> None:
         """The workcell's static boxes (:mod:`sdlrun.sim.workcell`), mirrored by ``static_boxes``; the
@@ -119,86 +187,120 @@ class MujocoWorld:
             collides = b.name != "mount"
             ms.worldbody.add_geom(name=b.name, type=self._mj.mjtGeom.mjGEOM_BOX, size=list(b.half_m),
                                   pos=b.centre_W_m.tolist(), quat=_quat_z(b.yaw_rad), rgba=_RGBA.get(b.name, _FLOOR),
-                                  contype=_SCENE if collides else 0, conaffinity=_ROBOT if collides else 0)
+                                  contype=_SCENE if collides else 0, conaffinity=_ROBOT | _SCENE if collides else 0)
         self.table_top_z_world_m = table_top_z_world_m()
 
     # --- arm state -------------------------------------------------------------------------
     def reset_arm(self, q: np.ndarray) -> None:
+        self._sync()
         d = self.data
         d.qpos[self._arm_q] = q
         d.qvel[self._arm_v] = 0.0
         self._mj.mj_forward(self.model, d)
 
     def set_torque_mode(self) -> None:
-        """Nothing to switch: friction is the joints' frictionloss, torques act through qfrc_applied."""
+        """Torques through qfrc_applied, friction the joints' frictionloss (ends the velocity servo)."""
+        self._velocity_target = None
+        self.model.dof_frictionloss[self._arm_v] = self.spec.joint_friction_Nm
 
     def hold_fingers(self, opening_m: float, force_N: float = 100.0) -> None:
+        """The fingers' servo (persists): each closes toward half the opening at the speed v* (module
+        constants) through a damper D = force_N / FINGER_SPEED_M_S, F = D (v* − q̇), so a finger
+        moves at v* and a blocked finger presses with at most ``force_N``. The −D q̇ part is the
+        joints' damping (MuJoCo integrates it implicitly: stable however stiff), D v* is applied."""
         half = max(0.0, min(opening_m, self.spec.gripper.stroke_m)) / 2
         self._finger_target = np.array([half, half])
         self._finger_force = float(force_N)
+        self.model.dof_damping[self._fin_v] = self._finger_force / FINGER_SPEED_M_S
 
     def read_arm(self) -> ArmReading:
+        self._sync()
         d = self.data
         return ArmReading(d.qpos[self._arm_q], d.qvel[self._arm_v], d.sensordata[self._ft])  # fancy indexing copies
 
     def tcp_pose_base(self) -> tuple[np.ndarray, np.ndarray]:
         """(p_B_tcp, R_B_tcp) from MuJoCo's own forward kinematics of the current state."""
+        self._sync()
         self._mj.mj_kinematics(self.model, self.data)
         p_w = self.data.xpos[self._tcp]
         R_w = self.data.xmat[self._tcp].reshape(3, 3)
         return self.R_W_B.T @ (p_w - self.T_W_B[:3, 3]), self.R_W_B.T @ R_w
 
-    # --- the contact task's surface (not built yet in MuJoCo) ----------------------------------
+    # --- the contact task's surface ----------------------------------------------------------
     def add_surface(self, spec) -> None:
-        raise NotImplementedError("the MuJoCo world has no compliant contact surface yet (task: contact)")
+        """The compliant surface (:mod:`sdlrun.sim.mujoco_surface`); only the probe touches it."""
+        handle = self._next_body
+        self._next_body += 1
+        self.body_names[handle] = "surface"
+        half, T_W = mujoco_surface.add_surface(self._mj, self._ms, self.T_W_B, spec, TCP_BODY, f"scene{handle}")
+        self.static_boxes.append(("surface", half, T_W))
+        self._surface = spec
+        self._pending = True
 
     def surface_force_N(self) -> float:
-        return 0.0
-
-    # --- contacts ------------------------------------------------------------------------------
-    def name_body(self, body: int, name: str) -> None:
-        """Name a scene geom (MuJoCo's handle of a static scene element is its geom id)."""
-        self.body_names[int(body)] = str(name)
-
-    def touching(self) -> list[str]:
-        m, d = self.model, self.data
-        out = set()
-        for c in d.contact[: d.ncon]:
-            for mine, other in ((c.geom1, c.geom2), (c.geom2, c.geom1)):
-                if m.geom_bodyid[mine] in self._robot_bodies and m.geom_bodyid[other] not in self._robot_bodies:
-                    out.add(self.body_names.get(int(other), f"geom {int(other)}"))
-        return sorted(out)
+        """The engine's normal contact force (N) between the probe and the surface (0 without one)."""
+        if self._surface is None:
+            return 0.0
+        self._sync()
+        return mujoco_surface.surface_normal_force_N(self._mj, self.model, self.data)
 
     # --- actuation (one physics step each) -----------------------------------------------------
     def command_torques(self, tau_Nm: np.ndarray) -> None:
         self._tau = np.asarray(tau_Nm, float)
 
     def command_velocities(self, qd_rad_s: np.ndarray, max_torque_Nm: np.ndarray) -> None:
-        raise NotImplementedError("controller.mode: ideal has no MuJoCo counterpart yet (use pid)")
+        """The ``ideal`` mode's velocity servo (persists until :meth:`set_torque_mode`), PyBullet's
+        VELOCITY_CONTROL motor: each step the arm torque that reaches q̇* in one step,
+        τ = M_aa (q̇* − q̇)/dt + c_a − (Jᵀ F_push)_a (M_aa the arm block of the mass matrix,
+        c = qfrc_bias − qfrc_passive, both of this step's state; F_push this step's push), clipped
+        to ±``max_torque_Nm``. The joints' frictionloss is off while it drives them (PyBullet's motor
+        replaces its friction motor)."""
+        if self._velocity_target is None:
+            self.model.dof_frictionloss[self._arm_v] = 0.0
+        self._velocity_target = (np.asarray(qd_rad_s, float), np.asarray(max_torque_Nm, float))
+
+    def _servo_torques(self) -> np.ndarray:
+        """The velocity servo's torques for this step (:meth:`command_velocities`)."""
+        m, d, v = self.model, self.data, self._arm_v
+        if self._M is None or self._M.shape[0] != m.nv:
+            self._M = np.zeros((m.nv, m.nv))
+        self._mj.mj_fullM(m, d, self._M)
+        qd_star, limit = self._velocity_target
+        tau = self._M[np.ix_(v, v)] @ (qd_star - d.qvel[v]) / m.opt.timestep + d.qfrc_bias[v] - d.qfrc_passive[v]
+        if self._f_tcp is not None:  # the push of this step, as the motor constraint would resist it
+            q_push = np.zeros(m.nv)
+            self._mj.mj_applyFT(m, d, d.xfrc_applied[self._tcp, :3].copy(), d.xfrc_applied[self._tcp, 3:].copy(),
+                                d.xipos[self._tcp].copy(), self._tcp, q_push)
+            tau -= q_push[v]
+        return np.clip(tau, -limit, limit)
 
     def apply_tcp_force_local(self, f_tcp_N: np.ndarray) -> None:
         self._f_tcp = np.asarray(f_tcp_N, float)
 
     def step(self) -> None:
         """mj_step1, this step's commands into qfrc_applied, mj_step2; the commands are then cleared."""
+        self._sync()
         mj, m, d = self._mj, self.model, self.data
         mj.mj_step1(m, d)
         d.qfrc_applied[:] = 0.0
-        d.qfrc_applied[self._arm_v] = self._tau
-        e = self._finger_target - d.qpos[self._fin_q]
-        d.qfrc_applied[self._fin_v] = np.clip(FINGER_KP_N_M * e - FINGER_KD_NS_M * d.qvel[self._fin_v],
-                                              -self._finger_force, self._finger_force)
+        v_star = np.clip(FINGER_GAIN_1_S * (self._finger_target - d.qpos[self._fin_q]), -FINGER_SPEED_M_S,
+                         FINGER_SPEED_M_S)
+        d.qfrc_applied[self._fin_v] = m.dof_damping[self._fin_v] * v_star
         if self._f_tcp is not None:  # a body force (xfrc_applied), so the F/T sensor's cfrc_int carries it
             f_w = d.xmat[self._tcp].reshape(3, 3) @ self._f_tcp
             d.xfrc_applied[self._tcp, :3] = f_w
             d.xfrc_applied[self._tcp, 3:] = np.cross(d.xpos[self._tcp] - d.xipos[self._tcp], f_w)  # at the origin
         else:
             d.xfrc_applied[self._tcp] = 0.0
+        d.qfrc_applied[self._arm_v] = self._tau if self._velocity_target is None else self._servo_torques()
         mj.mj_step2(m, d)
         self._tau = _ZERO6  # every command acts for one step
         self._f_tcp = None
 
     def close(self) -> None:
+        if self._camera is not None:
+            self._camera.close()
+            self._camera = None
         self.data = None
 
     def __enter__(self) -> MujocoWorld:

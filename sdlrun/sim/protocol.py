@@ -97,6 +97,38 @@ class WorldLike(Protocol):
         """The engine's normal contact force (N) between the tool and that surface after the last step."""
         ...
 
+    # --- scene bodies (a handle is the engine's own id of the body) -------------------------------
+    def add_box(self, half_m, T_W: np.ndarray, rgba=(0.55, 0.35, 0.2, 1.0), name: str = "") -> int:
+        """A static box, half extents ``half_m`` (3,) m, centred at ``T_W`` (4, 4); its handle."""
+        ...
+
+    def add_book(self, size_m, T_W_book: np.ndarray, template: np.ndarray, mass_kg: float,
+                 friction: float | None = None, name: str = "book") -> int:
+        """The book (thickness, width, height in m; centre at ``T_W_book``) with the RGB ``template`` on
+        its cover (the −x face, :mod:`sdlrun.sim.book`); free when ``mass_kg`` > 0, else fixed."""
+        ...
+
+    def body_pose_world(self, body: int) -> np.ndarray:
+        """T_W_body (4, 4) of a scene body now."""
+        ...
+
+    # --- the gripper ---------------------------------------------------------------------------
+    def set_finger_friction(self, friction: float) -> None: ...
+
+    def couple_fingers(self) -> None:
+        """Constrain q_left = q_right from now on."""
+        ...
+
+    def finger_contacts(self, body: int) -> tuple[int, int]:
+        """Contact points (gap ≤ 0.5 mm) of the left and right finger with a scene body after the last step."""
+        ...
+
+    # --- the eye-in-hand camera ----------------------------------------------------------------
+    def render(self, spec, T_W_cam: np.ndarray, rng: np.random.Generator | None = None, light=None):
+        """An RGB-D :class:`sdlrun.sim.camera.Frame` of a camera (:class:`~sdlrun.sim.camera.CameraSpec`)
+        at ``T_W_cam`` (OpenCV convention), with the sensor's effects drawn from ``rng``."""
+        ...
+
     # --- contacts ------------------------------------------------------------------------------
     def name_body(self, body: int, name: str) -> None:
         """Give a scene body a name for :meth:`touching` (the engine's own handle, ``body``)."""

@@ -17,6 +17,7 @@ from sdlrun.core.frames import rot_z, transform
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.ur5e import ARM_JOINTS, FINGER_JOINTS, SENSOR_JOINT, TCP_JOINT
 from sdlrun.sim.bullet import JOINT_POSITION, JOINT_REACTION, JOINT_VELOCITY, joint_info, link_frame
+from sdlrun.sim.bullet_scene import BulletSceneMembers
 from sdlrun.sim.contact_surface import SurfaceSpec, add_surface, surface_normal_force_N
 from sdlrun.sim.native import pb
 from sdlrun.sim.protocol import ArmReading, WorldSpec
@@ -26,8 +27,8 @@ from sdlrun.sim.workcell import static_boxes, table_top_z_world_m
 _RGBA = {"mount": [0.25, 0.25, 0.28, 1], "table": [0.6, 0.5, 0.4, 1]}
 
 
-class World:
-    """Owns one PyBullet client (DIRECT unless ``gui``)."""
+class World(BulletSceneMembers):
+    """Owns one PyBullet client (DIRECT unless ``gui``); its scene members: :mod:`sdlrun.sim.bullet_scene`."""
 
     def __init__(self, spec: WorldSpec, urdf: Path | None = None):
         self.spec = spec

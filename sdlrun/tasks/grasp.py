@@ -46,8 +46,8 @@ from sdlrun.robot.model import ArmModel
 from sdlrun.sim.book import cover_template
 from sdlrun.sim.distractors import add_static_box, place_distractors
 from sdlrun.sim.engines import open_world
-from sdlrun.sim.grasp_scene import add_book_in_holder, book_pose_base, couple_fingers, finger_contacts
-from sdlrun.sim.world import World  # the grasp scene is built in PyBullet (sim.engine: pybullet)
+from sdlrun.sim.grasp_scene import add_book_in_holder, book_pose_base
+from sdlrun.sim.protocol import WorldLike
 from sdlrun.tasks import grasp_setup as gs
 from sdlrun.tasks.common import TrialFailed, TrialResult, pulse_draws
 from sdlrun.tasks.grasp_look import Observation, observe
@@ -89,7 +89,7 @@ class GraspTrial:
     :meth:`solve_ik`, :meth:`plan`, :meth:`execute`) are what a look uses
     (:class:`~sdlrun.tasks.grasp_look.LookContext`)."""
 
-    def __init__(self, exp: Experiment, seed: int, world: World):
+    def __init__(self, exp: Experiment, seed: int, world: WorldLike):
         self.exp, self.seed, self.world = exp, seed, world
         self.rng = np.random.default_rng(seed)
         self.arm = ArmModel(world.urdf)
@@ -201,7 +201,7 @@ class GraspTrial:
         distractors = tuple(place_distractors(w, o.distractors, T_B_holder_map, holder_half, self.rng, T_dock))
         self.record.distractors = len(distractors)
         light = gs.sample_light(exp, self.rng)
-        couple_fingers(w)
+        w.couple_fingers()
         q_start = np.asarray(exp.robot.start_joints_rad, float)
         if exp.camera.mount is CameraMount.EYE_IN_HAND:  # among the poses that clear what the map shows
             boxes = gs.known_boxes(w, distractors, fixtures) + [gs.placement_region(exp, w, 0.03)]
@@ -359,7 +359,7 @@ class GraspTrial:
     def judge(self, scene: GraspScene) -> GraspJudgement:
         """The grasp judged from the physics: the book's rise since the start and the fingers' contacts."""
         lift = float(book_pose_base(self.world, scene.book)[2, 3] - scene.T_B_book0[2, 3])
-        left, right = finger_contacts(self.world, scene.book)
+        left, right = self.world.finger_contacts(scene.book.book)
         return GraspJudgement(lift, left, right, self.exp.grasp.success_lift_m)
 
 

@@ -33,8 +33,8 @@ from sdlrun.experiment.settings.sim import camera_spec
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.robot.model import ArmModel
 from sdlrun.sim.book import T_W_cover
-from sdlrun.sim.camera import Frame, render
-from sdlrun.sim.world import World
+from sdlrun.sim.camera import Frame
+from sdlrun.sim.protocol import WorldLike
 from sdlrun.tasks import grasp_setup as gs
 from sdlrun.tasks.common import TrialFailed
 from sdlrun.tasks.grasp_record import LookRecord
@@ -76,7 +76,7 @@ class LookContext(Protocol):
     :class:`~sdlrun.tasks.common.TrialFailed` with its outcome)."""
 
     exp: Experiment
-    world: World
+    world: WorldLike
     arm: ArmModel
     rng: np.random.Generator
     detector: Detector
@@ -99,7 +99,7 @@ def _look(ctx: LookContext, scene, record: LookRecord) -> tuple[object, Frame, n
     p, R = ctx.arm.fk(ctx.joints(), "tool0")
     T_B_cam = gs.T_base_cam(exp, transform(R, p), w)
     t0 = time.perf_counter()
-    frame = render(w.cid, camera_spec(exp), w.T_W_B @ T_B_cam, ctx.rng, scene.light)
+    frame = w.render(camera_spec(exp), w.T_W_B @ T_B_cam, ctx.rng, scene.light)
     record.render_s += time.perf_counter() - t0
     det = ctx.detector(frame.rgb, frame.depth_m, frame.K, T_B_cam)
     record.frames.append((record.looks, ctx.t_s, frame, T_B_cam))

@@ -13,7 +13,7 @@ from sdlrun.core.grasp import ShelfGeometry, book_centre_in_holder, holder_boxes
 from sdlrun.experiment.schema import Experiment
 from sdlrun.planning.scene import Box
 from sdlrun.sim.camera import Light, look_at
-from sdlrun.sim.world import World
+from sdlrun.sim.protocol import WorldLike
 
 #: the planner's model of the book is inflated by this much on every side (m)
 BOOK_INFLATION_M = 0.005
@@ -24,7 +24,7 @@ def T_tool0_cam(exp: Experiment) -> np.ndarray:
     return transform(rpy_to_matrix(*np.radians(c.offset_rpy_deg)), np.asarray(c.offset_xyz_m, float))
 
 
-def T_base_cam(exp: Experiment, T_B_tool0: np.ndarray, world: World) -> np.ndarray:
+def T_base_cam(exp: Experiment, T_B_tool0: np.ndarray, world: WorldLike) -> np.ndarray:
     """Camera pose in the base frame: through the arm (eye-in-hand) or fixed in the world."""
     c = exp.camera
     if c.mount is CameraMount.EYE_IN_HAND:
@@ -57,7 +57,7 @@ def sample_light(exp: Experiment, rng: np.random.Generator) -> Light | None:
     return Light(direction, float(rng.uniform(*t.light_ambient_range)), float(rng.uniform(*t.light_diffuse_range)))
 
 
-def placement_region(exp: Experiment, world: World, margin_m: float) -> Box:
+def placement_region(exp: Experiment, world: WorldLike, margin_m: float) -> Box:
     """Where the book may stand (the holder's placement range, book height, plus ``margin_m``): a
     keep-out box for camera moves made before the book has been found."""
     o, t = exp.object, exp.trials
@@ -95,7 +95,7 @@ def shelf_fixtures(exp: Experiment, T_B_holder: np.ndarray, rng: np.random.Gener
             for name, half, centre in shelf_boxes(tuple(exp.object.size_m), geo)]
 
 
-def sample_holder(exp: Experiment, world: World, rng: np.random.Generator, T_dock: np.ndarray | None = None
+def sample_holder(exp: Experiment, world: WorldLike, rng: np.random.Generator, T_dock: np.ndarray | None = None
                   ) -> np.ndarray:
     """T_B_holder: object.position_m (x, y in the base frame; z above the table top) plus a uniform
     offset within trials.object_position_range_m, yaw object.yaw_deg ± trials.object_yaw_range_deg;
@@ -111,7 +111,7 @@ def sample_holder(exp: Experiment, world: World, rng: np.random.Generator, T_doc
     return T_B_holder if T_dock is None else T_dock @ T_B_holder
 
 
-def known_boxes(world: World, distractors, fixtures=()) -> list[Box]:
+def known_boxes(world: WorldLike, distractors, fixtures=()) -> list[Box]:
     """What the robot knows before it looks: the static world (mount, floor, table), the fixtures
     (the shelf) and the known distractors (the lab's map, registered to the bench after docking)."""
     T_B_W = inverse(world.T_W_B)
@@ -119,7 +119,7 @@ def known_boxes(world: World, distractors, fixtures=()) -> list[Box]:
     return boxes + [Box(d.name, d.half_extents_m, d.T_B_obj) for d in distractors if d.known]
 
 
-def scene_record(world: World, T_B_book: np.ndarray, size_m, distractors=(), fixtures=()) -> list[dict]:
+def scene_record(world: WorldLike, T_B_book: np.ndarray, size_m, distractors=(), fixtures=()) -> list[dict]:
     """The true scene for figures (``scene.json``): table, shelf, holder, book and distractors (those
     not in the map too) as boxes {name, half_m (3,), T_base (4, 4)}, base frame (the floor and the
     robot's mount left out)."""
@@ -129,8 +129,8 @@ def scene_record(world: World, T_B_book: np.ndarray, size_m, distractors=(), fix
             for b in boxes if b.name not in ("floor", "mount")]
 
 
-def planning_boxes(world: World, T_B_book: np.ndarray, size_m, distractors=(), inflation_m: float = BOOK_INFLATION_M,
-                   fixtures=()) -> list[Box]:
+def planning_boxes(world: WorldLike, T_B_book: np.ndarray, size_m, distractors=(),
+                   inflation_m: float = BOOK_INFLATION_M, fixtures=()) -> list[Box]:
     """The known boxes, plus the holder and the (inflated) book placed at the detected book pose."""
     boxes = known_boxes(world, distractors, fixtures)
     T_B_holder = T_B_book @ transform(np.eye(3), -book_centre_in_holder(size_m))
