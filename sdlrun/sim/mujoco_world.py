@@ -67,6 +67,12 @@ def _sensor_range(m, name: str) -> np.ndarray:
     return np.arange(adr, adr + 3)
 
 
+def _index(ix: np.ndarray):
+    """A slice for contiguous indices (a view: cheaper to read and write than fancy indexing), else the array."""
+    ix = np.asarray(ix, int)
+    return slice(int(ix[0]), int(ix[-1]) + 1) if np.array_equal(ix, np.arange(ix[0], ix[0] + len(ix))) else ix
+
+
 def _drop_urdf_visuals(ms) -> None:
     """Delete the URDF's visual geoms (MuJoCo's URDF import: group 1, no collision) and the meshes only
     they use: the arm is drawn and collides with its collision meshes, as ``discardvisual`` would do.
@@ -145,12 +151,12 @@ class MujocoWorld(SceneMembers):
     def _resolve(self) -> None:
         """Indices into the (newly) compiled model; the settings that live in the model."""
         m = self.model
-        self._arm_q = np.array([m.jnt_qposadr[m.joint(n).id] for n in ARM_JOINTS])
-        self._arm_v = np.array([m.jnt_dofadr[m.joint(n).id] for n in ARM_JOINTS])
-        self._fin_q = np.array([m.jnt_qposadr[m.joint(n).id] for n in FINGER_JOINTS])
-        self._fin_v = np.array([m.jnt_dofadr[m.joint(n).id] for n in FINGER_JOINTS])
+        self._arm_q = _index([m.jnt_qposadr[m.joint(n).id] for n in ARM_JOINTS])
+        self._arm_v = _index([m.jnt_dofadr[m.joint(n).id] for n in ARM_JOINTS])
+        self._fin_q = _index([m.jnt_qposadr[m.joint(n).id] for n in FINGER_JOINTS])
+        self._fin_v = _index([m.jnt_dofadr[m.joint(n).id] for n in FINGER_JOINTS])
         self._tcp = m.body(TCP_BODY).id
-        self._ft = np.r_[_sensor_range(m, "ft_force"), _sensor_range(m, "ft_torque")]  # [F; tau] (6,)
+        self._ft = _index(np.r_[_sensor_range(m, "ft_force"), _sensor_range(m, "ft_torque")])  # [F; tau] (6,)
         self._robot_root = m.body(ROBOT_ROOT).id
         self._finger_bodies = [m.body(n).id for n in FINGER_BODIES]
         self._static_names = {m.geom(n).id: n for n in ("floor", "table")}
@@ -216,7 +222,7 @@ class MujocoWorld(SceneMembers):
     def read_arm(self) -> ArmReading:
         self._sync()
         d = self.data
-        return ArmReading(d.qpos[self._arm_q], d.qvel[self._arm_v], d.sensordata[self._ft])  # fancy indexing copies
+        return ArmReading(d.qpos[self._arm_q].copy(), d.qvel[self._arm_v].copy(), d.sensordata[self._ft].copy())
 
     def tcp_pose_base(self) -> tuple[np.ndarray, np.ndarray]:
         """(p_B_tcp, R_B_tcp) from MuJoCo's own forward kinematics of the current state."""
@@ -266,7 +272,8 @@ class MujocoWorld(SceneMembers):
             self._M = np.zeros((m.nv, m.nv))
         self._mj.mj_fullM(m, d, self._M)
         qd_star, limit = self._velocity_target
-        tau = self._M[np.ix_(v, v)] @ (qd_star - d.qvel[v]) / m.opt.timestep + d.qfrc_bias[v] - d.qfrc_passive[v]
+        M_aa = self._M[v, v] if isinstance(v, slice) else self._M[np.ix_(v, v)]
+        tau = M_aa @ (qd_star - d.qvel[v]) / m.opt.timestep + d.qfrc_bias[v] - d.qfrc_passive[v]
         if self._f_tcp is not None:  # the push of this step, as the motor constraint would resist it
             q_push = np.zeros(m.nv)
             self._mj.mj_applyFT(m, d, d.xfrc_applied[self._tcp, :3].copy(), d.xfrc_applied[self._tcp, 3:].copy(),
@@ -287,9 +294,9 @@ class MujocoWorld(SceneMembers):
                          FINGER_SPEED_M_S)
         d.qfrc_applied[self._fin_v] = m.dof_damping[self._fin_v] * v_star
         if self._f_tcp is not None:  # a body force (xfrc_applied), so the F/T sensor's cfrc_int carries it
-            f_w = d.xmat[self._tcp].reshape(3, 3) @ self._f_tcp
-            d.xfrc_applied[self._tcp, :3] = f_w
-            d.xfrc_applied[self._tcp, 3:] = np.cross(d.xpos[self._tcp] - d.xipos[self._tcp], f_w)  # at the origin
+            fx, fy, fz = (d.xmat[self._tcp].reshape(3, 3) @ self._f_tcp).tolist()
+            rx, ry, rz = (d.xpos[self._tcp] - d.xipos[self._tcp]).tolist()  # at the origin: r × f about the COM
+            d.xfrc_applied[self._tcp] = (fx, fy, fz, ry * fz - rz * fy, rz * fx - rx * fz, rx * fy - ry * fx)
         else:
             d.xfrc_applied[self._tcp] = 0.0
         d.qfrc_applied[self._arm_v] = self._tau if self._velocity_target is None else self._servo_torques()
