@@ -588,7 +588,9 @@ class ControllerConfig(_Model):
     """Admittance + DLS + joint PID loop (see docs/admittance.md)."""
 
     rate_hz: float = Field(500.0, ge=10.0, le=10_000.0, description="control rate (UR5e: 500 Hz)")
-    mode: ControlMode = Field(ControlMode.PID, description="ideal: velocity reference sent to VELOCITY_CONTROL")
+    mode: ControlMode = Field(ControlMode.PID,
+                              description="ideal: velocity reference sent to the engine's velocity "
+                              "servo (PyBullet VELOCITY_CONTROL; MuJoCo: docs/engines.md)")
     admittance: AdmittanceConfig = AdmittanceConfig()
     enabled: bool = Field(True, description="false: stiff baseline, the joint loop holds the plan")
     task_gain_1_s: PosFloat = Field(30.0, description="K_task of the Cartesian feedback term")

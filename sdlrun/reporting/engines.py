@@ -6,6 +6,7 @@ The interval of a figure: for the grasp success rate, the Wilson score interval 
 trials; for a mean over n ≥ 2 trials, mean ± 1.96 s/√n (s the sample standard deviation). A
 simulation is deterministic per seed, so a flagged difference is one larger than the
 trial-to-trial spread: an engine effect, however small its relative size (shown beside it).
+Wall-clock figures (detection latency, FPS) are not compared: they measure the machine's load.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ from sdlrun.reporting.markdown import md_table, side_by_side
 __all__ = ["engine_of", "engine_sections", "interval_95"]
 
 _Z95 = 1.959964
+#: wall-clock figures: they vary with the machine's load, so engines are not compared on them
+_WALL_CLOCK = frozenset({METRIC.detection_latency_ms.name, METRIC.fps.name})
 
 
 def engine_of(run) -> str:
@@ -48,6 +51,8 @@ def interval_95(row) -> tuple[float, float] | None:
 
 def _difference(a, b) -> str:
     """Whether row ``b`` differs from row ``a`` at 95 % (their intervals apart), with b's relative change."""
+    if a.key in _WALL_CLOCK:
+        return "n/a (wall clock)"
     ia, ib = interval_95(a), interval_95(b)
     if ia is None or ib is None:
         return "n/a"
