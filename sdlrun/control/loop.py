@@ -214,6 +214,7 @@ class AdmittanceExecutor:
         stop2 = stop_N**2
         frozen = self.adm.dx_m.copy()
         guard = self.guard if admittance else None
+        wall = getattr(reference, "wall", None)
         if self.guard is not None and not admittance:
             self.guard.reset()  # a frozen segment's contact forces never count as an oscillation
         k0 = self._k
@@ -223,8 +224,8 @@ class AdmittanceExecutor:
             r, kin, a_c, f_S = self._sense()
             f_meas = self.sensor.update(f_S, kin.R_base_sensor, a_c)
             f_ext = zero3 if forces is None else forces.at(t_abs, kin.p_base_tcp, kin.J_tcp[:3] @ r.qd)
-            if admittance:
-                st = self.adm.step(f_meas)
+            if admittance:  # the reference's virtual wall pushes on the admittance (sdlrun.core.virtual_wall)
+                st = self.adm.step(f_meas if wall is None else f_meas + wall.force(k * T, self.adm.state))
                 dx, dxd = st[:3], st[3:]
             else:
                 dx, dxd = frozen, zero3

@@ -34,6 +34,8 @@ class JointPathReference:
             self.v[k], self.w[k] = tw[:3], tw[3:]
         self.duration_s = traj.duration_s
         self._zero = np.zeros(3)
+        #: a :class:`~sdlrun.core.virtual_wall.DirectionalWall` the loop applies to the admittance (None: none)
+        self.wall = None
 
     def sample(self, t_s: float):
         k = int(round(t_s / self.T))

@@ -584,6 +584,19 @@ class StabilityGuardConfig(_Model):
         "response are slower; Hz)")
 
 
+class VirtualWallConfig(_Model):
+    """A virtual wall on the admittance displacement along a planned path (task: grasp's transit): a
+    push yields the tool up to where the arm would reach what the planning scene knows, not into it
+    (sdlrun/core/virtual_wall.py; docs/admittance.md)."""
+
+    enabled: bool = Field(False, description="bound the compliance by the known obstacles during the transit")
+    range_m: PosFloat = Field(0.2, le=2.0, description="the largest bound looked for along each direction (m)")
+    step_m: PosFloat = Field(0.01, le=0.2, description="the bound's resolution (m; rounded down)")
+    sample_s: PosFloat = Field(0.1, le=10.0, description="bounds computed every this much of the path (s)")
+    stiffness_N_m: PosFloat = Field(3000.0, le=1.0e6, description="the wall's spring on the admittance (N/m)")
+    damping_Ns_m: NonNegFloat = Field(200.0, le=1.0e5, description="the wall's damper on the admittance (N s/m)")
+
+
 class ControllerConfig(_Model):
     """Admittance + DLS + joint PID loop (see docs/admittance.md)."""
 
@@ -615,6 +628,7 @@ class ControllerConfig(_Model):
     tare_s: PosFloat = Field(0.5, description="the force sensor is tared over the last tare_s of the settle phase "
                              "(the offset's error is sigma/sqrt(n) of the sensor's noise)")
     stability_guard: StabilityGuardConfig = StabilityGuardConfig()
+    virtual_wall: VirtualWallConfig = VirtualWallConfig()
 
     @model_validator(mode="after")
     def _tare_in_settle(self) -> ControllerConfig:
@@ -918,6 +932,14 @@ class Experiment(_Model):
         )
         if not ok:
             raise LocatedError(("controller", "rate_hz"), why)
+        vw = self.controller.virtual_wall
+        if vw.enabled:  # in contact with the wall the target is M_d, B_d + B_w, K_d + K_w
+            g = self.controller.admittance.gains()
+            walled = AdmittanceGains(g.M, g.B + vw.damping_Ns_m, g.K + vw.stiffness_N_m)
+            ok, why = check_discrete_stability(walled, 1.0 / self.controller.rate_hz,
+                                               self.controller.admittance.discretisation)
+            if not ok:
+                raise LocatedError(("controller", "virtual_wall", "stiffness_N_m"), f"against the wall: {why}")
         c = self.controller
         T = 1.0 / c.rate_hz
         delay = int(round(c.latency_s * c.rate_hz))

@@ -170,6 +170,9 @@ GRASP = (
        "segments, replans included), on the execution clock"),
     _o("recovered_deviation_cm", "cm", F, LO, f"{_G}.GraspTrial.transit", "‖x − x_d‖ when the recover phase "
        "ended (approach start)"),
+    _o("virtual_wall_s", "s", F, NO, f"{_G}.GraspTrial.transit", "execution time the virtual wall held the "
+       "admittance displacement at a known obstacle (controller.virtual_wall)",
+       missing="controller.virtual_wall is off"),
     _o("finger_axis_error_deg", "deg", F, LO, _GRASP, "angle between the fingers' closing axis and the true "
        "book's thickness axis (lines)"),
     _o("grasp_height_error_mm", "mm", F, NO, _GRASP, "planned grasp height − (true top edge − grasp.depth_m)"),

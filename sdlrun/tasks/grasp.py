@@ -42,6 +42,7 @@ from sdlrun.planning.ik import solve_ik
 from sdlrun.planning.rrt import plan_isolated, plan_with_restarts
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.planning.timing import parameterise, peak_jerk_rad_s3
+from sdlrun.planning.wall import wall_along
 from sdlrun.robot.model import ArmModel
 from sdlrun.sim.book import cover_template
 from sdlrun.sim.distractors import add_static_box, place_distractors
@@ -105,6 +106,7 @@ class GraspTrial:
         self.phase_ends: dict[ForcePhase, float] = {}  # execution clock at the end of each phase
         self.timing: dict = {}  # wall clock (timing.csv), never in metrics.csv
         self.lo, self.hi = self.arm.lower, self.arm.upper
+        self.walls: list = []  # the virtual walls of the plans (controller.virtual_wall)
 
     # --- helpers ---------------------------------------------------------------------------
     def execute(self, reference, duration_s: float, phase: Phase, admittance: bool = True, monitor=None,
@@ -161,6 +163,13 @@ class GraspTrial:
         timed = parameterise(res.waypoints, vmax, np.full(6, p.acceleration_rad_s2), p.timing, scene,
                              p.recheck_resolution_rad)
         ref = JointPathReference(timed.trajectory, self.arm, self.settings.rate_hz)
+        vw = self.exp.controller.virtual_wall
+        if vw.enabled:
+            t0 = time.perf_counter()
+            ref.wall = wall_along(scene, self.arm, ref.q, self.settings.rate_hz, vw.sample_s, vw.range_m, vw.step_m,
+                                  vw.stiffness_N_m, vw.damping_Ns_m)
+            self.walls.append(ref.wall)
+            self.timing["wall_build_s"] = self.timing.get("wall_build_s", 0.0) + time.perf_counter() - t0
         self.files.timings.append({"method": str(timed.method), "note": timed.note,
                                    "duration_s": timed.trajectory.duration_s,
                                    "jerk_rad_s3": peak_jerk_rad_s3(ref.qdd, ref.T)})
@@ -384,6 +393,8 @@ def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plo
         except TrialFailed as f:
             outcome, reason = f.outcome, f.reason
     tr.record.force_warnings = tr.forces.outlasting({str(k): v for k, v in tr.phase_ends.items()})
+    if tr.walls:  # also when the trial ended on the way
+        tr.record.virtual_wall_s = sum(w.limited_steps for w in tr.walls) / tr.settings.rate_hz
     tr.record.grasp_success = outcome is Outcome.SUCCESS
     t_write = time.perf_counter()
     metrics = write_grasp_outputs(trial_dir, tr.record, tr.files, tr.settings.gains, exp.output.timeseries_format,

@@ -57,6 +57,7 @@ class GraspRecord:
     replans: int | None = None
     transit_duration_s: float | None = None
     recovered_deviation_cm: float | None = None
+    virtual_wall_s: float | None = None
     finger_axis_error_deg: float | None = None
     grasp_height_error_mm: float | None = None
     approach_interruptions: int | None = None
