@@ -62,11 +62,16 @@ camera:
 controller:
   admittance: {M_d: 5.0, B_d: 50.0, K_d: 100.0}
   on_release: resume
+  virtual_wall: {enabled: true}               # the push yields the arm up to the mapped racks, not into them
+                                              # (without it 9/200 trials ended in a protective stop there)
 planner:
   algorithm: rrt_star
   velocity_scale: 0.15
-  time_limit_s: 60.0                          # a cap only: the iteration budget ends the searches (reproducible
-                                              # under load; at 5 s, 11/200 plans ended on the clock)
+  attempts: 8                                 # seeded RRT* restarts: goals deep in the compartment are found by
+                                              # few trees (with 2: 9/200 plans failed)
+  time_limit_s: 240.0                         # a cap only, shared by the attempts: the iteration budget ends the
+                                              # searches (reproducible under load; at 5 s, 11/200 plans ended
+                                              # on the clock)
 forces:
   - {direction: random_horizontal, magnitude_N: [8.0, 15.0], phase: transit, start_s: [0.2, 1.8],
      duration_s: 1.0, shape: ramp, ramp_s: 0.1}

@@ -38,6 +38,7 @@ from sdlrun.sim import mujoco_surface
 from sdlrun.sim.mujoco_camera import add_camera
 from sdlrun.sim.mujoco_import import mujoco as import_mujoco
 from sdlrun.sim.mujoco_scene import SceneMembers
+from sdlrun.sim.mujoco_servo import VelocityServo
 from sdlrun.sim.protocol import ArmReading, WorldSpec
 from sdlrun.sim.workcell import static_boxes, table_top_z_world_m
 
@@ -138,7 +139,6 @@ class MujocoWorld(SceneMembers):
         self._pending, self._coupled, self._camera = False, False, None
         self._surface = None  # the contact task's SurfaceSpec (add_surface)
         self._velocity_target: tuple[np.ndarray, np.ndarray] | None = None  # command_velocities
-        self._M = None  # the dense mass matrix (nv, nv) of the velocity servo
         self._tau = _ZERO6
         self._f_tcp: np.ndarray | None = None
         self._finger_target = np.zeros(2)
@@ -159,6 +159,7 @@ class MujocoWorld(SceneMembers):
         self._ft = _index(np.r_[_sensor_range(m, "ft_force"), _sensor_range(m, "ft_torque")])  # [F; tau] (6,)
         self._robot_root = m.body(ROBOT_ROOT).id
         self._finger_bodies = [m.body(n).id for n in FINGER_BODIES]
+        self._servo = VelocityServo(self._mj, self._arm_v, self._tcp)
         self._static_names = {m.geom(n).id: n for n in ("floor", "table")}
         for handle in self.body_names:
             if m.body(f"scene{handle}").id != handle:  # pragma: no cover - MuJoCo's body order changed
@@ -255,31 +256,12 @@ class MujocoWorld(SceneMembers):
         self._tau = np.asarray(tau_Nm, float)
 
     def command_velocities(self, qd_rad_s: np.ndarray, max_torque_Nm: np.ndarray) -> None:
-        """The ``ideal`` mode's velocity servo (persists until :meth:`set_torque_mode`), PyBullet's
-        VELOCITY_CONTROL motor: each step the arm torque that reaches q̇* in one step,
-        τ = M_aa (q̇* − q̇)/dt + c_a − (Jᵀ F_push)_a (M_aa the arm block of the mass matrix,
-        c = qfrc_bias − qfrc_passive, both of this step's state; F_push this step's push), clipped
-        to ±``max_torque_Nm``. The joints' frictionloss is off while it drives them (PyBullet's motor
-        replaces its friction motor)."""
+        """The ``ideal`` mode's velocity servo (:mod:`sdlrun.sim.mujoco_servo`; persists until
+        :meth:`set_torque_mode`). The joints' frictionloss is off while it drives them (PyBullet's
+        motor replaces its friction motor)."""
         if self._velocity_target is None:
             self.model.dof_frictionloss[self._arm_v] = 0.0
         self._velocity_target = (np.asarray(qd_rad_s, float), np.asarray(max_torque_Nm, float))
-
-    def _servo_torques(self) -> np.ndarray:
-        """The velocity servo's torques for this step (:meth:`command_velocities`)."""
-        m, d, v = self.model, self.data, self._arm_v
-        if self._M is None or self._M.shape[0] != m.nv:
-            self._M = np.zeros((m.nv, m.nv))
-        self._mj.mj_fullM(m, d, self._M)
-        qd_star, limit = self._velocity_target
-        M_aa = self._M[v, v] if isinstance(v, slice) else self._M[np.ix_(v, v)]
-        tau = M_aa @ (qd_star - d.qvel[v]) / m.opt.timestep + d.qfrc_bias[v] - d.qfrc_passive[v]
-        if self._f_tcp is not None:  # the push of this step, as the motor constraint would resist it
-            q_push = np.zeros(m.nv)
-            self._mj.mj_applyFT(m, d, d.xfrc_applied[self._tcp, :3].copy(), d.xfrc_applied[self._tcp, 3:].copy(),
-                                d.xipos[self._tcp].copy(), self._tcp, q_push)
-            tau -= q_push[v]
-        return np.clip(tau, -limit, limit)
 
     def apply_tcp_force_local(self, f_tcp_N: np.ndarray) -> None:
         self._f_tcp = np.asarray(f_tcp_N, float)
@@ -299,7 +281,8 @@ class MujocoWorld(SceneMembers):
             d.xfrc_applied[self._tcp] = (fx, fy, fz, ry * fz - rz * fy, rz * fx - rx * fz, rx * fy - ry * fx)
         else:
             d.xfrc_applied[self._tcp] = 0.0
-        d.qfrc_applied[self._arm_v] = self._tau if self._velocity_target is None else self._servo_torques()
+        d.qfrc_applied[self._arm_v] = self._tau if self._velocity_target is None else \
+            self._servo.torques(m, d, *self._velocity_target, pushed=self._f_tcp is not None)
         mj.mj_step2(m, d)
         self._tau = _ZERO6  # every command acts for one step
         self._f_tcp = None
