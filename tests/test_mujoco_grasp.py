@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from sdlrun.cli import app
-from tests.conftest import ROOT
+from tests.conftest import ROOT, report_markdown
 
 pytest.importorskip("mujoco")
 
@@ -112,10 +112,7 @@ def test_smoke_grasp_in_mujoco_lifts_the_book_and_is_the_same_in_a_pool(grasp_ru
 
 
 def test_a_report_shows_table_i_and_the_outcomes_per_engine_with_differences_flagged(grasp_runs, runner, tmp_path):
-    res = runner.invoke(app, ["report", str(grasp_runs / "pybullet"), str(grasp_runs / "mujoco"), "--out",
-                              str(tmp_path / "rep")])
-    assert res.exit_code == 0, res.output
-    md = (tmp_path / "rep" / "report.md").read_text()
+    md = report_markdown(runner, [grasp_runs / "pybullet", grasp_runs / "mujoco"], tmp_path / "rep")
     assert "| smoke_grasp (pybullet) | 2 | 2 |" in md and "| smoke_grasp (mujoco) | 2 | 2 |" in md  # never pooled
     assert "## Table I: vision and grasping (sim.engine pybullet)" in md
     assert "## Table I: vision and grasping (sim.engine mujoco)" in md

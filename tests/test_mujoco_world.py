@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 from sdlrun.cli import app
-from tests.conftest import ROOT
+from tests.conftest import ROOT, report_markdown
 
 mujoco = pytest.importorskip("mujoco")
 
@@ -102,10 +102,7 @@ def test_a_mujoco_run_is_the_same_serially_in_a_pool_and_twice(hold_pair, runner
 
 
 def test_a_report_puts_the_engines_side_by_side(hold_pair, runner, tmp_path):
-    res = runner.invoke(app, ["report", str(hold_pair / "pybullet"), str(hold_pair / "mujoco"), "--out",
-                              str(tmp_path / "rep")])
-    assert res.exit_code == 0, res.output
-    md = (tmp_path / "rep" / "report.md").read_text()
+    md = report_markdown(runner, [hold_pair / "pybullet", hold_pair / "mujoco"], tmp_path / "rep")
     assert "## Table II by engine: smoke_hold_step" in md
     assert f"mujoco {mujoco.__version__} (n=2)" in md and "pybullet 3." in md
     assert "smoke_hold_step (sim.engine=mujoco)" in md and "smoke_hold_step (sim.engine=pybullet)" in md
