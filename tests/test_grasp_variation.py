@@ -40,6 +40,24 @@ def test_an_occluded_first_view_is_recovered_from_a_retry_viewpoint(runner, tmp_
     assert row.pose_error_cm < 1.0
 
 
+def test_an_observation_pose_out_of_reach_starts_the_trial_at_the_first_reachable_viewpoint(runner, tmp_path):
+    """The configured observation pose 2 m away (no IK solution): the arm starts at the first retry
+    viewpoint instead of the trial ending as ik_failed; the skipped pose is the first failed look."""
+    m = simulate(runner, tmp_path / "r", "camera.observe_eye_m=[2.0, 0.0, 0.5]", *FIXED)
+    row = m.iloc[0]
+    assert row.outcome == "success", row.reason
+    assert row.looks == 2
+    vision = json.loads((tmp_path / "r" / "trials" / "0000" / "vision.json").read_text())
+    assert vision["look"] == 2
+    assert vision["failed_looks"] == [vision["failed_looks"][0]]
+    assert vision["failed_looks"][0].startswith("look 1: viewpoint out of reach (observation pose: no IK solution")
+    # every viewpoint out of reach: ik_failed, with each one's reason
+    m = simulate(runner, tmp_path / "none", "camera.observe_eye_m=[2.0, 0.0, 0.5]", "vision.retry_viewpoints=[]",
+                 *FIXED)
+    assert m.iloc[0].outcome == "ik_failed"
+    assert m.iloc[0].reason.startswith("look 1: viewpoint out of reach (observation pose: no IK solution")
+
+
 def test_a_30_degree_yawed_book_is_grasped_square_to_its_cover(runner, tmp_path):
     m = simulate(runner, tmp_path / "r", "object.yaw_deg=30", *FIXED)
     row = m.iloc[0]

@@ -1,7 +1,8 @@
 """``task: grasp``: vision → IK → RRT* → admittance execution → grasp, one seeded trial.
 
 1. Scene: the holder and book at a seeded pose within the config ranges, the distractors, the
-   trial's light; the arm at the observation pose (IK of ``camera.observe_*``); settle and tare.
+   trial's light; the arm at the observation pose (IK of ``camera.observe_*``, or of the first retry
+   viewpoint whose pose clears the map when it does not); settle and tare.
 2. Vision (:mod:`.grasp_look`): render the eye-in-hand RGB-D frame, detect the cover, check the
    detection is plausible; otherwise look again from the next retry viewpoint.
 3. Targets from the *detection* (:mod:`.grasp_targets`): both finger orientations, ranked by
@@ -212,18 +213,35 @@ class GraspTrial:
         light = gs.sample_light(exp, self.rng)
         w.couple_fingers()
         q_start = np.asarray(exp.robot.start_joints_rad, float)
+        first, skipped = 0, []
         if exp.camera.mount is CameraMount.EYE_IN_HAND:  # among the poses that clear what the map shows
-            boxes = gs.known_boxes(w, distractors, fixtures) + [gs.placement_region(exp, w, 0.03)]
-            with CollisionScene(w.urdf, boxes, exp.planner.collision_margin_m, exp.gripper.stroke_m) as ps:
-                q_start = self.solve_ik(gs.observation_tool0(exp), q_start, "tool0", "observation pose",
-                                        collision_free=ps.valid)
+            first, q_start, skipped = self._first_viewpoint(distractors, fixtures, q_start)
         w.reset_arm(q_start)
         w.hold_fingers(exp.gripper.stroke_m, exp.gripper.force_N)
         p0, R0 = self.arm.fk(q_start)
         pre = self.executor.settle(HoldPose(p0, R0))
         if pre.outcome is not SegmentOutcome.OK:
             raise TrialFailed(_SEGMENT_FAILURES[pre.outcome], pre.reason)
-        return GraspScene(book, book_pose_base(w, book), distractors, light, fixtures)
+        return GraspScene(book, book_pose_base(w, book), distractors, light, fixtures, first, tuple(skipped))
+
+    def _first_viewpoint(self, distractors, fixtures, q_near: np.ndarray) -> tuple[int, np.ndarray, list[str]]:
+        """The first viewpoint (the observation pose, then ``vision.retry_viewpoints``) with an IK
+        solution clear of what the map shows: (its index, q, why each earlier one was not taken);
+        ``ik_failed`` with every viewpoint's reason when none has one."""
+        exp, w = self.exp, self.world
+        boxes = gs.known_boxes(w, distractors, fixtures) + [gs.placement_region(exp, w, 0.03)]
+        skipped: list[str] = []
+        outcome = Outcome.IK_FAILED
+        with CollisionScene(w.urdf, boxes, exp.planner.collision_margin_m, exp.gripper.stroke_m) as ps:
+            for k, (eye, target) in enumerate(gs.viewpoints(exp)):
+                what = "observation pose" if k == 0 else f"viewpoint {k + 1}"
+                try:
+                    return k, self.solve_ik(gs.observation_tool0(exp, eye, target), q_near, "tool0", what,
+                                            collision_free=ps.valid), skipped
+                except TrialFailed as e:
+                    outcome = e.outcome
+                    skipped.append(f"look {k + 1}: viewpoint out of reach ({e.reason})")
+        raise TrialFailed(outcome, "; ".join(skipped))
 
     def observe(self, scene: GraspScene) -> Observation:
         """The detected book (:func:`sdlrun.tasks.grasp_look.observe`: looks again when needed)."""

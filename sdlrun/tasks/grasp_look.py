@@ -133,10 +133,12 @@ def observe(ctx: LookContext, scene) -> tuple[Observation | None, LookRecord, st
     pose errors against the simulator's truth —, every failed look's reason joined)."""
     exp, w = ctx.exp, ctx.world
     truth = inverse(w.T_W_B) @ T_W_cover(w.T_W_B @ scene.T_B_book0, exp.object.size_m)
-    record, reasons = LookRecord(), []
+    record, reasons = LookRecord(), list(scene.skipped_views)
     for k, (eye, target) in enumerate(gs.viewpoints(exp)):
+        if k < scene.first_view:  # out of reach from the start (GraspTrial.setup): reasons above
+            continue
         record.looks = k + 1
-        if k > 0:
+        if k > scene.first_view:
             why = _move_camera(ctx, scene, eye, target)
             if why:
                 reasons.append(f"look {k + 1}: {why}")
