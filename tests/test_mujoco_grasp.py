@@ -71,10 +71,11 @@ def test_the_eye_in_hand_frame_is_detected_where_the_truth_puts_the_cover(both):
     assert depth["mujoco"] == pytest.approx(depth["pybullet"], abs=2e-3)
 
 
-def test_the_mujoco_scene_names_what_the_robot_touches(both):
+def test_the_mujoco_scene_names_what_the_robot_touches():
     """A box added after the world was built is compiled in before the next read, keeps its handle,
-    and is named when it is placed around the tool."""
-    _, world, trial, _ = both["mujoco"]
+    and is named when it is placed around the tool (a world of its own: the shared one stays as set up)."""
+    _skip_without_rendering()
+    _, world, _, _ = _trial("mujoco")
     p, R = world.tcp_pose_base()
     T_W = world.T_W_B.copy()
     T_W[:3, 3] = world.T_W_B[:3, :3] @ p + world.T_W_B[:3, 3]
@@ -82,6 +83,7 @@ def test_the_mujoco_scene_names_what_the_robot_touches(both):
     assert world.body_pose_world(box)[:3, 3] == pytest.approx(T_W[:3, 3])
     world.step()
     assert "intruder" in world.touching()
+    world.close()
 
 
 _GRASP = ["simulate", SMOKE, "--trials", "2", "--quiet", "--set", "output.plots=none"]

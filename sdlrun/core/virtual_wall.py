@@ -55,13 +55,18 @@ class DirectionalWall:
             raise ValueError(f"bounds (n, {len(self.u)}) expected, got {self.b.shape}")
         self.dt_s = float(dt_s)
         self.k, self.c = float(stiffness_N_m), float(damping_Ns_m)
+        self._least = self.b.min(axis=1)  # each sample's least bound: no displacement within it is near a wall
         self.limited_steps = 0
         self._zero = np.zeros(3)
 
+    def _samples(self, t_s: float) -> tuple[int, int]:
+        """The bound rows either side of ``t_s`` (the last one past the path's end)."""
+        x = max(0.0, t_s / self.dt_s)
+        return min(int(math.floor(x)), len(self.b) - 1), min(int(math.ceil(x)), len(self.b) - 1)
+
     def allowed_m(self, t_s: float, n: np.ndarray) -> float:
         """ρ(n, t) of the module docstring (m)."""
-        x = max(0.0, t_s / self.dt_s)
-        lo, hi = min(int(math.floor(x)), len(self.b) - 1), min(int(math.ceil(x)), len(self.b) - 1)
+        lo, hi = self._samples(t_s)
         near = self.u @ n >= CONE_COS
         rows = np.minimum(self.b[lo], self.b[hi])
         return float(rows[near].min() if near.any() else rows.min())
@@ -70,7 +75,8 @@ class DirectionalWall:
         """F_wall (3,) N for the admittance state [Δx (3) m, Δẋ (3) m/s] at segment time ``t_s``."""
         dx = state[:3]
         r = math.sqrt(float(dx @ dx))
-        if r <= 0.0:
+        lo, hi = self._samples(t_s)
+        if r <= min(self._least[lo], self._least[hi]):  # within every bound (the common case: no cone test)
             return self._zero
         n = dx / r
         e = r - self.allowed_m(t_s, n)

@@ -48,8 +48,7 @@ def wall_along(scene: CollisionScene, arm: ArmModel, q_ref: np.ndarray, rate_hz:
     """The wall of a reference sampled at ``rate_hz`` (``q_ref`` (n, 6)), its bounds every ``dt_s``
     (the last row: the path's end, held after it)."""
     every = max(1, int(round(dt_s * rate_hz)))
-    idx = np.r_[np.arange(0, len(q_ref), every), len(q_ref) - 1] if (len(q_ref) - 1) % every else \
-        np.arange(0, len(q_ref), every)
+    idx = np.unique(np.r_[np.arange(0, len(q_ref), every), len(q_ref) - 1])
     u = wall_directions()
     return DirectionalWall(u, compliance_bounds(scene, arm, q_ref[idx], u, range_m, step_m), every / rate_hz,
                            stiffness_N_m, damping_Ns_m)

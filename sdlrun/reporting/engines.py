@@ -85,7 +85,7 @@ def engine_sections(t1s, t2s, sims) -> list[str]:
         engines = {label: [r for r in sims if str(r.exp.sim.engine) == label.removeprefix(ENGINE_SPLIT)]
                    for label, _ in splits}
         family = [_Split(label, engines[label]) for label, _ in splits if engines[label]]
-        for fam, head, body in side_by_side(splits, [family], lambda g: _engine_column(g)):
+        for fam, head, body in side_by_side(splits, [family], _engine_column):
             head, body = _flagged(fam, head, body, dict(splits))
             md += ["## Table I by engine", "",
                    "Grasp trials, and the evaluate-vision frames each engine's renderer drew (pybullet: "

@@ -17,9 +17,9 @@ def md_table(head, rows: list[list[str]]) -> str:
 
 def side_by_side(tables: list[tuple[str, list]], families, column) -> list[tuple[list, list[str], list]]:
     """(family, header, body) of one table side by side for each family (groups to compare) with at
-    least two groups that have rows (``tables``: (group label, its rows)); ``column(group)`` heads a
-    group's column. Every body row is [label, unit, each group's figure]; the rows per group are kept
-    in the last element (``family``, ``head``, ``body``, and the rows are zipped by position)."""
+    least two groups that have rows (``tables``: (group label, its rows), the rows of every group in
+    the same order); ``column(group)`` heads a group's column. Every body row is [label, unit, each
+    group's figure]."""
     rows_of = dict(tables)
     out = []
     for family in families:

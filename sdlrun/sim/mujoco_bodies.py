@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["COVER_GAP_M", "PAGES_RGBA", "add_book", "quat_wxyz"]
+__all__ = ["COVER_GAP_M", "PAGES_RGBA", "add_book", "quat_wxyz", "quat_z"]
 
 PAGES_RGBA = (0.85, 0.84, 0.80, 1.0)
 COVER_GAP_M = 2e-4
@@ -28,6 +28,11 @@ def quat_wxyz(R: np.ndarray) -> list[float]:
     from sdlrun.core.planar_pose import quaternion_wxyz
 
     return [float(v) for v in quaternion_wxyz(np.asarray(R, float))]
+
+
+def quat_z(yaw_rad: float) -> list[float]:
+    """The unit quaternion (w, x, y, z) of a rotation by ``yaw_rad`` about z."""
+    return [float(np.cos(yaw_rad / 2)), 0.0, 0.0, float(np.sin(yaw_rad / 2))]
 
 
 def add_book(mj, ms, body, name: str, size_m, cover: np.ndarray, collide: tuple[int, int] = (0, 0),

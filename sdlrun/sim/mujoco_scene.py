@@ -17,6 +17,7 @@ import numpy as np
 from sdlrun.core.frames import transform
 from sdlrun.sim.camera import CameraSpec, Frame, Light
 from sdlrun.sim.mujoco_bodies import ROLLING_M, TORSIONAL_M, add_book, quat_wxyz
+from sdlrun.sim.mujoco_camera import MujocoCamera
 
 __all__ = ["FINGER_CONTACT_GAP_M", "SceneMembers"]
 
@@ -107,8 +108,6 @@ class SceneMembers:
     def render(self, spec: CameraSpec, T_W_cam: np.ndarray, rng: np.random.Generator | None = None,
                light: Light | None = None) -> Frame:
         """The RGB-D frame of a camera at ``T_W_cam`` (OpenCV convention), as :func:`sdlrun.sim.camera.render`."""
-        from sdlrun.sim.mujoco_camera import MujocoCamera
-
         self._sync()
         if self._camera is None or self._camera.spec != spec:
             if self._camera is not None:

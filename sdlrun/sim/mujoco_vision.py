@@ -14,7 +14,7 @@ import numpy as np
 from sdlrun.core.frames import rot_z, transform
 from sdlrun.sim.book import T_W_cover
 from sdlrun.sim.camera import CameraSpec, Frame, Light
-from sdlrun.sim.mujoco_bodies import add_book
+from sdlrun.sim.mujoco_bodies import add_book, quat_z
 from sdlrun.sim.mujoco_camera import MujocoCamera, add_camera
 from sdlrun.sim.mujoco_import import mujoco as import_mujoco
 from sdlrun.sim.vision_scene import BOOK_POSITION_W_M, PARKED_POSITION_W_M
@@ -23,10 +23,6 @@ __all__ = ["MujocoVisionScene"]
 
 _BAR_RGBA = (0.25, 0.25, 0.28, 1.0)
 _BAR_OFFSET_M, _BAR_HALF_THICKNESS_M, _BAR_HEIGHT_SHARE = 0.02, 0.005, 0.6
-
-
-def _quat_wxyz_z(yaw: float) -> list[float]:
-    return [float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2))]
 
 
 class MujocoVisionScene:
@@ -39,7 +35,7 @@ class MujocoVisionScene:
         self.size_m = tuple(float(s) for s in size_m)
         self.T_W_book = transform(rot_z(yaw_rad), np.asarray(BOOK_POSITION_W_M, float))
         self.T_W_cover = T_W_cover(self.T_W_book, self.size_m)
-        self._quat = _quat_wxyz_z(yaw_rad)
+        self._quat = quat_z(yaw_rad)
         ms = mujoco.MjSpec()
         add_camera(mujoco, ms)
         self._books = [self._add_book(ms, f"book{i}", img) for i, img in enumerate((target_cover, distractor_cover))]

@@ -35,6 +35,8 @@ from sdlrun.core.frames import rot_z, transform
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.ur5e import ARM_JOINTS, FINGER_JOINTS
 from sdlrun.sim import mujoco_surface
+from sdlrun.sim.contact_surface import surface_box
+from sdlrun.sim.mujoco_bodies import quat_z
 from sdlrun.sim.mujoco_camera import add_camera
 from sdlrun.sim.mujoco_import import mujoco as import_mujoco
 from sdlrun.sim.mujoco_scene import SceneMembers
@@ -86,10 +88,6 @@ def _drop_urdf_visuals(ms) -> None:
         ms.delete(g)
 
 
-def _quat_z(yaw: float) -> list[float]:
-    return [float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2))]
-
-
 class MujocoWorld(SceneMembers):
     """Owns one MuJoCo model, its data and the MjSpec they are compiled from (scene bodies are added
     to it: :mod:`sdlrun.sim.mujoco_scene`)."""
@@ -115,7 +113,7 @@ class MujocoWorld(SceneMembers):
         self.R_W_B = self.T_W_B[:3, :3]
         root = ms.body("base_link")
         root.pos = self.T_W_B[:3, 3].tolist()
-        root.quat = _quat_z(spec.base_yaw_rad)
+        root.quat = quat_z(spec.base_yaw_rad)
         _drop_urdf_visuals(ms)
         for g in ms.geoms:
             g.contype, g.conaffinity = _ROBOT, _SCENE
@@ -168,6 +166,7 @@ class MujocoWorld(SceneMembers):
         m.dof_damping[self._fin_v] = self._finger_force / FINGER_SPEED_M_S
         if self._surface is not None:
             mujoco_surface.set_surface_law(m, self._surface, self._tcp)
+            self._surface_geoms = mujoco_surface.pair_geoms(m)
         if self._velocity_target is not None:
             m.dof_frictionloss[self._arm_v] = 0.0
 
@@ -193,7 +192,7 @@ class MujocoWorld(SceneMembers):
         for b in boxes:
             collides = b.name != "mount"
             ms.worldbody.add_geom(name=b.name, type=self._mj.mjtGeom.mjGEOM_BOX, size=list(b.half_m),
-                                  pos=b.centre_W_m.tolist(), quat=_quat_z(b.yaw_rad), rgba=_RGBA.get(b.name, _FLOOR),
+                                  pos=b.centre_W_m.tolist(), quat=quat_z(b.yaw_rad), rgba=_RGBA.get(b.name, _FLOOR),
                                   contype=_SCENE if collides else 0, conaffinity=_ROBOT | _SCENE if collides else 0)
         self.table_top_z_world_m = table_top_z_world_m()
 
@@ -236,20 +235,19 @@ class MujocoWorld(SceneMembers):
     # --- the contact task's surface ----------------------------------------------------------
     def add_surface(self, spec) -> None:
         """The compliant surface (:mod:`sdlrun.sim.mujoco_surface`); only the probe touches it."""
-        handle = self._next_body
-        self._next_body += 1
-        self.body_names[handle] = "surface"
-        half, T_W = mujoco_surface.add_surface(self._mj, self._ms, self.T_W_B, spec, TCP_BODY, f"scene{handle}")
-        self.static_boxes.append(("surface", half, T_W))
+        half, centre_W, yaw = surface_box(self.T_W_B, spec)
+        T_W = transform(rot_z(yaw), centre_W)
+        _, body = self._new_body(T_W, "surface")
+        mujoco_surface.add_surface(self._mj, self._ms, body, half, spec, TCP_BODY)
+        self.static_boxes.append(("surface", half.tolist(), T_W))
         self._surface = spec
-        self._pending = True
 
     def surface_force_N(self) -> float:
         """The engine's normal contact force (N) between the probe and the surface (0 without one)."""
         if self._surface is None:
             return 0.0
         self._sync()
-        return mujoco_surface.surface_normal_force_N(self._mj, self.model, self.data)
+        return mujoco_surface.surface_normal_force_N(self._mj, self.model, self.data, self._surface_geoms)
 
     # --- actuation (one physics step each) -----------------------------------------------------
     def command_torques(self, tau_Nm: np.ndarray) -> None:
