@@ -150,3 +150,14 @@ def test_a_wall_too_stiff_for_the_control_rate_is_refused(runner):
     assert res.exit_code == 2
     assert ("controller.virtual_wall.stiffness_N_m: against the wall: admittance pole at 316.3 1/s on axis x is too "
             "fast for 500 Hz (|s|*T = 0.63 > 0.5): raise M_d or rate_hz") in res.output
+
+
+def test_a_wall_step_beyond_its_range_is_refused(runner):
+    from sdlrun.cli import app
+    from tests.conftest import ROOT
+
+    res = runner.invoke(app, ["validate", str(ROOT / "configs" / "smoke" / "grasp.yaml"), "--set",
+                              "controller.virtual_wall.step_m=0.15", "--set", "controller.virtual_wall.range_m=0.1"])
+    assert res.exit_code == 2
+    assert ("controller.virtual_wall.step_m: step_m = 0.15 m exceeds range_m = 0.1 m (the bounds are searched in "
+            "steps up to the range)") in res.output

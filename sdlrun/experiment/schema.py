@@ -933,6 +933,9 @@ class Experiment(_Model):
         if not ok:
             raise LocatedError(("controller", "rate_hz"), why)
         vw = self.controller.virtual_wall
+        if vw.step_m > vw.range_m:
+            raise LocatedError(("controller", "virtual_wall", "step_m"), f"step_m = {vw.step_m:g} m exceeds range_m = "
+                               f"{vw.range_m:g} m (the bounds are searched in steps up to the range)")
         if vw.enabled:  # in contact with the wall the target is M_d, B_d + B_w, K_d + K_w
             g = self.controller.admittance.gains()
             walled = AdmittanceGains(g.M, g.B + vw.damping_Ns_m, g.K + vw.stiffness_N_m)

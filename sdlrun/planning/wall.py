@@ -25,7 +25,7 @@ def compliance_bounds(scene: CollisionScene, arm: ArmModel, q_path: np.ndarray, 
                       range_m: float, step_m: float) -> np.ndarray:
     """Bounds (n, K) in m for the path samples ``q_path`` (n, 6) along ``directions`` (K, 3)."""
     lo, hi = arm.lower, arm.upper
-    steps = max(1, int(np.floor(range_m / step_m + 1e-9)))
+    steps = int(np.floor(range_m / step_m + 1e-9))  # ≥ 1: validation keeps step_m ≤ range_m
     out = np.zeros((len(q_path), len(directions)))
     twist = np.zeros(6)
     for i, q in enumerate(np.asarray(q_path, float)):
