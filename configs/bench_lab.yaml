@@ -29,13 +29,13 @@ object:
     board_clearance_range_m: 0.05
     depth_m: 0.16
   distractors:
-    - kind: box                               # a tall rack on the robot's left
+    - kind: box                               # a tall rack on the robot's left, beside the way to the shelf
       size_m: [0.10, 0.12, 0.36]
-      position_m: [0.36, 0.24]
+      position_m: [0.36, 0.20]
       position_range_m: [0.03, 0.03]
       yaw_range_deg: 10.0
       clearance_m: 0.0
-      probability: 0.8
+      probability: 0.9
     - kind: box                               # a centrifuge on the right
       size_m: [0.20, 0.20, 0.20]
       position_m: [0.34, -0.26]
@@ -66,6 +66,8 @@ controller:
                                               # (without it 9/200 trials ended in a protective stop there)
 planner:
   algorithm: rrt_star
+  singular_floor: 0.03                        # plans keep off singularities: the observation pose is 7 mm from the
+                                              # shoulder's, and paths through it let a push flip the arm's IK branch
   velocity_scale: 0.15
   attempts: 8                                 # seeded RRT* restarts: goals deep in the compartment are found by
                                               # few trees (with 2: 9/200 plans failed)

@@ -79,8 +79,8 @@ def test_the_admittance_pushed_into_a_wall_settles_where_the_springs_balance():
 
 def test_the_bounds_find_a_box_at_a_known_distance():
     """A wall across the base's +x in front of the arm, at a clearance c (the arm's least distance
-    to it): the +x bound is c less the planner's 1 cm margin, within the 1 cm step and the first-order
-    joint map (−2 cm); −x, ±y and ±z are free up to the 20 cm range."""
+    to it): the +x bound is c less the planner's 1 cm margin, within the 1 cm step and the distance
+    the arm's links move beside the TCP (−2 cm); −x, ±y and ±z are free up to the 20 cm range."""
     from sdlrun.core.frames import transform
     from sdlrun.planning.scene import Box, CollisionScene
     from sdlrun.planning.wall import compliance_bounds
@@ -161,3 +161,83 @@ def test_a_wall_step_beyond_its_range_is_refused(runner):
     assert res.exit_code == 2
     assert ("controller.virtual_wall.step_m: step_m = 0.15 m exceeds range_m = 0.1 m (the bounds are searched in "
             "steps up to the range)") in res.output
+
+
+def test_the_bounds_stop_short_of_the_shoulder_singularity():
+    """The UR5e's shoulder singularity, in closed form: the wrist centre p₅ = p_tool0 − d₆ z_tool0
+    (which moves with the TCP when the orientation is held) cannot come nearer the base axis than the
+    shoulder offset d₄ (r = d₄: the two θ₁ branches meet; r < d₄: no IK solution). From the default
+    observation pose (r₀ = 15.4 cm), along the horizontal line towards the axis, d* = r₀ − d₄ = 2.05 cm.
+    With σ_floor = 0.02 the bound stops at the last 2.5 mm step whose closed-form σ_min(J) is above the
+    floor, short of d*; without the floor the search walks past d* into poses with no IK solution."""
+    from sdlrun.planning.scene import CollisionScene
+    from sdlrun.planning.wall import compliance_bounds
+    from sdlrun.robot.description import GripperSpec, build_robot_urdf
+    from sdlrun.robot.model import ArmModel
+    from sdlrun.robot.ur5e import DH_D_M
+    from sdlrun.robot.ur5e_ik import ik_tool0
+
+    urdf = build_robot_urdf(GripperSpec(0.05, 0.5, 0.05))
+    arm = ArmModel(urdf)
+    q = np.array([0.13, -2.58, 2.39, -2.41, -1.94, 0.21])  # IK of camera.observe_eye_m's default
+    p6, R6 = arm.fk(q, "tool0")
+    p5 = p6 - DH_D_M[5] * R6[:, 2]
+    r0 = float(np.hypot(p5[0], p5[1]))
+    u = np.r_[-p5[:2] / r0, 0.0]
+    d_star = r0 - DH_D_M[3]
+    assert d_star == pytest.approx(0.0205, abs=5e-4)
+    step = 0.0025
+
+    def closed_form_sigma(d: float) -> float | None:
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = R6, p6 + u * d
+        sols = ik_tool0(T, q[5])
+        if not sols:
+            return None
+        near = min(sols, key=lambda s: np.linalg.norm(np.angle(np.exp(1j * (s - q)))))
+        return float(np.linalg.svd(arm.jacobian(near), compute_uv=False)[-1])
+
+    with CollisionScene(urdf, [], 0.01, 0.05) as scene:
+        b = compliance_bounds(scene, arm, q[None], u[None], 0.2, step, singular_floor=0.02)[0, 0]
+        b_off = compliance_bounds(scene, arm, q[None], u[None], 0.2, step, singular_floor=0.0)[0, 0]
+    assert 0.0 < b < d_star
+    assert closed_form_sigma(b) >= 0.02
+    s_next = closed_form_sigma(b + step)
+    assert s_next is None or s_next < 0.02
+    assert closed_form_sigma(d_star + step) is None  # beyond d*: out of reach with this orientation
+    assert b_off > d_star
+
+
+def test_the_planning_scene_rejects_states_near_a_singularity_with_a_floor():
+    """planner.singular_floor: a state 1 mm from the UR5e's shoulder singularity (closed form: the
+    wrist centre at r = d₄ + 1 mm, σ_min ≈ 0.013) is free of collisions, valid without a guard and
+    invalid with a SingularFloor of 0.02 (reported as the guard); the observation pose itself
+    (σ_min = 0.050) stays valid."""
+    from sdlrun.planning.scene import CollisionScene
+    from sdlrun.planning.singularity import SingularFloor, plan_floor, smallest_singular_value
+    from sdlrun.robot.description import GripperSpec, build_robot_urdf
+    from sdlrun.robot.model import ArmModel
+    from sdlrun.robot.ur5e import DH_D_M
+    from sdlrun.robot.ur5e_ik import ik_tool0
+
+    urdf = build_robot_urdf(GripperSpec(0.05, 0.5, 0.05))
+    arm = ArmModel(urdf)
+    q = np.array([0.13, -2.58, 2.39, -2.41, -1.94, 0.21])
+    p6, R6 = arm.fk(q, "tool0")
+    p5 = p6 - DH_D_M[5] * R6[:, 2]
+    r0 = float(np.hypot(p5[0], p5[1]))
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R6, p6 + np.r_[-p5[:2] / r0, 0.0] * (r0 - DH_D_M[3] - 0.001)
+    q_near = min(ik_tool0(T, q[5]), key=lambda s: np.linalg.norm(np.angle(np.exp(1j * (s - q)))))
+    assert 0.005 < smallest_singular_value(arm, q_near) < 0.02
+    assert smallest_singular_value(arm, q) == pytest.approx(0.050, abs=0.001)
+    with CollisionScene(urdf, [], 0.01, 0.05) as scene:
+        assert scene.valid(q_near) and scene.collisions(q_near) == []
+        scene.guard = SingularFloor(arm, 0.02)
+        assert not scene.valid(q_near)
+        assert scene.collisions(q_near) == [("arm", "guard", 0.0)]
+        assert scene.valid(q)
+        scene.guard = plan_floor(arm, 0.03, q, q_near)  # a plan's floor never rejects its own ends
+        assert scene.guard.floor == pytest.approx(smallest_singular_value(arm, q_near))
+        assert scene.valid(q_near) and scene.valid(q)
+    assert plan_floor(arm, 0.03, q, q).floor == 0.03

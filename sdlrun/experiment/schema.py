@@ -475,6 +475,9 @@ class PlannerConfig(_Model):
     joint_window_rad: PosFloat = Field(1.0, description="bounds: start/goal box widened by this, within the URDF "
                                        "limits")
     collision_margin_m: NonNegFloat = Field(0.01, description="robot-obstacle clearance required by the planner")
+    singular_floor: NonNegFloat = Field(0.0, le=1.0, description="states whose TCP Jacobian has its smallest "
+                                        "singular value below this are invalid, as if in collision (capped by the "
+                                        "plan's start and goal; sdlrun/planning/singularity.py; 0: off)")
     simplify: bool = Field(True, description="shorten the path (OMPL simplifyMax) before time parameterisation")
     straight_line_first: bool = Field(True, description="try the straight joint-space segment (checked like a "
                                       "planner motion, then re-checked) before any search; RRT* runs only when "
@@ -595,6 +598,10 @@ class VirtualWallConfig(_Model):
     sample_s: PosFloat = Field(0.1, le=10.0, description="bounds computed every this much of the path (s)")
     stiffness_N_m: PosFloat = Field(3000.0, le=1.0e6, description="the wall's spring on the admittance (N/m)")
     damping_Ns_m: NonNegFloat = Field(200.0, le=1.0e5, description="the wall's damper on the admittance (N s/m)")
+    singular_floor: NonNegFloat = Field(0.02, le=1.0, description="a bound also stops where the yielded arm's TCP "
+                                        "Jacobian would have its smallest singular value below this (or below the "
+                                        "path's own, when that is smaller): the arm does not yield into a "
+                                        "singularity (0: off)")
 
 
 class ControllerConfig(_Model):

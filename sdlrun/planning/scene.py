@@ -78,6 +78,8 @@ class CollisionScene:
                         pb.setCollisionFilterPair(self.robot, bid, link, -1, 0, physicsClientId=c)
         self._exact = False
         self.checks = 0
+        #: an extra validity test of q (e.g. :class:`~sdlrun.planning.singularity.SingularFloor`); None: none
+        self.guard = None
 
     def set_q(self, q) -> None:
         pb.resetJointStatesMultiDof(self.robot, self.arm, [[float(v)] for v in q], physicsClientId=self.cid)
@@ -99,8 +101,11 @@ class CollisionScene:
             self._place(False)
 
     def collisions(self, q) -> list[tuple[str, str, float]]:
-        """Every penetrating (link, other, distance m) pair at q (empty: q is valid)."""
+        """Every penetrating (link, other, distance m) pair at q (empty: q is valid); a state the
+        ``guard`` rejects reports ("arm", "guard", 0.0)."""
         self.checks += 1
+        if self.guard is not None and not self.guard(q):
+            return [("arm", "guard", 0.0)]
         self.set_q(q)
         pb.performCollisionDetection(physicsClientId=self.cid)
         name, points = self.link_names, pb.getContactPoints(bodyA=self.robot, physicsClientId=self.cid)
@@ -114,8 +119,11 @@ class CollisionScene:
                 if p.distance_m < 0.0]
 
     def valid(self, q) -> bool:
-        """True when q is collision-free (with the margin unless inside ``exact()``)."""
+        """True when q is collision-free (with the margin unless inside ``exact()``) and passes the
+        ``guard``, if any."""
         self.checks += 1
+        if self.guard is not None and not self.guard(q):
+            return False
         self.set_q(q)
         pb.performCollisionDetection(physicsClientId=self.cid)
         for p in pb.getContactPoints(bodyA=self.robot, physicsClientId=self.cid):

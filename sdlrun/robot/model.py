@@ -112,6 +112,14 @@ class ArmModel:
         T[:3, :3], T[:3, 3] = R0.T @ R, R0.T @ (p - p0)
         return T
 
+    def tcp_pose_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(p_base_tcp (3,), R_base_tcp (3, 3), J_tcp (6, 6), LOCAL_WORLD_ALIGNED) from one kinematics
+        pass (copies)."""
+        m, d = self.model, self.data
+        J = pin.computeFrameJacobian(m, d, q, self.tcp_id, self._world).copy()  # runs the joint FK
+        oMf = pin.updateFramePlacement(m, d, self.tcp_id)
+        return oMf.translation.copy(), oMf.rotation.copy(), J
+
     def jacobian(self, q: np.ndarray, frame: str = TCP_LINK) -> np.ndarray:
         fid = self.model.getFrameId(frame)
         return pin.computeFrameJacobian(self.model, self.data, q, fid, self._world).copy()

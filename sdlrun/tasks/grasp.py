@@ -42,6 +42,7 @@ from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.planning.ik import solve_ik
 from sdlrun.planning.rrt import plan_isolated, plan_with_restarts
 from sdlrun.planning.scene import CollisionScene
+from sdlrun.planning.singularity import plan_floor
 from sdlrun.planning.timing import parameterise, peak_jerk_rad_s3
 from sdlrun.planning.wall import wall_along
 from sdlrun.robot.model import ArmModel
@@ -150,6 +151,16 @@ class GraspTrial:
         return r.q
 
     def plan(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray) -> JointPathReference:
+        floor = self.exp.planner.singular_floor
+        if floor <= 0.0:
+            return self._plan(scene, q_from, q_to)
+        scene.guard = plan_floor(self.arm, floor, q_from, q_to)  # the plan keeps off singularities
+        try:
+            return self._plan(scene, q_from, q_to)
+        finally:
+            scene.guard = None
+
+    def _plan(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray) -> JointPathReference:
         t0 = time.perf_counter()
         seed = self.seed + PLAN_SEED_STRIDE * len(self.files.plans)
         res = plan_with_restarts(scene, q_from, q_to, self.lo, self.hi, planner_settings(self.exp), seed,
@@ -168,7 +179,7 @@ class GraspTrial:
         if vw.enabled:
             t0 = time.perf_counter()
             ref.wall = wall_along(scene, self.arm, ref.q, self.settings.rate_hz, vw.sample_s, vw.range_m, vw.step_m,
-                                  vw.stiffness_N_m, vw.damping_Ns_m)
+                                  vw.stiffness_N_m, vw.damping_Ns_m, vw.singular_floor)
             self.walls.append(ref.wall)
             self.timing["wall_build_s"] = self.timing.get("wall_build_s", 0.0) + time.perf_counter() - t0
         self.files.timings.append({"method": str(timed.method), "note": timed.note,
