@@ -4,6 +4,7 @@ against a box at a known distance in the planning scene."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -241,3 +242,17 @@ def test_the_planning_scene_rejects_states_near_a_singularity_with_a_floor():
         assert scene.guard.floor == pytest.approx(smallest_singular_value(arm, q_near))
         assert scene.valid(q_near) and scene.valid(q)
     assert plan_floor(arm, 0.03, q, q).floor == 0.03
+
+
+def test_the_report_settings_name_the_singularity_floor():
+    """The report's Settings table shows the planner's singularity floor when it is on, and only then."""
+    from types import SimpleNamespace
+
+    from sdlrun.experiment.loader import load_experiment
+    from sdlrun.reporting.sections import settings_lines
+
+    for sets, shown in (([], "rrt_star (straight line first, σ_min ≥ 0.03) |"),
+                        (["planner.singular_floor=0"], "rrt_star (straight line first) |")):
+        exp = load_experiment(Path(__file__).resolve().parent.parent / "configs" / "bench_lab.yaml", sets)
+        md = "\n".join(settings_lines([SimpleNamespace(exp=exp, metrics=[None] * 3, manifest={})], []))
+        assert shown in md, md

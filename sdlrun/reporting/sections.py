@@ -61,7 +61,9 @@ def settings_lines(sims, visions) -> list[str]:
     rows = []
     for r in [*sims, *visions]:
         e = r.exp
-        planner = f"{e.planner.algorithm}{' (straight line first)' if e.planner.straight_line_first else ''}"
+        notes = [n for n, on in (("straight line first", e.planner.straight_line_first),
+                                 (f"σ_min ≥ {e.planner.singular_floor:g}", e.planner.singular_floor > 0)) if on]
+        planner = str(e.planner.algorithm) + (f" ({', '.join(notes)})" if notes else "")
         if hasattr(r, "metrics"):
             c = e.contact
             task = str(e.task) if e.task != "contact" else \
