@@ -7,9 +7,9 @@
    detection is plausible; otherwise look again from the next retry viewpoint.
 3. Targets from the *detection* (:mod:`.grasp_targets`): both finger orientations, ranked by
    reachability, clearance and IK margin; the top edge refined from the depth image.
-4. A plan (straight joint-space segment when free, else RRT*, forked and seeded) to the pre-grasp
-   in a planning scene of the known world and the detected book; trapezoidal time
-   parameterisation; x_d(t) = FK(q(t)).
+4. A plan (:mod:`.grasp_plan`: the straight joint-space segment when free, else RRT*, forked and
+   seeded) to the pre-grasp in a planning scene of the known world and the detected book, timed by
+   ``planner.timing``; x_d(t) = FK(q(t)).
 5. Execution under admittance with the force pulses (``transit``). On release: ``resume`` keeps the
    plan; ``replan`` (for K_d = 0) plans again from where the person left the arm. Then ``recover``.
 6. Grasp: descend under admittance (a push pauses the descent; contact against the motion near the
@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import time
 from contextlib import contextmanager
-from dataclasses import replace
 from functools import lru_cache
 from pathlib import Path
 
@@ -31,20 +30,15 @@ import numpy as np
 from sdlrun.choices import CameraMount, ForcePhase, OnRelease, Outcome
 from sdlrun.control.log import Phase
 from sdlrun.control.loop import AdmittanceExecutor, ExecutionResult, SegmentOutcome
-from sdlrun.control.reference import JointPathReference
 from sdlrun.core.trajectory import HoldPose, MinJerkLine
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.control import control_settings
 from sdlrun.experiment.settings.dynamics import force_profile, metric_settings
-from sdlrun.experiment.settings.planning import ik_settings, planner_settings
+from sdlrun.experiment.settings.planning import ik_settings
 from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.planning.ik import solve_ik
-from sdlrun.planning.rrt import plan_isolated, plan_with_restarts
 from sdlrun.planning.scene import CollisionScene
-from sdlrun.planning.singularity import plan_floor
-from sdlrun.planning.timing import parameterise, peak_jerk_rad_s3
-from sdlrun.planning.wall import wall_along
 from sdlrun.robot.model import ArmModel
 from sdlrun.sim.book import cover_template
 from sdlrun.sim.distractors import add_static_box, place_distractors
@@ -56,14 +50,13 @@ from sdlrun.tasks.common import TrialFailed, TrialResult, pulse_draws
 from sdlrun.tasks.grasp_look import Observation, observe
 from sdlrun.tasks.grasp_monitor import DescentMonitor, RecoveryMonitor, ReleaseMonitor
 from sdlrun.tasks.grasp_outputs import write_grasp_outputs
+from sdlrun.tasks.grasp_plan import PlanStage
 from sdlrun.tasks.grasp_record import GraspFiles, GraspJudgement, GraspRecord, GraspScene
 from sdlrun.tasks.grasp_targets import GraspTargets, NoGrasp, choose_grasp, measure_top_edge, refinement
 from sdlrun.vision.features import Template
 from sdlrun.vision.pipeline import Detector, DetectorSettings
 
 MAX_APPROACH_INTERRUPTIONS = 3
-#: the k-th plan of a trial is seeded trial seed + k · PLAN_SEED_STRIDE (a prime: plans never share a seed)
-PLAN_SEED_STRIDE = 7919
 #: the descent lasts at least this long, however short the distance (s)
 MIN_DESCENT_S = 0.5
 #: the descent segment runs this long past its min-jerk profile, so the tool arrives (s)
@@ -85,7 +78,7 @@ def cover_detector(texture: str, width_m: float, height_m: float, settings: Dete
     return Detector(Template(cover_template(texture, width_m, height_m)), settings)
 
 
-class GraspTrial:
+class GraspTrial(PlanStage):
     """One grasp trial's stages, each returning what the next needs; what a stage measured goes into
     the typed ``record`` (deterministic: the metrics row), ``files`` (logs, plans, the vision record,
     the true boxes) and ``timing`` (wall clock). Its public motion stages (:meth:`joints`,
@@ -149,51 +142,6 @@ class GraspTrial:
         if not r.success:
             raise TrialFailed(Outcome.IK_FAILED, f"{what}: {r.reason}")
         return r.q
-
-    def plan(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray) -> JointPathReference:
-        floor = self.exp.planner.singular_floor
-        if floor <= 0.0:
-            return self._plan(scene, q_from, q_to)
-        scene.guard = plan_floor(self.arm, floor, q_from, q_to)  # the plan keeps off singularities
-        try:
-            return self._plan(scene, q_from, q_to)
-        finally:
-            scene.guard = None
-
-    def _plan(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray) -> JointPathReference:
-        t0 = time.perf_counter()
-        seed = self.seed + PLAN_SEED_STRIDE * len(self.files.plans)
-        res = plan_with_restarts(scene, q_from, q_to, self.lo, self.hi, planner_settings(self.exp), seed,
-                                 self.exp.planner.attempts)
-        self.timing["plan_wall_s"] = self.timing.get("plan_wall_s", 0.0) + time.perf_counter() - t0
-        self._compare(scene, q_from, q_to, seed, len(self.files.plans))
-        self.files.plans.append(res)
-        if not res.solved:
-            raise TrialFailed(Outcome.PLAN_FAILED, res.reason)
-        p = self.exp.planner
-        vmax = np.asarray(self.exp.robot.joint_velocity_limits_rad_s) * p.velocity_scale
-        timed = parameterise(res.waypoints, vmax, np.full(6, p.acceleration_rad_s2), p.timing, scene,
-                             p.recheck_resolution_rad)
-        ref = JointPathReference(timed.trajectory, self.arm, self.settings.rate_hz)
-        vw = self.exp.controller.virtual_wall
-        if vw.enabled:
-            t0 = time.perf_counter()
-            ref.wall = wall_along(scene, self.arm, ref.q, self.settings.rate_hz, vw.sample_s, vw.range_m, vw.step_m,
-                                  vw.stiffness_N_m, vw.damping_Ns_m, vw.singular_floor)
-            self.walls.append(ref.wall)
-            self.timing["wall_build_s"] = self.timing.get("wall_build_s", 0.0) + time.perf_counter() - t0
-        self.files.timings.append({"method": str(timed.method), "note": timed.note,
-                                   "duration_s": timed.trajectory.duration_s,
-                                   "jerk_rad_s3": peak_jerk_rad_s3(ref.qdd, ref.T)})
-        return ref
-
-    def _compare(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray, seed: int, problem: int) -> None:
-        """``planner.compare``: each listed planner on this problem (one search each, the same seed and
-        budget, no straight line first), recorded in ``timing["compare"]`` (planner.log, planners.csv)."""
-        base = replace(planner_settings(self.exp), straight_line_first=False)
-        for alg in self.exp.planner.compare:
-            r = plan_isolated(scene, q_from, q_to, self.lo, self.hi, replace(base, algorithm=alg), seed)
-            self.timing.setdefault("compare", []).append({"problem": problem, **r.row()})
 
     @contextmanager
     def _phase(self, phase: ForcePhase):
