@@ -172,6 +172,7 @@ def test_the_bounds_stop_short_of_the_shoulder_singularity():
     With σ_floor = 0.02 the bound stops at the last 2.5 mm step whose closed-form σ_min(J) is above the
     floor, short of d*; without the floor the search walks past d* into poses with no IK solution."""
     from sdlrun.planning.scene import CollisionScene
+    from sdlrun.planning.singularity import SingularFloor
     from sdlrun.planning.wall import compliance_bounds
     from sdlrun.robot.description import GripperSpec, build_robot_urdf
     from sdlrun.robot.model import ArmModel
@@ -201,6 +202,10 @@ def test_the_bounds_stop_short_of_the_shoulder_singularity():
     with CollisionScene(urdf, [], 0.01, 0.05) as scene:
         b = compliance_bounds(scene, arm, q[None], u[None], 0.2, step, singular_floor=0.02)[0, 0]
         b_off = compliance_bounds(scene, arm, q[None], u[None], 0.2, step, singular_floor=0.0)[0, 0]
+        b_03 = compliance_bounds(scene, arm, q[None], u[None], 0.2, step, singular_floor=0.03)[0, 0]
+        scene.guard = SingularFloor(arm, 0.03)  # a plan's floor on the scene: both floors hold
+        b_guarded = compliance_bounds(scene, arm, q[None], u[None], 0.2, step, singular_floor=0.02)[0, 0]
+    assert b_guarded == b_03 < b
     assert 0.0 < b < d_star
     assert closed_form_sigma(b) >= 0.02
     s_next = closed_form_sigma(b + step)

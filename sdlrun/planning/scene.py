@@ -118,11 +118,11 @@ class CollisionScene:
         return [(name.get(p.link_a, str(p.link_a)), other(p), p.distance_m) for p in contact_points(points)
                 if p.distance_m < 0.0]
 
-    def valid(self, q) -> bool:
+    def valid(self, q, guarded: bool = True) -> bool:
         """True when q is collision-free (with the margin unless inside ``exact()``) and passes the
-        ``guard``, if any."""
+        ``guard``, if any (``guarded=False``: a caller that has applied the guard itself)."""
         self.checks += 1
-        if self.guard is not None and not self.guard(q):
+        if guarded and self.guard is not None and not self.guard(q):
             return False
         self.set_q(q)
         pb.performCollisionDetection(physicsClientId=self.cid)

@@ -41,7 +41,7 @@ class SingularFloor:
         self.floor = float(floor)
 
     def __call__(self, q) -> bool:
-        return smallest_singular_value(self.arm, np.asarray(q, float)) >= self.floor
+        return smallest_singular_value(self.arm, q) >= self.floor
 
 
 def plan_floor(arm: ArmModel, floor: float, q_start: np.ndarray, q_goal: np.ndarray) -> SingularFloor:

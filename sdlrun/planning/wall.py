@@ -27,7 +27,7 @@ from scipy.linalg.lapack import dgesv
 from sdlrun.core.frames import orientation_error_fast
 from sdlrun.core.virtual_wall import DirectionalWall, wall_directions
 from sdlrun.planning.scene import CollisionScene
-from sdlrun.planning.singularity import sigma_min, smallest_singular_value
+from sdlrun.planning.singularity import SingularFloor, sigma_min, smallest_singular_value
 from sdlrun.robot.model import ArmModel
 
 __all__ = ["compliance_bounds", "wall_along"]
@@ -38,7 +38,10 @@ NEWTON_STEPS = 2  # per step_m: the line is followed within 0.02 mm at 1 cm step
 def _yield_bound(scene: CollisionScene, arm: ArmModel, q0: np.ndarray, u: np.ndarray, steps: int, step_m: float,
                  floor: float) -> float:
     """The bound along one direction u (m) from q0 (module docstring), ``floor`` the σ_min floor here
-    (0: none)."""
+    (0: none). A :class:`SingularFloor` guard on the scene (a plan's, ``planner.singular_floor``) is
+    applied here on the Jacobian already at hand, not recomputed by ``scene.valid``."""
+    own_guard = isinstance(scene.guard, SingularFloor)
+    least = max(floor, scene.guard.floor) if own_guard else floor  # both floors hold
     p, R, J = arm.tcp_pose_jacobian(q0)  # always those of q
     p0, R0 = p, R
     lo, hi = arm.lower, arm.upper
@@ -58,9 +61,9 @@ def _yield_bound(scene: CollisionScene, arm: ArmModel, q0: np.ndarray, u: np.nda
             p, R, J = arm.tcp_pose_jacobian(q)
         if np.max(np.abs(q - q_prev)) > max_swing or np.any(q < lo) or np.any(q > hi):
             break
-        if floor > 0.0 and sigma_min(J) < floor:
+        if least > 0.0 and sigma_min(J) < least:
             break
-        if not scene.valid(q):
+        if not scene.valid(q, guarded=not own_guard):
             break
         d = s * step_m
     return d
