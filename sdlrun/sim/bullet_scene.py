@@ -15,11 +15,9 @@ from sdlrun.sim.bullet import contact_points
 from sdlrun.sim.camera import CameraSpec, Frame, Light
 from sdlrun.sim.camera import render as tiny_render
 from sdlrun.sim.native import pb
+from sdlrun.sim.protocol import FINGER_CONTACT_GAP_M
 
-__all__ = ["FINGER_CONTACT_GAP_M", "BulletSceneMembers"]
-
-#: a finger touches the book when their contact's distance is at most this (m; negative: penetration)
-FINGER_CONTACT_GAP_M = 5e-4
+__all__ = ["BulletSceneMembers"]
 
 
 class BulletSceneMembers:

@@ -18,11 +18,9 @@ from sdlrun.core.frames import transform
 from sdlrun.sim.camera import CameraSpec, Frame, Light
 from sdlrun.sim.mujoco_bodies import ROLLING_M, TORSIONAL_M, add_book, quat_wxyz
 from sdlrun.sim.mujoco_camera import MujocoCamera
+from sdlrun.sim.protocol import FINGER_CONTACT_GAP_M
 
-__all__ = ["FINGER_CONTACT_GAP_M", "SceneMembers"]
-
-#: a finger touches the book when their contact's distance is at most this (m; negative: penetration)
-FINGER_CONTACT_GAP_M = 5e-4
+__all__ = ["SceneMembers"]
 
 
 class SceneMembers:

@@ -18,7 +18,11 @@ import numpy as np
 
 from sdlrun.robot.description import GripperSpec
 
-__all__ = ["ArmReading", "WorldLike", "WorldSpec"]
+__all__ = ["FINGER_CONTACT_GAP_M", "ArmReading", "WorldLike", "WorldSpec"]
+
+#: a finger touches a body when their contact's distance is at most this (m; negative: penetration),
+#: in every engine (``finger_contacts``)
+FINGER_CONTACT_GAP_M = 5e-4
 
 
 @dataclass(frozen=True)
@@ -120,7 +124,8 @@ class WorldLike(Protocol):
         ...
 
     def finger_contacts(self, body: int) -> tuple[int, int]:
-        """Contact points (gap ≤ 0.5 mm) of the left and right finger with a scene body after the last step."""
+        """Contact points (gap ≤ FINGER_CONTACT_GAP_M) of the left and right finger with a scene body
+        after the last step."""
         ...
 
     # --- the eye-in-hand camera ----------------------------------------------------------------
