@@ -25,8 +25,8 @@ from sdlrun.experiment.settings.control import control_settings
 from sdlrun.experiment.settings.dynamics import force_profile
 from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.robot.model import ArmModel
+from sdlrun.sim.bullet.native import pb
 from sdlrun.sim.engines import open_world
-from sdlrun.sim.native import pb
 
 CONFIG = Path(__file__).resolve().parent.parent / "configs" / "hold_step.yaml"
 

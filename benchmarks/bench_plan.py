@@ -24,8 +24,8 @@ from sdlrun.experiment.loader import load_experiment
 from sdlrun.experiment.settings.planning import planner_settings
 from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.planning.rrt import plan_with_restarts
-from sdlrun.planning.scene import CollisionScene
-from sdlrun.sim.world import World
+from sdlrun.sim.bullet.planning_scene import BulletCollisionScene
+from sdlrun.sim.bullet.world import World
 from sdlrun.tasks import grasp_setup as gs
 from sdlrun.tasks.common import trial_seed
 from sdlrun.tasks.grasp import GraspTrial, TrialFailed, run_grasp_trial
@@ -66,7 +66,7 @@ def main() -> None:
                 "rrt_connect": replace(base, algorithm="rrt_connect")}
     stats = {name: [] for name in variants}
     for i, seed, urdf, boxes, q0, q1, lo, hi in problems(exp, args.scenes):
-        with CollisionScene(urdf, boxes, exp.planner.collision_margin_m, exp.gripper.stroke_m) as scene:
+        with BulletCollisionScene(urdf, boxes, exp.planner.collision_margin_m, exp.gripper.stroke_m) as scene:
             for name, s in variants.items():
                 r = plan_with_restarts(scene, q0, q1, lo, hi, s, seed, exp.planner.attempts)
                 r.scene = i

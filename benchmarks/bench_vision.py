@@ -28,7 +28,7 @@ sys.path.insert(0, str(ROOT))
 from sdlrun.core.planar_pose import pose_plane_fit  # noqa: E402
 from sdlrun.experiment.loader import load_experiment  # noqa: E402
 from sdlrun.experiment.settings.vision import detector_settings  # noqa: E402
-from sdlrun.sim.book import cover_template  # noqa: E402
+from sdlrun.sim.cover import cover_template  # noqa: E402
 from sdlrun.tasks.vision_eval import sample_frames, score  # noqa: E402
 from sdlrun.vision.features import Template, to_gray  # noqa: E402
 from sdlrun.vision.homography import gate  # noqa: E402

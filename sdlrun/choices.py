@@ -147,14 +147,6 @@ class SensorProfile(StrEnum):
     ATI_AXIA80_M20 = "ati_axia80_m20"  #: a research-grade six-axis sensor
 
 
-class Engine(StrEnum):
-    """The physics engine a simulated trial runs in (``sim.engine``; docs/engines.md)."""
-
-    PYBULLET = "pybullet"  #: Bullet through PyBullet (every task)
-    MUJOCO = "mujoco"  #: MuJoCo (every task; no viewer)
-
-
-
 class DepthProfile(StrEnum):
     """Depth camera profiles (docs/sensors.md)."""
 

@@ -15,7 +15,7 @@ from sdlrun.experiment.settings.control import control_settings
 from sdlrun.experiment.settings.dynamics import force_profile
 from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.robot.model import ArmModel
-from sdlrun.sim.world import World
+from sdlrun.sim.bullet.world import World
 from sdlrun.tasks.hold import deviation_metrics
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -11,7 +11,7 @@ from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.sim import gripper_spec, world_spec
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.model import ArmModel
-from sdlrun.sim.world import World
+from sdlrun.sim.bullet.world import World
 
 
 @pytest.fixture(scope="module")

@@ -70,7 +70,7 @@ def test_reporting_never_reaches_a_simulator_or_a_task_engine():
 
 def test_graph_reader_sees_lazy_imports():
     graph = _graph()
-    assert "sdlrun.sim.world" in graph["sdlrun.experiment.settings.sim"]
+    assert "sdlrun.sim.bullet.world" in graph["sdlrun.experiment.settings.sim"]
     assert "sdlrun.campaign.runner" in _reach(graph, "sdlrun.api")  # imported inside a function
 
 
@@ -105,8 +105,8 @@ def test_the_pybullet_world_implements_the_engine_boundary():
 
     from sdlrun.experiment.settings import defaults
     from sdlrun.experiment.settings.sim import world_spec
+    from sdlrun.sim.bullet.world import World
     from sdlrun.sim.protocol import WorldLike
-    from sdlrun.sim.world import World
 
     members = [n for n in dir(WorldLike) if not n.startswith("_")] + list(typing.get_type_hints(WorldLike))
     assert {"read_arm", "step", "command_torques", "apply_tcp_force_local", "T_W_B"} <= set(members)
@@ -125,4 +125,4 @@ def test_no_module_above_sim_imports_the_engine():
             tree = ast.parse(src.read_text())
             names = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
             names |= {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
-            assert "pybullet" not in names and "sdlrun.sim.native" not in names, m
+            assert "pybullet" not in names and "sdlrun.sim.bullet.native" not in names, m

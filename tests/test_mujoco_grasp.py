@@ -14,7 +14,7 @@ pytest.importorskip("mujoco")
 
 
 def _skip_without_rendering():
-    from sdlrun.sim.mujoco_import import rendering_problem
+    from sdlrun.sim.mujoco.importer import rendering_problem
 
     why = rendering_problem()
     if why:  # no EGL here: say so (make test prints the reason: -ra)
@@ -142,7 +142,7 @@ def test_the_difference_flag_follows_the_intervals():
 @pytest.mark.parametrize("stiffness", [1000.0, 5000.0])
 def test_the_mujoco_surface_presses_with_its_stiffness(runner, tmp_path, stiffness):
     """task: contact in MuJoCo: the steady normal force the engine reports is the closed form's
-    K_e K_d/(K_e + K_d) · depth within 0.05 % (the solref mapping of sim/mujoco_surface.py), and only
+    K_e K_d/(K_e + K_d) · depth within 0.05 % (the solref mapping of sim/mujoco/surface.py), and only
     the probe touches the surface."""
     res = runner.invoke(app, ["simulate", str(ROOT / "configs" / "contact.yaml"), "--out", str(tmp_path / "c"),
                               "--quiet", "--set", "sim.engine=mujoco", "--set", "output.plots=none",
@@ -157,8 +157,8 @@ def test_the_mujoco_surface_presses_with_its_stiffness(runner, tmp_path, stiffne
 def test_only_the_probe_touches_the_mujoco_surface():
     from sdlrun.experiment.loader import load_experiment
     from sdlrun.experiment.settings.sim import world_spec
-    from sdlrun.sim.contact_surface import SurfaceSpec
     from sdlrun.sim.engines import open_world
+    from sdlrun.sim.spec import SurfaceSpec
 
     exp = load_experiment(str(ROOT / "configs" / "contact.yaml"), ["sim.engine=mujoco"])
     with open_world(world_spec(exp)) as world:
@@ -176,7 +176,7 @@ def test_only_the_probe_touches_the_mujoco_surface():
 
 def test_without_an_opengl_platform_a_mujoco_grasp_run_is_refused_in_one_line(runner, tmp_path, monkeypatch):
     """A MuJoCo renderer without OpenGL aborts its process: simulate probes it first (in a child)."""
-    from sdlrun.sim.mujoco_import import rendering_problem
+    from sdlrun.sim.mujoco.importer import rendering_problem
 
     monkeypatch.setenv("MUJOCO_GL", "osmesa")  # not installed on these machines
     rendering_problem.cache_clear()

@@ -22,13 +22,13 @@ VISION = str(ROOT / "configs" / "smoke" / "vision.yaml")
 def scene():
     from sdlrun.experiment.loader import load_experiment
     from sdlrun.experiment.settings.sim import camera_spec
-    from sdlrun.sim.book import cover_template
+    from sdlrun.sim.cover import cover_template
 
     exp = load_experiment(VISION, ["camera.renderer=mujoco"])
     o = exp.object
     cover = cover_template(o.texture, o.size_m[1], o.size_m[2])
     try:
-        from sdlrun.sim.mujoco_vision import MujocoVisionScene
+        from sdlrun.sim.mujoco.vision import MujocoVisionScene
 
         s = MujocoVisionScene(o.size_m, math.radians(o.yaw_deg), cover, cover, camera_spec(exp))
     except Exception as e:  # noqa: BLE001 - no EGL on this machine: say so (make test prints the reason)
@@ -42,7 +42,7 @@ def test_the_cover_is_rendered_where_the_truth_puts_it(scene):
     outline (IoU), and the depth at the image centre is the distance to the cover (m)."""
     import cv2
 
-    from sdlrun.sim.camera import Light, look_at
+    from sdlrun.sim.spec import Light, look_at
     from sdlrun.vision.overlay import cover_quad_px
 
     s, spec, o = scene
@@ -82,7 +82,7 @@ def test_mujoco_frames_are_detected_as_well_as_tinyrenderer_frames(runner, tmp_p
 
 def test_without_an_opengl_platform_the_renderer_is_refused_in_one_line(runner, tmp_path, monkeypatch):
     """MuJoCo aborts a process whose renderer finds no OpenGL: the probe runs in a child, first."""
-    from sdlrun.sim.mujoco_import import rendering_problem
+    from sdlrun.sim.mujoco.importer import rendering_problem
 
     monkeypatch.setenv("MUJOCO_GL", "osmesa")  # not installed on these machines
     rendering_problem.cache_clear()

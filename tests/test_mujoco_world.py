@@ -22,8 +22,8 @@ FAST = ["--quiet", "--set", "output.plots=none", "--set", "effort.enabled=false"
 def _worlds():
     from sdlrun.experiment.loader import load_experiment
     from sdlrun.experiment.settings.sim import world_spec
-    from sdlrun.sim.mujoco_world import MujocoWorld
-    from sdlrun.sim.world import World
+    from sdlrun.sim.bullet.world import World
+    from sdlrun.sim.mujoco.world import MujocoWorld
 
     spec = world_spec(load_experiment(HOLD))
     return spec, World(spec), MujocoWorld(spec)

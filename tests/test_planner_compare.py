@@ -15,8 +15,9 @@ from sdlrun.core.grasp import HolderGeometry, ShelfGeometry, holder_boxes, shelf
 from sdlrun.experiment.loader import ConfigError, experiment_from
 from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.sim import gripper_spec
-from sdlrun.planning.scene import Box, CollisionScene
+from sdlrun.planning.scene import Box
 from sdlrun.robot.description import build_robot_urdf
+from sdlrun.sim.bullet.planning_scene import BulletCollisionScene
 
 ROOT = Path(__file__).resolve().parent.parent
 COMPARE = ["rrt_star", "rrt_connect", "bit_star"]
@@ -73,7 +74,7 @@ def test_clearance_is_the_distance_to_the_nearest_box():
     far = []
     for gap in (0.20, 0.15):  # a wide wall beyond the robot's farthest point along +x
         x = p_tcp[0] + 0.12 + gap
-        with CollisionScene(urdf, [Box("wall", (0.01, 1.0, 1.0), transform(np.eye(3), [x, 0.0, 0.3]))]) as s:
+        with BulletCollisionScene(urdf, [Box("wall", (0.01, 1.0, 1.0), transform(np.eye(3), [x, 0.0, 0.3]))]) as s:
             far.append(s.clearance_m(path, 0.05))
     assert 0.0 < far[1] < far[0] < 0.5
     assert far[0] - far[1] == pytest.approx(0.05, abs=1e-4)

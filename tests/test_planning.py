@@ -15,10 +15,11 @@ from sdlrun.experiment.settings.planning import ik_settings, planner_settings
 from sdlrun.experiment.settings.sim import gripper_spec
 from sdlrun.planning.ik import solve_ik
 from sdlrun.planning.rrt import PlanStatus, plan_isolated, plan_with_restarts
-from sdlrun.planning.scene import Box, CollisionScene
+from sdlrun.planning.scene import Box
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.model import ArmModel
-from sdlrun.sim.book import T_W_cover
+from sdlrun.sim.bullet.planning_scene import BulletCollisionScene
+from sdlrun.sim.cover import T_W_cover
 
 Q_HOME = np.array([0.0, -1.9, 1.9, -1.571, -1.571, 0.0])
 
@@ -97,7 +98,7 @@ def wall_scene():
     """A wall in front of the robot: the direct joint-space line from A to B passes through it."""
     boxes = [Box("wall", (0.05, 0.3, 0.25), transform(np.eye(3), np.array([0.45, 0.0, 0.35]))),
              Box("floor", (2.0, 2.0, 0.02), transform(np.eye(3), np.array([0.0, 0.0, -0.1])))]
-    with CollisionScene(build_robot_urdf(gripper_spec(DEFAULTS)), boxes, margin_m=0.01) as scene:
+    with BulletCollisionScene(build_robot_urdf(gripper_spec(DEFAULTS)), boxes, margin_m=0.01) as scene:
         yield scene
 
 

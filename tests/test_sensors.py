@@ -112,7 +112,7 @@ def test_noisiest_sensor_still_matches_the_closed_form_within_5pct():
     from sdlrun.experiment.settings.dynamics import force_profile
     from sdlrun.experiment.settings.sim import world_spec
     from sdlrun.robot.model import ArmModel
-    from sdlrun.sim.world import World
+    from sdlrun.sim.bullet.world import World
     from sdlrun.tasks.hold import deviation_metrics
 
     exp = load_experiment(ROOT / "configs" / "smoke" / "hold_step.yaml", [

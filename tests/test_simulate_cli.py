@@ -59,7 +59,7 @@ def test_same_config_and_seed_give_identical_bytes(two_runs):
 
 
 def test_bad_gains_never_reach_simulator(tmp_path, runner, monkeypatch):
-    from sdlrun.sim import world
+    from sdlrun.sim.bullet import world
 
     def boom(*_a, **_k):
         raise AssertionError("World built for a refused config")

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from sdlrun.core.virtual_wall import CONE_COS, DirectionalWall, wall_directions
+from sdlrun.sim.bullet.planning_scene import BulletCollisionScene
 
 K_W, B_W = 3000.0, 200.0
 
@@ -83,7 +84,7 @@ def test_the_bounds_find_a_box_at_a_known_distance():
     to it): the +x bound is c less the planner's 1 cm margin, within the 1 cm step and the distance
     the arm's links move beside the TCP (−2 cm); −x, ±y and ±z are free up to the 20 cm range."""
     from sdlrun.core.frames import transform
-    from sdlrun.planning.scene import Box, CollisionScene
+    from sdlrun.planning.scene import Box
     from sdlrun.planning.wall import compliance_bounds
     from sdlrun.robot.description import GripperSpec, build_robot_urdf
     from sdlrun.robot.model import ArmModel
@@ -94,7 +95,7 @@ def test_the_bounds_find_a_box_at_a_known_distance():
     p, _ = arm.fk(q)
     half = (0.02, 0.4, 0.4)
     box = Box("wall", half, transform(np.eye(3), p + np.array([0.12 + half[0], 0.0, 0.0])))
-    with CollisionScene(urdf, [box], 0.01, 0.05) as scene:
+    with BulletCollisionScene(urdf, [box], 0.01, 0.05) as scene:
         c = scene.clearance_m(np.vstack([q, q]), 0.01)
         b = compliance_bounds(scene, arm, q[None], wall_directions(), 0.2, 0.01)[0]
     assert 0.03 < c < 0.12
@@ -171,7 +172,6 @@ def test_the_bounds_stop_short_of_the_shoulder_singularity():
     observation pose (r₀ = 15.4 cm), along the horizontal line towards the axis, d* = r₀ − d₄ = 2.05 cm.
     With σ_floor = 0.02 the bound stops at the last 2.5 mm step whose closed-form σ_min(J) is above the
     floor, short of d*; without the floor the search walks past d* into poses with no IK solution."""
-    from sdlrun.planning.scene import CollisionScene
     from sdlrun.planning.singularity import SingularFloor
     from sdlrun.planning.wall import compliance_bounds
     from sdlrun.robot.description import GripperSpec, build_robot_urdf
@@ -199,7 +199,7 @@ def test_the_bounds_stop_short_of_the_shoulder_singularity():
         near = min(sols, key=lambda s: np.linalg.norm(np.angle(np.exp(1j * (s - q)))))
         return float(np.linalg.svd(arm.jacobian(near), compute_uv=False)[-1])
 
-    with CollisionScene(urdf, [], 0.01, 0.05) as scene:
+    with BulletCollisionScene(urdf, [], 0.01, 0.05) as scene:
         b = compliance_bounds(scene, arm, q[None], u[None], 0.2, step, singular_floor=0.02)[0, 0]
         b_off = compliance_bounds(scene, arm, q[None], u[None], 0.2, step, singular_floor=0.0)[0, 0]
         b_03 = compliance_bounds(scene, arm, q[None], u[None], 0.2, step, singular_floor=0.03)[0, 0]
@@ -219,7 +219,6 @@ def test_the_planning_scene_rejects_states_near_a_singularity_with_a_floor():
     wrist centre at r = d₄ + 1 mm, σ_min ≈ 0.013) is free of collisions, valid without a guard and
     invalid with a SingularFloor of 0.02 (reported as the guard); the observation pose itself
     (σ_min = 0.050) stays valid."""
-    from sdlrun.planning.scene import CollisionScene
     from sdlrun.planning.singularity import SingularFloor, plan_floor, smallest_singular_value
     from sdlrun.robot.description import GripperSpec, build_robot_urdf
     from sdlrun.robot.model import ArmModel
@@ -237,7 +236,7 @@ def test_the_planning_scene_rejects_states_near_a_singularity_with_a_floor():
     q_near = min(ik_tool0(T, q[5]), key=lambda s: np.linalg.norm(np.angle(np.exp(1j * (s - q)))))
     assert 0.005 < smallest_singular_value(arm, q_near) < 0.02
     assert smallest_singular_value(arm, q) == pytest.approx(0.050, abs=0.001)
-    with CollisionScene(urdf, [], 0.01, 0.05) as scene:
+    with BulletCollisionScene(urdf, [], 0.01, 0.05) as scene:
         assert scene.valid(q_near) and scene.collisions(q_near) == []
         scene.guard = SingularFloor(arm, 0.02)
         assert not scene.valid(q_near)

@@ -12,9 +12,11 @@ from sdlrun.core.planar_pose import pose_plane_fit, pose_three_point
 from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.sim import camera_spec
 from sdlrun.experiment.settings.vision import detector_settings
-from sdlrun.sim.book import T_W_cover, add_book, cover_template
-from sdlrun.sim.camera import look_at, render
-from sdlrun.sim.native import pb
+from sdlrun.sim.bullet.book import add_book
+from sdlrun.sim.bullet.camera import render
+from sdlrun.sim.bullet.native import pb
+from sdlrun.sim.cover import T_W_cover, cover_template
+from sdlrun.sim.spec import look_at
 from sdlrun.vision.features import Matcher, Template, detect, make_detector, to_gray
 from sdlrun.vision.homography import estimate
 

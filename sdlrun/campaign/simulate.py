@@ -82,14 +82,15 @@ def _resumed(resume: Path, options: SimulateOptions, has_config: bool) -> tuple[
 
 
 def _check_renderer(exps: list[Experiment]) -> None:
-    """A grasp trial in MuJoCo renders its eye-in-hand frame with MuJoCo: where no OpenGL platform
-    loads, a MuJoCo renderer aborts the process, so that is probed (in a child) before anything runs."""
-    if any(str(e.sim.engine) == "mujoco" and task_spec(e.task).grasps for e in exps):
-        from sdlrun.sim.mujoco_import import rendering_problem
+    """A grasp trial renders its eye-in-hand frame with its engine: where a renderer cannot start it
+    may abort the process (MuJoCo without an OpenGL platform), so each engine that will render is
+    probed (by its kit, in a child) before anything runs."""
+    from sdlrun.sim.engines import rendering_problem
 
-        why = rendering_problem()
+    for engine in dict.fromkeys(str(e.sim.engine) for e in exps if task_spec(e.task).grasps):
+        why = rendering_problem(engine)
         if why:
-            raise InputProblems([f"sim.engine: mujoco: {why}"])
+            raise InputProblems([f"sim.engine: {engine}: {why}"])
 
 
 def plan(config: str | Path | Experiment | dict | None, options: SimulateOptions) -> Plan:

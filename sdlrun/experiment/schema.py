@@ -13,6 +13,7 @@ import typing
 from typing import Annotated, Literal
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic_core import PydanticCustomError
 
 from sdlrun.choices import (
     COVER_PHOTOS,
@@ -23,7 +24,6 @@ from sdlrun.choices import (
     Discretisation,
     DistractorKind,
     EffortBaseline,
-    Engine,
     FeatureDetector,
     ForcePhase,
     HomographyEstimator,
@@ -44,6 +44,7 @@ from sdlrun.core.admittance import AdmittanceGains, check_discrete_stability, eq
 from sdlrun.core.joint_loop import joint_loop_radius
 from sdlrun.experiment.profiles import DEPTH_PROFILES, FT_PROFILES
 from sdlrun.robot import ur5e
+from sdlrun.sim import engines
 
 Vec3 = tuple[float, float, float]
 PosFloat = Annotated[float, Field(gt=0)]
@@ -59,6 +60,25 @@ RANDOM_HORIZONTAL = "random_horizontal"
 NonNeg3 = NonNegFloat | tuple[NonNegFloat, NonNegFloat, NonNegFloat]
 Pos3 = PosFloat | tuple[PosFloat, PosFloat, PosFloat]
 NonNeg6 = NonNegFloat | tuple[NonNegFloat, NonNegFloat, NonNegFloat, NonNegFloat, NonNegFloat, NonNegFloat]
+
+def _choice(names) -> typing.Callable[[str], str]:
+    """A validator: the value must be one of ``names()`` (the registry's, read at validation time)."""
+
+    def check(v: str) -> str:
+        allowed = names()
+        if v not in allowed:
+            listed = ", ".join(repr(n) for n in allowed[:-1]) + (" or " if len(allowed) > 1 else "") + repr(allowed[-1])
+            raise PydanticCustomError("enum", "Input should be {expected}", {"expected": listed})
+        return v
+
+    return check
+
+
+#: sim.engine and camera.renderer: a name the engine registry knows (sdlrun.sim.engines)
+EngineName = Annotated[str, AfterValidator(_choice(engines.engine_names)),
+                       Field(json_schema_extra={"enum": engines.engine_names()})]
+RendererName = Annotated[str, AfterValidator(_choice(engines.renderer_names)),
+                         Field(json_schema_extra={"enum": engines.renderer_names()})]
 
 _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
@@ -356,7 +376,7 @@ class CameraConfig(_Model):
     depth_noise_std_m: NonNegFloat = Field(0.0, description="extra Gaussian depth noise, on top of depth")
     pixel_noise_std: NonNegFloat = Field(0.0, description="Gaussian noise on each colour channel (0..255)")
     depth: DepthConfig = DepthConfig()
-    renderer: Literal["tiny", "mujoco"] = Field("tiny", description="evaluate-vision's renderer: tiny (PyBullet's "
+    renderer: RendererName = Field(engines.DEFAULT_RENDERER, description="evaluate-vision's renderer: tiny (PyBullet's "
                                                 "TinyRenderer, CPU) or mujoco (MuJoCo through EGL on the CPU; "
                                                 "sdlrun[mujoco]); docs/vision.md, docs/engines.md")
 
@@ -714,7 +734,7 @@ class ForcePulse(_Model):
 class SimConfig(_Model):
     """The physics engine and its stepping."""
 
-    engine: Engine = Field(Engine.PYBULLET, description="physics engine: pybullet or mujoco (every task, no "
+    engine: EngineName = Field(engines.DEFAULT_ENGINE, description="physics engine: pybullet or mujoco (every task, no "
                            "viewer; pip install 'sdlrun[mujoco]'); docs/engines.md")
     dt_s: float = Field(0.002, ge=1e-5, le=0.05, description="physics step (s); 1/dt_s must be a multiple of rate_hz")
     max_duration_s: PosFloat = Field(10.0, le=3600.0, description="simulated time of a trial after the settle phase "
@@ -912,8 +932,9 @@ class Experiment(_Model):
                     ("forces", i, "duration_s"),
                     f"pulse ends at {p.end_s:g} s, after sim.max_duration_s = {self.sim.max_duration_s:g} s",
                 )
-        if self.sim.engine is Engine.MUJOCO and self.sim.gui:
-            raise LocatedError(("sim", "gui"), "sim.engine: mujoco has no viewer here (run without sim.gui)")
+        if self.sim.gui and not engines.entry(self.sim.engine).gui:
+            raise LocatedError(("sim", "gui"), f"sim.engine: {self.sim.engine} has no viewer here (run without "
+                               "sim.gui)")
         if self.task is Task.CONTACT and self.contact.duration_s > self.sim.max_duration_s + 1e-9:
             raise LocatedError(("contact", "press_s"), f"approach_s + press_s + retract_s = {self.contact.duration_s:g}"
                                f" s exceeds sim.max_duration_s = {self.sim.max_duration_s:g} s")

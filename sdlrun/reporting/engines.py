@@ -17,6 +17,7 @@ from sdlrun.core.stats import wilson_interval
 from sdlrun.metrics import METRIC
 from sdlrun.reporting.grouping import ENGINE_SPLIT, engine_families, group_runs
 from sdlrun.reporting.markdown import md_table, side_by_side
+from sdlrun.sim.engines import engine_names, entry
 
 __all__ = ["engine_of", "engine_sections", "interval_95"]
 
@@ -88,8 +89,9 @@ def engine_sections(t1s, t2s, sims) -> list[str]:
         for fam, head, body in side_by_side(splits, [family], _engine_column):
             head, body = _flagged(fam, head, body, dict(splits))
             md += ["## Table I by engine", "",
-                   "Grasp trials, and the evaluate-vision frames each engine's renderer drew (pybullet: "
-                   "TinyRenderer; mujoco: MuJoCo's renderer), per engine. Intervals: docs/engines.md.", "",
+                   "Grasp trials, and the evaluate-vision frames each engine's renderer drew ("
+                   + "; ".join(f"{e}: {entry(e).renderer_label or 'none'}" for e in engine_names())
+                   + "), per engine. Intervals: docs/engines.md.", "",
                    md_table(head, body), ""]
     rows_of = dict(t2s)
     for family, head, body in side_by_side(t2s, engine_families(group_runs(sims)), _engine_column):

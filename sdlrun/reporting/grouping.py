@@ -15,9 +15,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from sdlrun.experiment.profiles import DEPTH_PROFILES, FT_PROFILES
+from sdlrun.sim.engines import DEFAULT_RENDERER, entry
 from sdlrun.tasks.registry import task_spec
 
-__all__ = ["ENGINE_RENDERER", "ENGINE_SPLIT", "Group", "config_key", "engine_families", "group_runs",
+__all__ = ["ENGINE_SPLIT", "Group", "config_key", "engine_families", "group_runs",
            "recording_label", "sensing_families", "sensing_label", "table1_splits"]
 
 #: top-level config sections that never change what a trial does
@@ -28,8 +29,6 @@ _SENSING = (("sensor",), ("camera", "depth"))
 _LABEL_DIFFS = 3
 #: the label prefix of a Table I pool of one engine (``sim.engine mujoco``)
 ENGINE_SPLIT = "sim.engine "
-#: the renderer of each engine's camera: evaluate-vision frames pooled with that engine's grasp trials
-ENGINE_RENDERER = {"pybullet": "tiny", "mujoco": "mujoco"}
 
 
 def _physics(exp, without_sensing: bool, without_engine: bool = False) -> dict:
@@ -161,15 +160,16 @@ def table1_splits(sims: list, visions: list) -> list[tuple[str, list, list]]:
     one sensing; otherwise one per grasp sensing, with the vision runs whose depth camera it shares
     (label: the sensing). Simulate runs of other tasks ride along (Table I reads grasp runs only).
     Grasp runs in two engines: one pool per engine (label ``sim.engine <engine>``, ENGINE_SPLIT) with
-    the vision runs of that engine's renderer (ENGINE_RENDERER), before any other split."""
+    the vision runs of that engine's renderer (the engine registry's), before any other split."""
     renderers = list(dict.fromkeys(v.exp.camera.renderer for v in visions))
     engines = list(dict.fromkeys(str(r.exp.sim.engine) for r in sims if task_spec(r.exp.task).grasps))
     if len(engines) > 1:
         return [(f"{ENGINE_SPLIT}{e}", [r for r in sims if str(r.exp.sim.engine) == e],
-                 [v for v in visions if v.exp.camera.renderer == ENGINE_RENDERER[e]]) for e in engines]
-    if len(renderers) > 1:  # frames of two renderers are never pooled; grasp trials render with tiny
-        return [(f"camera.renderer {r}", sims if r == "tiny" else [], [v for v in visions
-                                                                      if v.exp.camera.renderer == r])
+                 [v for v in visions if v.exp.camera.renderer == entry(e).renderer]) for e in engines]
+    if len(renderers) > 1:  # frames of two renderers are never pooled; grasp trials render with their engine's
+        own = entry(engines[0]).renderer if engines else DEFAULT_RENDERER
+        return [(f"camera.renderer {r}", sims if r == own else [], [v for v in visions
+                                                                    if v.exp.camera.renderer == r])
                 for r in renderers]
     grasp_sensings = list(dict.fromkeys(sensing_label(r.exp) for r in sims if task_spec(r.exp.task).grasps))
     if len(grasp_sensings) < 2:

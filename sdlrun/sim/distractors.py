@@ -17,7 +17,7 @@ import numpy as np
 
 from sdlrun.choices import DistractorKind
 from sdlrun.core.frames import inverse, rot_z, transform
-from sdlrun.sim.book import cover_template
+from sdlrun.sim.cover import cover_template
 from sdlrun.sim.protocol import WorldLike
 
 MAX_DRAWS = 50

@@ -1,5 +1,5 @@
 """The engine boundary: what the control loop, the tasks and the planning scene ask of a simulated
-world. :class:`sdlrun.sim.world.World` (PyBullet) implements it; a second engine (MuJoCo) implements
+world. :class:`sdlrun.sim.bullet.world.World` (PyBullet) implements it; a second engine (MuJoCo) implements
 the same members and nothing above ``sim/`` changes. A test checks that the PyBullet world has
 every member.
 
@@ -10,47 +10,14 @@ reaction at the flange (force the parent exerts on the child, sensor frame) befo
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from sdlrun.robot.description import GripperSpec
+from sdlrun.sim.spec import ArmReading, WorldSpec
 
-__all__ = ["FINGER_CONTACT_GAP_M", "ArmReading", "WorldLike", "WorldSpec"]
-
-#: a finger touches a body when their contact's distance is at most this (m; negative: penetration),
-#: in every engine (``finger_contacts``)
-FINGER_CONTACT_GAP_M = 5e-4
-
-
-@dataclass(frozen=True)
-class WorldSpec:
-    """What to build (from the config by :func:`sdlrun.experiment.settings.sim.world_spec`). Distances in m,
-    angles in rad."""
-
-    dt_s: float  # physics step
-    base_position_m: tuple[float, float, float]  # mobile base on the floor, world frame
-    base_yaw_rad: float
-    mount_height_m: float  # the base box the arm stands on
-    start_joints_rad: tuple[float, ...]
-    gripper: GripperSpec
-    solver_iterations: int
-    joint_friction_Nm: tuple[float, ...]  # (6,) Coulomb friction per arm joint (a velocity motor at rest)
-    joint_damping_Nms: tuple[float, ...]  # (6,) viscous friction per arm joint
-    gui: bool
-    engine: str = "pybullet"  # sdlrun.choices.Engine: which world implements this spec
-
-
-@dataclass
-class ArmReading:
-    """One batched read of the arm: q (rad), q̇ (rad/s), raw flange reaction [F; τ] in the joint frame."""
-
-    q: np.ndarray
-    qd: np.ndarray
-    ft_raw: np.ndarray
-
+__all__ = ["WorldLike"]
 
 @runtime_checkable
 class WorldLike(Protocol):
@@ -93,7 +60,7 @@ class WorldLike(Protocol):
 
     # --- the contact task's compliant surface ---------------------------------------------------
     def add_surface(self, spec) -> None:
-        """Add a compliant planar surface (:class:`sdlrun.sim.contact_surface.SurfaceSpec`: a point and
+        """Add a compliant planar surface (:class:`sdlrun.sim.spec.SurfaceSpec`: a point and
         outward normal in B, stiffness, damping, friction) that only the TCP's probe touches."""
         ...
 
@@ -109,7 +76,7 @@ class WorldLike(Protocol):
     def add_book(self, size_m, T_W_book: np.ndarray, template: np.ndarray, mass_kg: float,
                  friction: float | None = None, name: str = "book") -> int:
         """The book (thickness, width, height in m; centre at ``T_W_book``) with the RGB ``template`` on
-        its cover (the −x face, :mod:`sdlrun.sim.book`); free when ``mass_kg`` > 0, else fixed."""
+        its cover (the −x face, :mod:`sdlrun.sim.bullet.book`); free when ``mass_kg`` > 0, else fixed."""
         ...
 
     def body_pose_world(self, body: int) -> np.ndarray:
@@ -130,7 +97,7 @@ class WorldLike(Protocol):
 
     # --- the eye-in-hand camera ----------------------------------------------------------------
     def render(self, spec, T_W_cam: np.ndarray, rng: np.random.Generator | None = None, light=None):
-        """An RGB-D :class:`sdlrun.sim.camera.Frame` of a camera (:class:`~sdlrun.sim.camera.CameraSpec`)
+        """An RGB-D :class:`sdlrun.sim.spec.Frame` of a camera (:class:`~sdlrun.sim.spec.CameraSpec`)
         at ``T_W_cam`` (OpenCV convention), with the sensor's effects drawn from ``rng``."""
         ...
 
@@ -148,5 +115,58 @@ class WorldLike(Protocol):
     def step(self) -> None:
         """Advance one physics step of ``spec.dt_s``."""
         ...
+
+    def close(self) -> None: ...
+
+
+@runtime_checkable
+class VisionSceneLike(Protocol):
+    """The ``evaluate-vision`` scene of one renderer: the target and a distractor book (the layout of
+    :mod:`sdlrun.sim.spec`), an occluding bar, a camera (a context manager)."""
+
+    T_W_book: np.ndarray  # (4, 4) the shown book in the world
+    T_W_cover: np.ndarray  # (4, 4) its cover frame (sdlrun.sim.cover)
+
+    def show(self, target: bool) -> None:
+        """Put the target book (or, for a negative frame, the distractor) in place; park the other."""
+        ...
+
+    def occlude(self, width_m: float, offset_m: float) -> None:
+        """A dark vertical bar of ``width_m`` in front of the cover, ``offset_m`` along its width axis."""
+        ...
+
+    def clear_occlusion(self) -> None: ...
+
+    def render(self, spec, T_W_cam: np.ndarray, rng: np.random.Generator | None = None, light=None):
+        """An RGB-D :class:`~sdlrun.sim.spec.Frame` from ``T_W_cam`` (OpenCV convention)."""
+        ...
+
+    def close(self) -> None: ...
+
+
+@runtime_checkable
+class CollisionSceneLike(Protocol):
+    """The planning scene's collision checks, in the robot base frame B: the robot (from a URDF) and
+    static obstacle boxes (:class:`sdlrun.planning.scene.Box`) grown by a margin; a context manager."""
+
+    margin: float  # m: obstacles are grown by this on every side (outside ``exact()``)
+    checks: int  # validity checks so far (planner statistics)
+    guard: object  # an extra validity test of q, or None
+
+    def set_q(self, q) -> None: ...
+
+    def exact(self):
+        """A context manager: within it, obstacles have their true size (no margin)."""
+        ...
+
+    def collisions(self, q) -> list[tuple[str, str, float]]:
+        """Every penetrating (link, other, distance m) pair at q (empty: q is valid)."""
+        ...
+
+    def valid(self, q, guarded: bool = True) -> bool: ...
+
+    def clearance_m(self, waypoints: np.ndarray, resolution_rad: float, max_m: float = 0.5) -> float: ...
+
+    def first_invalid(self, waypoints: np.ndarray, resolution_rad: float) -> np.ndarray | None: ...
 
     def close(self) -> None: ...

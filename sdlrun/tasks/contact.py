@@ -1,6 +1,6 @@
 """``task: contact``: the tool presses a compliant surface under admittance, is pushed, and retracts.
 
-Per trial: the world with the compliant surface (:mod:`sdlrun.sim.contact_surface`) ``gap_m`` from
+Per trial: the world with the compliant surface (:mod:`sdlrun.sim.bullet.surface`) ``gap_m`` from
 the ball probe, settle and tare in free space, then three segments with the admittance live:
 ``approach`` (min-jerk to the reference ``depth_m`` beyond the surface), ``press`` (hold it; pushes
 tied to ``phase: press`` count from its start) and ``retract`` (min-jerk back). The measured force

@@ -40,9 +40,9 @@ from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.planning.ik import solve_ik
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.robot.model import ArmModel
-from sdlrun.sim.book import cover_template
+from sdlrun.sim.cover import cover_template
 from sdlrun.sim.distractors import add_static_box, place_distractors
-from sdlrun.sim.engines import open_world
+from sdlrun.sim.engines import open_collision_scene, open_world
 from sdlrun.sim.grasp_scene import add_book_in_holder, book_pose_base
 from sdlrun.sim.protocol import WorldLike
 from sdlrun.tasks import grasp_setup as gs
@@ -191,7 +191,8 @@ class GraspTrial(PlanStage):
         boxes = gs.known_boxes(w, distractors, fixtures) + [gs.placement_region(exp, w, 0.03)]
         skipped: list[str] = []
         outcome = Outcome.IK_FAILED
-        with CollisionScene(w.urdf, boxes, exp.planner.collision_margin_m, exp.gripper.stroke_m) as ps:
+        with open_collision_scene(w.spec.engine, urdf=w.urdf, boxes=boxes, margin_m=exp.planner.collision_margin_m,
+                              finger_opening_m=exp.gripper.stroke_m) as ps:
             for k, (eye, target) in enumerate(gs.viewpoints(exp)):
                 what = "observation pose" if k == 0 else f"viewpoint {k + 1}"
                 try:
@@ -361,9 +362,11 @@ def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plo
                                              scene.fixtures)
             tr.timing["setup_s"] = time.perf_counter() - t0
             obs = tr.observe(scene)
-            with CollisionScene(world.urdf, gs.planning_boxes(world, obs.T_B_book, exp.object.size_m,
-                                                              scene.distractors, fixtures=scene.fixtures),
-                                exp.planner.collision_margin_m, exp.gripper.stroke_m) as planning_scene:
+            boxes = gs.planning_boxes(world, obs.T_B_book, exp.object.size_m, scene.distractors,
+                                      fixtures=scene.fixtures)
+            with open_collision_scene(world.spec.engine, urdf=world.urdf, boxes=boxes,
+                                      margin_m=exp.planner.collision_margin_m,
+                                      finger_opening_m=exp.gripper.stroke_m) as planning_scene:
                 targets = tr.targets(obs, planning_scene)
                 tr.transit(planning_scene, targets)
             tr.grasp(scene, targets)

@@ -32,9 +32,10 @@ from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.sim import camera_spec
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.robot.model import ArmModel
-from sdlrun.sim.book import T_W_cover
-from sdlrun.sim.camera import Frame
+from sdlrun.sim.cover import T_W_cover
+from sdlrun.sim.engines import open_collision_scene
 from sdlrun.sim.protocol import WorldLike
+from sdlrun.sim.spec import Frame
 from sdlrun.tasks import grasp_setup as gs
 from sdlrun.tasks.common import TrialFailed
 from sdlrun.tasks.grasp_record import LookRecord
@@ -111,7 +112,8 @@ def _move_camera(ctx: LookContext, scene, eye_m, target_m) -> str | None:
     """Take the camera to a viewpoint; a reason when it cannot go there (the next one is tried)."""
     exp, w = ctx.exp, ctx.world
     boxes = gs.known_boxes(w, scene.distractors, scene.fixtures) + [gs.placement_region(exp, w, 0.03)]
-    with CollisionScene(w.urdf, boxes, exp.planner.collision_margin_m, exp.gripper.stroke_m) as ps:
+    with open_collision_scene(w.spec.engine, urdf=w.urdf, boxes=boxes, margin_m=exp.planner.collision_margin_m,
+                              finger_opening_m=exp.gripper.stroke_m) as ps:
         try:
             q_goal = ctx.solve_ik(gs.observation_tool0(exp, eye_m, target_m), ctx.joints(), "tool0", "viewpoint",
                                   collision_free=ps.valid)

@@ -105,7 +105,7 @@ class GraspScene:
     book: object  # sdlrun.sim.grasp_scene.BookScene (the engine's handles)
     T_B_book0: np.ndarray  # (4, 4) the simulator's book pose after settling, base frame
     distractors: tuple[PlacedDistractor, ...]
-    light: object  # sdlrun.sim.camera.Light or None
+    light: object  # sdlrun.sim.spec.Light or None
     fixtures: tuple = ()  # planning.scene.Box: the shelf's walls and board (the lab's map), base frame
     first_view: int = 0  # the viewpoint the arm starts at (the first whose pose clears the map)
     skipped_views: tuple = ()  # why each earlier viewpoint was not taken

@@ -12,8 +12,8 @@ from sdlrun.core.frames import inverse, rot_z, rpy_to_matrix, transform
 from sdlrun.core.grasp import ShelfGeometry, book_centre_in_holder, holder_boxes, shelf_boxes
 from sdlrun.experiment.schema import Experiment
 from sdlrun.planning.scene import Box
-from sdlrun.sim.camera import Light, look_at
 from sdlrun.sim.protocol import WorldLike
+from sdlrun.sim.spec import Light, look_at
 
 #: the planner's model of the book is inflated by this much on every side (m)
 BOOK_INFLATION_M = 0.005

@@ -19,21 +19,19 @@ import numpy as np
 import pandas as pd
 
 from sdlrun.core.frames import geodesic_angle_rad, inverse
+from sdlrun.errors import InputProblems
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.sim import camera_spec
 from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.rundir.directory import RunDir, write_atomic, write_csv_atomic
-from sdlrun.sim.book import cover_template
-from sdlrun.sim.camera import Frame, Light, look_at
-from sdlrun.sim.vision_scene import VisionScene
+from sdlrun.sim.cover import cover_template
+from sdlrun.sim.engines import open_vision_scene, renderer_engine, renderer_label, rendering_problem
+from sdlrun.sim.spec import Frame, Light, look_at
 from sdlrun.tasks.common import trial_seed
 from sdlrun.tasks.scoring import frames_summary
 from sdlrun.vision.features import Template
 from sdlrun.vision.overlay import cover_quad_px, overlay_png
 from sdlrun.vision.pipeline import Detection, Detector
-
-#: what the manifest says rendered the frames, by camera.renderer
-RENDERER_NAMES = {"tiny": "TinyRenderer (PyBullet, CPU)", "mujoco": "MuJoCo (EGL, CPU)"}
 
 
 @dataclass
@@ -51,15 +49,6 @@ class SampledFrame:
     render_ms: float
 
 
-def _vision_scene(renderer: str, size_m, yaw_rad: float, covers, spec):
-    """The books' scene of the chosen renderer (both have show, occlude, clear_occlusion, render)."""
-    if renderer == "mujoco":
-        from sdlrun.sim.mujoco_vision import MujocoVisionScene
-
-        return MujocoVisionScene(size_m, yaw_rad, covers[0], covers[1], spec)
-    return VisionScene(size_m, yaw_rad, covers[0], covers[1])
-
-
 def sample_frames(exp: Experiment, frames: int) -> Iterator[SampledFrame]:
     """Seeded frames: viewpoint (distance, angle off the cover normal), lighting, an occluding bar
     in a share of positive frames, and negatives showing the distractor cover (seed: (run seed, frame))."""
@@ -67,7 +56,8 @@ def sample_frames(exp: Experiment, frames: int) -> Iterator[SampledFrame]:
     spec = camera_spec(exp)
     covers = (cover_template(o.texture, o.size_m[1], o.size_m[2]),
               cover_template(v.distractor_texture, o.size_m[1], o.size_m[2]))
-    with _vision_scene(exp.camera.renderer, o.size_m, math.radians(o.yaw_deg), covers, spec) as scene:
+    with open_vision_scene(exp.camera.renderer, size_m=o.size_m, yaw_rad=math.radians(o.yaw_deg),
+                           target_cover=covers[0], distractor_cover=covers[1], camera=spec) as scene:
         T_cov = scene.T_W_cover
         for f in range(frames):
             rng = np.random.default_rng(trial_seed(exp.seed, f))
@@ -161,13 +151,10 @@ def run_vision_eval(exp: Experiment, out: Path, frames: int, save_frames: Path |
                     ) -> tuple[Path, pd.DataFrame]:
     """Rendered frames → frames.csv, summary.csv, overlays; with ``save_frames`` the frames too, in
     the recorded-frames format (``--recorded`` reads them back)."""
-    if exp.camera.renderer == "mujoco":  # before anything is written: without EGL, MuJoCo aborts the process
-        from sdlrun.errors import InputProblems
-        from sdlrun.sim.mujoco_import import rendering_problem
-
-        why = rendering_problem()
-        if why:
-            raise InputProblems([f"camera.renderer: mujoco: {why}"])
+    # before anything is written: where a renderer cannot start, it may abort the process (MuJoCo without EGL)
+    why = rendering_problem(renderer_engine(exp.camera.renderer))
+    if why:
+        raise InputProblems([f"camera.renderer: {exp.camera.renderer}: {why}"])
     if save_frames is not None:
         from sdlrun.rundir.directory import prepare_output_dir
 
@@ -183,5 +170,5 @@ def run_vision_eval(exp: Experiment, out: Path, frames: int, save_frames: Path |
     write_csv_atomic(run.path / "frames.csv", table)
     summary = summarise(table)
     write_csv_atomic(run.path / "summary.csv", summary)
-    run.write_manifest(complete=True, extra={"frames": frames, "renderer": RENDERER_NAMES[exp.camera.renderer]})
+    run.write_manifest(complete=True, extra={"frames": frames, "renderer": renderer_label(exp.camera.renderer)})
     return run.path, summary

@@ -9,9 +9,7 @@ from sdlrun.core.contact import ContactGeometry
 from sdlrun.core.depth_sensor import DepthSensorSpec
 from sdlrun.experiment.schema import Experiment
 from sdlrun.robot.description import GripperSpec
-from sdlrun.sim.camera import CameraSpec
-from sdlrun.sim.contact_surface import SurfaceSpec
-from sdlrun.sim.world import WorldSpec
+from sdlrun.sim.spec import CameraSpec, SurfaceSpec, WorldSpec
 
 __all__ = ["camera_spec", "gripper_spec", "surface_spec", "world_spec"]
 

@@ -1,5 +1,5 @@
 """MuJoCo world: the same UR5e + gripper (the URDF the kinematic model loads, compiled by MuJoCo),
-mount, floor and table as :class:`sdlrun.sim.world.World`, behind the same engine boundary
+mount, floor and table as :class:`sdlrun.sim.bullet.world.World`, behind the same engine boundary
 (:class:`sdlrun.sim.protocol.WorldLike`).
 
 A thin physics wrapper. Frames: MuJoCo's world frame W; the robot base B is ``base_link`` placed at
@@ -34,14 +34,13 @@ from sdlrun.core.constants import GRAVITY_WORLD_M_S2
 from sdlrun.core.frames import rot_z, transform
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.ur5e import ARM_JOINTS, FINGER_JOINTS
-from sdlrun.sim import mujoco_surface
-from sdlrun.sim.contact_surface import surface_box
-from sdlrun.sim.mujoco_bodies import quat_z
-from sdlrun.sim.mujoco_camera import add_camera
-from sdlrun.sim.mujoco_import import mujoco as import_mujoco
-from sdlrun.sim.mujoco_scene import SceneMembers
-from sdlrun.sim.mujoco_servo import VelocityServo
-from sdlrun.sim.protocol import ArmReading, WorldSpec
+from sdlrun.sim.mujoco import surface as mujoco_surface
+from sdlrun.sim.mujoco.bodies import quat_z
+from sdlrun.sim.mujoco.camera import add_camera
+from sdlrun.sim.mujoco.importer import mujoco as import_mujoco
+from sdlrun.sim.mujoco.scene import SceneMembers
+from sdlrun.sim.mujoco.servo import VelocityServo
+from sdlrun.sim.spec import ArmReading, WorldSpec, surface_box
 from sdlrun.sim.workcell import static_boxes, table_top_z_world_m
 
 __all__ = ["FINGER_SPEED_M_S", "MujocoWorld"]
@@ -90,7 +89,7 @@ def _drop_urdf_visuals(ms) -> None:
 
 class MujocoWorld(SceneMembers):
     """Owns one MuJoCo model, its data and the MjSpec they are compiled from (scene bodies are added
-    to it: :mod:`sdlrun.sim.mujoco_scene`)."""
+    to it: :mod:`sdlrun.sim.mujoco.scene`)."""
 
     _ROBOT, _SCENE = _ROBOT, _SCENE
 
@@ -234,7 +233,7 @@ class MujocoWorld(SceneMembers):
 
     # --- the contact task's surface ----------------------------------------------------------
     def add_surface(self, spec) -> None:
-        """The compliant surface (:mod:`sdlrun.sim.mujoco_surface`); only the probe touches it."""
+        """The compliant surface (:mod:`sdlrun.sim.mujoco.surface`); only the probe touches it."""
         half, centre_W, yaw = surface_box(self.T_W_B, spec)
         T_W = transform(rot_z(yaw), centre_W)
         _, body = self._new_body(T_W, "surface")
@@ -254,7 +253,7 @@ class MujocoWorld(SceneMembers):
         self._tau = np.asarray(tau_Nm, float)
 
     def command_velocities(self, qd_rad_s: np.ndarray, max_torque_Nm: np.ndarray) -> None:
-        """The ``ideal`` mode's velocity servo (:mod:`sdlrun.sim.mujoco_servo`; persists until
+        """The ``ideal`` mode's velocity servo (:mod:`sdlrun.sim.mujoco.servo`; persists until
         :meth:`set_torque_mode`). The joints' frictionloss is off while it drives them (PyBullet's
         motor replaces its friction motor)."""
         if self._velocity_target is None:

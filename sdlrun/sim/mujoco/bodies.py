@@ -1,7 +1,7 @@
-"""Scene bodies in an MjSpec, shared by the MuJoCo world (:mod:`sdlrun.sim.mujoco_world`) and the
-``evaluate-vision`` scene (:mod:`sdlrun.sim.mujoco_vision`): a box, and the textured book.
+"""Scene bodies in an MjSpec, shared by the MuJoCo world (:mod:`sdlrun.sim.mujoco.world`) and the
+``evaluate-vision`` scene (:mod:`sdlrun.sim.mujoco.vision`): a box, and the textured book.
 
-The book (book frame as in :mod:`sdlrun.sim.book`: x through the thickness, y across the width, z
+The book (book frame as in :mod:`sdlrun.sim.bullet.book`: x through the thickness, y across the width, z
 up; the cover on the −x face) is a box (the pages, light grey) and, ``COVER_GAP_M`` in front of its
 −x face, the cover: a quad mesh whose texture coordinates put the cover image upright (image right
 = cover i = −y_book, image up = j = +z_book). PyBullet's cube mesh puts the image on every face;

@@ -16,11 +16,11 @@ from sdlrun.core.constants import GRAVITY_WORLD_M_S2
 from sdlrun.core.frames import rot_z, transform
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.ur5e import ARM_JOINTS, FINGER_JOINTS, SENSOR_JOINT, TCP_JOINT
-from sdlrun.sim.bullet import JOINT_POSITION, JOINT_REACTION, JOINT_VELOCITY, joint_info, link_frame
-from sdlrun.sim.bullet_scene import BulletSceneMembers
-from sdlrun.sim.contact_surface import SurfaceSpec, add_surface, surface_normal_force_N
-from sdlrun.sim.native import pb
-from sdlrun.sim.protocol import ArmReading, WorldSpec
+from sdlrun.sim.bullet.native import pb
+from sdlrun.sim.bullet.scene import BulletSceneMembers
+from sdlrun.sim.bullet.surface import add_surface, surface_normal_force_N
+from sdlrun.sim.bullet.tuples import JOINT_POSITION, JOINT_REACTION, JOINT_VELOCITY, joint_info, link_frame
+from sdlrun.sim.spec import ArmReading, SurfaceSpec, WorldSpec
 from sdlrun.sim.workcell import static_boxes, table_top_z_world_m
 
 #: colours of the drawn static boxes (the floor is not drawn)
@@ -28,7 +28,7 @@ _RGBA = {"mount": [0.25, 0.25, 0.28, 1], "table": [0.6, 0.5, 0.4, 1]}
 
 
 class World(BulletSceneMembers):
-    """Owns one PyBullet client (DIRECT unless ``gui``); its scene members: :mod:`sdlrun.sim.bullet_scene`."""
+    """Owns one PyBullet client (DIRECT unless ``gui``); its scene members: :mod:`sdlrun.sim.bullet.scene`."""
 
     def __init__(self, spec: WorldSpec, urdf: Path | None = None):
         self.spec = spec
@@ -120,7 +120,7 @@ class World(BulletSceneMembers):
 
     # --- the contact task's surface -----------------------------------------------------------
     def add_surface(self, spec: SurfaceSpec) -> None:
-        """Add the compliant surface (:mod:`sdlrun.sim.contact_surface`); only the probe touches it."""
+        """Add the compliant surface (:mod:`sdlrun.sim.bullet.surface`); only the probe touches it."""
         self.surface = add_surface(self, spec)
 
     def surface_force_N(self) -> float:

@@ -1,4 +1,4 @@
-"""The scene members of the MuJoCo world (a mixin of :class:`sdlrun.sim.mujoco_world.MujocoWorld`):
+"""The scene members of the MuJoCo world (a mixin of :class:`sdlrun.sim.mujoco.world.MujocoWorld`):
 the grasp scene's bodies (static boxes, the textured book, free or fixed), their poses, the finger
 coupling and contacts, what the robot touches, and the eye-in-hand RGB-D frame.
 
@@ -15,10 +15,9 @@ from __future__ import annotations
 import numpy as np
 
 from sdlrun.core.frames import transform
-from sdlrun.sim.camera import CameraSpec, Frame, Light
-from sdlrun.sim.mujoco_bodies import ROLLING_M, TORSIONAL_M, add_book, quat_wxyz
-from sdlrun.sim.mujoco_camera import MujocoCamera
-from sdlrun.sim.protocol import FINGER_CONTACT_GAP_M
+from sdlrun.sim.mujoco.bodies import ROLLING_M, TORSIONAL_M, add_book, quat_wxyz
+from sdlrun.sim.mujoco.camera import MujocoCamera
+from sdlrun.sim.spec import FINGER_CONTACT_GAP_M, CameraSpec, Frame, Light
 
 __all__ = ["SceneMembers"]
 
@@ -105,7 +104,7 @@ class SceneMembers:
     # --- the camera ----------------------------------------------------------------------------
     def render(self, spec: CameraSpec, T_W_cam: np.ndarray, rng: np.random.Generator | None = None,
                light: Light | None = None) -> Frame:
-        """The RGB-D frame of a camera at ``T_W_cam`` (OpenCV convention), as :func:`sdlrun.sim.camera.render`."""
+        """The RGB-D frame of a camera at ``T_W_cam`` (OpenCV convention), as in every kit."""
         self._sync()
         if self._camera is None or self._camera.spec != spec:
             if self._camera is not None:

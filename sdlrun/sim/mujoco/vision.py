@@ -1,10 +1,10 @@
 """The ``evaluate-vision`` scene rendered by MuJoCo (``camera.renderer: mujoco``; EGL on the CPU): the
 same target and distractor books, poses, occluding bar, viewpoints and lights as
-:class:`sdlrun.sim.vision_scene.VisionScene`, behind the same members (``show``, ``occlude``,
+:class:`sdlrun.sim.bullet.vision.VisionScene`, behind the same members (``show``, ``occlude``,
 ``clear_occlusion``, ``render``, ``T_W_cover``).
 
-Each book is a mocap body (drawn only). Rendering: :class:`sdlrun.sim.mujoco_camera.MujocoCamera`;
-the books: :func:`sdlrun.sim.mujoco_bodies.add_book`.
+Each book is a mocap body (drawn only). Rendering: :class:`sdlrun.sim.mujoco.camera.MujocoCamera`;
+the books: :func:`sdlrun.sim.mujoco.bodies.add_book`.
 """
 
 from __future__ import annotations
@@ -12,17 +12,23 @@ from __future__ import annotations
 import numpy as np
 
 from sdlrun.core.frames import rot_z, transform
-from sdlrun.sim.book import T_W_cover
-from sdlrun.sim.camera import CameraSpec, Frame, Light
-from sdlrun.sim.mujoco_bodies import add_book, quat_z
-from sdlrun.sim.mujoco_camera import MujocoCamera, add_camera
-from sdlrun.sim.mujoco_import import mujoco as import_mujoco
-from sdlrun.sim.vision_scene import BOOK_POSITION_W_M, PARKED_POSITION_W_M
+from sdlrun.sim.cover import T_W_cover
+from sdlrun.sim.mujoco.bodies import add_book, quat_z
+from sdlrun.sim.mujoco.camera import MujocoCamera, add_camera
+from sdlrun.sim.mujoco.importer import mujoco as import_mujoco
+from sdlrun.sim.spec import (
+    BAR_HALF_THICKNESS_M,
+    BAR_HEIGHT_SHARE,
+    BAR_OFFSET_M,
+    BAR_RGBA,
+    BOOK_POSITION_W_M,
+    PARKED_POSITION_W_M,
+    CameraSpec,
+    Frame,
+    Light,
+)
 
 __all__ = ["MujocoVisionScene"]
-
-_BAR_RGBA = (0.25, 0.25, 0.28, 1.0)
-_BAR_OFFSET_M, _BAR_HALF_THICKNESS_M, _BAR_HEIGHT_SHARE = 0.02, 0.005, 0.6
 
 
 class MujocoVisionScene:
@@ -40,7 +46,7 @@ class MujocoVisionScene:
         add_camera(mujoco, ms)
         self._books = [self._add_book(ms, f"book{i}", img) for i, img in enumerate((target_cover, distractor_cover))]
         self._bar = ms.worldbody.add_geom(name="bar", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.005, 0.01, 0.01],
-                                          pos=list(PARKED_POSITION_W_M), rgba=list(_BAR_RGBA), contype=0,
+                                          pos=list(PARKED_POSITION_W_M), rgba=list(BAR_RGBA), contype=0,
                                           conaffinity=0)
         self.model = ms.compile()
         self.data = mujoco.MjData(self.model)
@@ -68,9 +74,9 @@ class MujocoVisionScene:
         """A dark vertical bar of ``width_m`` in front of the cover, ``offset_m`` along its width axis."""
         T = self.T_W_cover
         m = self.model
-        m.geom_pos[self._bar_id] = T[:3, 3] + _BAR_OFFSET_M * T[:3, 2] + offset_m * T[:3, 0]
+        m.geom_pos[self._bar_id] = T[:3, 3] + BAR_OFFSET_M * T[:3, 2] + offset_m * T[:3, 0]
         m.geom_quat[self._bar_id] = self._quat
-        m.geom_size[self._bar_id] = [_BAR_HALF_THICKNESS_M, width_m / 2, _BAR_HEIGHT_SHARE * self.size_m[2]]
+        m.geom_size[self._bar_id] = [BAR_HALF_THICKNESS_M, width_m / 2, BAR_HEIGHT_SHARE * self.size_m[2]]
 
     def clear_occlusion(self) -> None:
         self.model.geom_pos[self._bar_id] = PARKED_POSITION_W_M

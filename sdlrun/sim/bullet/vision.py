@@ -11,19 +11,23 @@ from __future__ import annotations
 import numpy as np
 
 from sdlrun.core.frames import rot_z, transform
-from sdlrun.sim.book import T_W_cover, add_book
-from sdlrun.sim.camera import CameraSpec, Frame, Light, render
-from sdlrun.sim.native import pb
+from sdlrun.sim.bullet.book import add_book
+from sdlrun.sim.bullet.camera import render
+from sdlrun.sim.bullet.native import pb
+from sdlrun.sim.cover import T_W_cover
+from sdlrun.sim.spec import (
+    BAR_HALF_THICKNESS_M,
+    BAR_HEIGHT_SHARE,
+    BAR_OFFSET_M,
+    BAR_RGBA,
+    BOOK_POSITION_W_M,
+    PARKED_POSITION_W_M,
+    CameraSpec,
+    Frame,
+    Light,
+)
 
-__all__ = ["BOOK_POSITION_W_M", "PARKED_POSITION_W_M", "VisionScene"]
-
-#: where the shown book stands (m, world)
-BOOK_POSITION_W_M = (0.8, 0.0, 0.5)
-#: where the book not shown waits (m, world): 5 m to the side, out of view
-PARKED_POSITION_W_M = (0.8, 5.0, 0.5)
-#: the occluding bar: 2 cm in front of the cover, 1 cm thick, 1.2 × the cover's height, dark grey
-_BAR_OFFSET_M, _BAR_HALF_THICKNESS_M, _BAR_HEIGHT_SHARE, _BAR_RGBA = 0.02, 0.005, 0.6, (0.25, 0.25, 0.28, 1.0)
-
+__all__ = ["VisionScene"]
 
 class VisionScene:
     """A private DIRECT client with the target and distractor books (size_m (3,) m, cover images)."""
@@ -51,10 +55,10 @@ class VisionScene:
         """A dark vertical bar of ``width_m`` in front of the cover, ``offset_m`` along its width axis."""
         self.clear_occlusion()
         T = self.T_W_cover
-        pos = T[:3, 3] + _BAR_OFFSET_M * T[:3, 2] + offset_m * T[:3, 0]
-        vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[_BAR_HALF_THICKNESS_M, width_m / 2,
-                                                             _BAR_HEIGHT_SHARE * self.size_m[2]],
-                                   rgbaColor=list(_BAR_RGBA), physicsClientId=self.cid)
+        pos = T[:3, 3] + BAR_OFFSET_M * T[:3, 2] + offset_m * T[:3, 0]
+        vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[BAR_HALF_THICKNESS_M, width_m / 2,
+                                                             BAR_HEIGHT_SHARE * self.size_m[2]],
+                                   rgbaColor=list(BAR_RGBA), physicsClientId=self.cid)
         self._bar = pb.createMultiBody(0, -1, vis, pos.tolist(), self._q_book, physicsClientId=self.cid)
 
     def render(self, spec: CameraSpec, T_W_cam: np.ndarray, rng: np.random.Generator | None = None,

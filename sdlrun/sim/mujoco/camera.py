@@ -1,4 +1,4 @@
-"""The RGB-D camera of a MuJoCo model, in the OpenCV convention of :mod:`sdlrun.sim.camera`, shared by
+"""The RGB-D camera of a MuJoCo model, in the OpenCV convention of :mod:`sdlrun.sim.bullet.camera`, shared by
 the MuJoCo world (the eye-in-hand frame of a grasp trial) and the ``evaluate-vision`` scene.
 
 MuJoCo's camera looks along its −z with y up; from the OpenCV pose T_W_cam (x right, y down, z
@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sdlrun.sim.camera import CameraSpec, Frame, Light, sensor_effects
+from sdlrun.sim.spec import CameraSpec, Frame, Light, sensor_effects
 
 __all__ = ["CAMERA", "TINY_DEFAULT_LIGHT", "MujocoCamera", "add_camera"]
 

@@ -12,14 +12,14 @@ f = K_e δ + D_e δ̇. Moving, f = F_spring − r̈/(A + R) (r̈ the contact's a
 spring): a small impedance (``SURFACE_IMPEDANCE``) keeps that extra inertia (d/(1 − d) Â⁻¹, about 1 %
 of the probe's approximate mass) negligible.
 
-Frames as in :mod:`sdlrun.sim.contact_surface` (the same box: :func:`~sdlrun.sim.contact_surface.surface_box`).
+Frames as in :mod:`sdlrun.sim.bullet.surface` (the same box: :func:`~sdlrun.sim.spec.surface_box`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from sdlrun.sim.contact_surface import SurfaceSpec
+from sdlrun.sim.spec import SurfaceSpec
 
 __all__ = ["SURFACE_IMPEDANCE", "add_surface", "pair_geoms", "set_surface_law", "surface_normal_force_N"]
 

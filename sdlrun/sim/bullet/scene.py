@@ -1,7 +1,7 @@
-"""The scene members of the PyBullet world (a mixin of :class:`sdlrun.sim.world.World`): the grasp
+"""The scene members of the PyBullet world (a mixin of :class:`sdlrun.sim.bullet.world.World`): the grasp
 scene's bodies (static boxes, the textured book, free or fixed), their poses, the finger coupling
 and contacts, and the eye-in-hand RGB-D frame (TinyRenderer). A body's handle is its PyBullet body
-id. The MuJoCo world has the same members (:mod:`sdlrun.sim.mujoco_scene`).
+id. The MuJoCo world has the same members (:mod:`sdlrun.sim.mujoco.scene`).
 """
 
 from __future__ import annotations
@@ -10,12 +10,11 @@ import numpy as np
 
 from sdlrun.core.frames import quat_to_matrix, quat_wxyz_from_xyzw, quat_xyzw_from_wxyz, transform
 from sdlrun.core.planar_pose import quaternion_wxyz
-from sdlrun.sim import book as book_body
-from sdlrun.sim.bullet import contact_points
-from sdlrun.sim.camera import CameraSpec, Frame, Light
-from sdlrun.sim.camera import render as tiny_render
-from sdlrun.sim.native import pb
-from sdlrun.sim.protocol import FINGER_CONTACT_GAP_M
+from sdlrun.sim.bullet import book as book_body
+from sdlrun.sim.bullet.camera import render as tiny_render
+from sdlrun.sim.bullet.native import pb
+from sdlrun.sim.bullet.tuples import contact_points
+from sdlrun.sim.spec import FINGER_CONTACT_GAP_M, CameraSpec, Frame, Light
 
 __all__ = ["BulletSceneMembers"]
 

@@ -16,44 +16,15 @@ normal; the box is built in the world frame W through ``T_W_B``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
-import numpy as np
-
 from sdlrun.core.frames import rot_z, transform
-from sdlrun.sim.bullet import contact_points
-from sdlrun.sim.native import pb
+from sdlrun.sim.bullet.native import pb
+from sdlrun.sim.bullet.tuples import contact_points
+from sdlrun.sim.spec import SurfaceSpec, surface_box
 
-__all__ = ["SURFACE_HALF_THICKNESS_M", "SurfaceSpec", "add_surface", "surface_box", "surface_normal_force_N"]
-
-SURFACE_HALF_THICKNESS_M = 0.05
-_HALF_SPAN_M = 0.12
-
-
-@dataclass(frozen=True)
-class SurfaceSpec:
-    """A compliant planar surface (from ``contact`` by :func:`sdlrun.experiment.settings.sim.surface_spec`)."""
-
-    point_B_m: tuple[float, float, float]  # a point on its face, base frame
-    normal_B: tuple[float, float, float]  # outward unit normal, base frame: +z (table) or -x (wall)
-    stiffness_N_m: float  # K_e
-    damping_Ns_m: float  # D_e
-    friction: float  # lateral friction coefficient
-
-
-def surface_box(T_W_B: np.ndarray, spec: SurfaceSpec) -> tuple[np.ndarray, np.ndarray, float]:
-    """The surface's box in W: (half extents (3,) m, centre (3,) m, yaw about z (rad)), its face
-    through ``point_B_m``, SURFACE_HALF_THICKNESS_M thick behind it, the base's yaw."""
-    n_B = np.asarray(spec.normal_B, float)
-    half = np.full(3, _HALF_SPAN_M)
-    half[int(np.argmax(np.abs(n_B)))] = SURFACE_HALF_THICKNESS_M
-    centre_B = np.asarray(spec.point_B_m, float) - SURFACE_HALF_THICKNESS_M * n_B
-    yaw = float(np.arctan2(T_W_B[1, 0], T_W_B[0, 0]))
-    return half, T_W_B[:3, :3] @ centre_B + T_W_B[:3, 3], yaw
-
+__all__ = ["add_surface", "surface_normal_force_N"]
 
 def add_surface(world, spec: SurfaceSpec) -> int:
-    """Build the surface in ``world`` (a :class:`sdlrun.sim.world.World`); returns its body id.
+    """Build the surface in ``world`` (a :class:`sdlrun.sim.bullet.world.World`); returns its body id.
     Only the robot's TCP link (the probe) collides with it."""
     c = world.cid
     half, centre_W, yaw = surface_box(world.T_W_B, spec)
