@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from sdlrun.control.loop import AdmittanceExecutor
-from sdlrun.core.trajectory import HoldPose
+from sdlrun.core.motion.trajectory import HoldPose
 from sdlrun.experiment.loader import load_experiment
 from sdlrun.experiment.settings.control import control_settings
 from sdlrun.experiment.settings.dynamics import force_profile

@@ -25,7 +25,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from sdlrun.core.planar_pose import pose_plane_fit  # noqa: E402
+from sdlrun.core.geometry.planar_pose import pose_plane_fit  # noqa: E402
 from sdlrun.experiment.loader import load_experiment  # noqa: E402
 from sdlrun.experiment.settings.vision import detector_settings  # noqa: E402
 from sdlrun.sim.cover import cover_template  # noqa: E402
@@ -93,7 +93,7 @@ def _tutorial_H(tpl_gray: np.ndarray, gray: np.ndarray) -> np.ndarray | None:
 
 def pairs_main(pairs_dir: Path, config: Path) -> None:
     from sdlrun.core.detection_metrics import pair_error_px
-    from sdlrun.core.planar_pose import apply_h
+    from sdlrun.core.geometry.planar_pose import apply_h
     from sdlrun.tasks.vision_pairs import evaluate_pairs, read_pairs
 
     exp = load_experiment(config)

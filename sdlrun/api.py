@@ -30,8 +30,8 @@ from sdlrun.experiment.schema import Experiment
 
 if TYPE_CHECKING:
     from sdlrun.campaign.progress import Progress
-    from sdlrun.campaign.run_summary import RunSummary
     from sdlrun.campaign.sweep import SweepSummary
+    from sdlrun.rundir.summary import RunSummary
 
 __all__ = ["ReportResult", "SimulateRun", "VisionResult", "evaluate_vision", "export_mcap", "import_recordings",
            "report", "simulate"]
@@ -65,8 +65,8 @@ class SimulateRun:
         return _csv(self.run_dir / "timing.csv")
 
     def completion(self) -> dict:
-        """Completed trials over all, with the Wilson 95 % interval (:mod:`sdlrun.campaign.run_summary`)."""
-        from sdlrun.campaign.run_summary import RunSummary
+        """Completed trials over all, with the Wilson 95 % interval (:mod:`sdlrun.rundir.summary`)."""
+        from sdlrun.rundir.summary import RunSummary
 
         return RunSummary(self.run_dir, self.metrics).completion()
 
@@ -169,8 +169,8 @@ def report(run_dirs: Sequence[str | Path], out: str | Path | None = None,
     ``results/report/<time>``). The runs, the reference and ``out`` are checked before anything is
     written."""
     from sdlrun.reporting.render import write_report
-    from sdlrun.reporting.runs import ReportInputError, load_runs
     from sdlrun.reporting.tables import default_reference_path, load_reference
+    from sdlrun.rundir.readers import ReportInputError, load_runs
 
     paths = [Path(p) for p in run_dirs]
     if not paths:

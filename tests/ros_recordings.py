@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from sdlrun.core.frames import rot_x, rot_z
-from sdlrun.core.model import predict_deviation
-from sdlrun.core.planar_pose import quaternion_wxyz
+from sdlrun.core.dynamics.model import predict_deviation
+from sdlrun.core.geometry.frames import rot_x, rot_z
+from sdlrun.core.geometry.planar_pose import quaternion_wxyz
 from sdlrun.recordings.bag_writer import McapWriter
 
 GAINS = (5.0, 50.0, 100.0)  # configs/hold_step.yaml's M_d, B_d, K_d

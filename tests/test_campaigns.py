@@ -165,7 +165,7 @@ def test_grasp_trials_serial_and_parallel_identical(runner, tmp_path):
 
 def crash_on_trial_1(exp_json: str, run_path: str, trial: int):
     """A stand-in trial function for the executor test: trial 1 kills its worker process."""
-    from sdlrun.campaign.trial import TrialResult
+    from sdlrun.rundir.trials import TrialResult
 
     if trial == 1:
         os._exit(3)

@@ -15,8 +15,8 @@ from sdlrun.choices import (
     PulseShape,
     Task,
 )
-from sdlrun.core.admittance import AdmittanceGains, discrete_matrices
-from sdlrun.core.forces import Pulse
+from sdlrun.core.dynamics.admittance import AdmittanceGains, discrete_matrices
+from sdlrun.core.dynamics.forces import Pulse
 from sdlrun.tasks.registry import TASKS, task_spec
 
 

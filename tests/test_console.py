@@ -10,7 +10,7 @@ import sys
 import pandas as pd
 import pytest
 
-from sdlrun.core.units import unit_of
+from sdlrun.rundir.units import unit_of
 from tests.conftest import ROOT
 
 HOLD = str(ROOT / "configs" / "smoke" / "hold_step.yaml")
@@ -84,7 +84,7 @@ def test_verbose_adds_one_row_per_trial(tmp_path):
 
 
 def test_summary_csv_has_units_and_counts_in_their_own_columns(tmp_path):
-    from sdlrun.campaign.run_summary import SUMMARY_FILE_COLUMNS, run_summary_frame
+    from sdlrun.rundir.summary import SUMMARY_FILE_COLUMNS, run_summary_frame
 
     m = pd.DataFrame({"trial": [0, 1, 2], "outcome": ["success", "no_detection", "success"],
                       "grasp_success": [True, False, True], "settling_time_s": [1.0, float("nan"), 2.0]})
@@ -134,8 +134,8 @@ def test_a_metric_some_trials_lack_says_why_in_the_summary():
     """``settling_time_s 1.1 ± 0.14 s (n=2)`` gave no reason for the third trial (issue 29)."""
     from pathlib import Path
 
-    from sdlrun.campaign.run_summary import RunSummary
     from sdlrun.metrics import lookup
+    from sdlrun.rundir.summary import RunSummary
 
     m = pd.DataFrame({"trial": [0, 1, 2], "outcome": ["ok", "ok", "ok"], "settling_time_s": [1.0, float("nan"), 1.2]})
     line = next(x for x in RunSummary(Path("r"), m).table().splitlines() if "settling_time_s" in x)
@@ -149,7 +149,7 @@ def test_verbose_rows_are_one_line_each_however_wide():
     """Every --verbose column on one line per trial (pandas would wrap a frame at its display width)."""
     from pathlib import Path
 
-    from sdlrun.campaign.run_summary import TRIAL_COLUMNS, RunSummary
+    from sdlrun.rundir.summary import TRIAL_COLUMNS, RunSummary
 
     cols = [c for c in TRIAL_COLUMNS if c not in ("trial", "outcome")]
     m = pd.DataFrame({"trial": [0, 1], "outcome": ["success", "success"], **{c: [1.5, 2.5] for c in cols}})

@@ -1,12 +1,12 @@
-"""The contact task's closed form and metrics (sdlrun.core.contact) on closed-form signals with noise,
-and the guards that name a contact's instability (sdlrun.core.oscillation)."""
+"""The contact task's closed form and metrics (sdlrun.core.dynamics.contact) on closed-form signals with noise,
+and the guards that name a contact's instability (sdlrun.core.analysis.oscillation)."""
 
 import numpy as np
 import pytest
 
 from sdlrun.choices import ContactSurface
-from sdlrun.core.contact import closed_form_contact_force_N, contact_geometry, contact_metrics, settled_band_N
-from sdlrun.core.oscillation import BounceGuard, OscillationGuard
+from sdlrun.core.analysis.oscillation import BounceGuard, OscillationGuard
+from sdlrun.core.dynamics.contact import closed_form_contact_force_N, contact_geometry, contact_metrics, settled_band_N
 
 T = 0.002
 

@@ -1,4 +1,4 @@
-"""The sampled contact loop's stability (sdlrun.core.contact_stability) against cases known in closed
+"""The sampled contact loop's stability (sdlrun.core.stability.contact_stability) against cases known in closed
 form, and against what the simulated hold measured in free space."""
 
 from dataclasses import replace
@@ -6,8 +6,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from sdlrun.core.contact_stability import ContactLoop, analyse
-from sdlrun.core.wrench import lowpass_alpha
+from sdlrun.core.dynamics.wrench import lowpass_alpha
+from sdlrun.core.stability.contact_stability import ContactLoop, analyse
 
 T = 0.002
 #: the hold's loop at 500 Hz: the 40 Hz filter, K_task 30, the joint PI, the UR5e's mass along z and

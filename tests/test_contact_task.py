@@ -9,7 +9,7 @@ import pytest
 from typer.testing import CliRunner
 
 from sdlrun.cli import app
-from sdlrun.core.contact import closed_form_contact_force_N
+from sdlrun.core.dynamics.contact import closed_form_contact_force_N
 from sdlrun.experiment.loader import ConfigError, experiment_from
 from sdlrun.tasks.contact import run_contact_trial
 

@@ -11,7 +11,7 @@ FORBIDDEN = ("cv2", "pybullet", "ompl", "pinocchio", "pydantic", "yaml", "pandas
 
 def test_every_core_module_imports_no_heavy_or_adapter_module():
     modules = sorted(m.name for m in pkgutil.iter_modules(sdlrun.core.__path__, "sdlrun.core."))
-    assert len(modules) >= 12 and "sdlrun.core.metrics" in modules
+    assert len(modules) >= 12 and "sdlrun.core.analysis.metrics" in modules
     code = (
         f"import sys, importlib\nfor m in {modules!r}: importlib.import_module(m)\n"
         f"print(','.join(m for m in {FORBIDDEN!r} if m in sys.modules))"

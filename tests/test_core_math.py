@@ -5,22 +5,22 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sdlrun.core.admittance import (
+from sdlrun.core.dynamics.admittance import (
     AdmittanceFilter,
     AdmittanceGains,
     check_discrete_stability,
     discrete_matrices,
 )
-from sdlrun.core.forces import ForceProfile, Pulse
-from sdlrun.core.frames import (
+from sdlrun.core.dynamics.forces import ForceProfile, Pulse
+from sdlrun.core.dynamics.model import response_to_force, settling_time_after, static_deflection_m, step_response
+from sdlrun.core.dynamics.wrench import WristForceEstimator, lowpass_alpha
+from sdlrun.core.geometry.frames import (
     geodesic_angle_rad,
     matrix_to_rpy,
     orientation_error,
     rotation_log,
     rpy_to_matrix,
 )
-from sdlrun.core.model import response_to_force, settling_time_after, static_deflection_m, step_response
-from sdlrun.core.wrench import WristForceEstimator, lowpass_alpha
 
 
 def test_paper_gains_worked_out():
@@ -53,7 +53,7 @@ def test_response_to_force_matches_step_and_settling():
 
 @pytest.mark.parametrize("m", [1, 2, 3, 7, 64, 1000, 1025])
 def test_zoh_prefix_scan_equals_the_sequential_recurrence(m):
-    from sdlrun.core.model import _zoh_scan
+    from sdlrun.core.dynamics.model import _zoh_scan
 
     rng = np.random.default_rng(m)
     Phi = np.array([[0.99, 0.0019], [-0.2, 0.9]]) + rng.normal(0, 1e-3, (2, 2))

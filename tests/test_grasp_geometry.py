@@ -7,8 +7,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from sdlrun.core.depth_sensor import DepthSensorSpec, degrade_depth
-from sdlrun.core.top_edge import top_edge_offset
+from sdlrun.core.geometry.top_edge import top_edge_offset
+from sdlrun.core.sensors.depth_sensor import DepthSensorSpec, degrade_depth
 from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.planning import ik_settings
 from sdlrun.experiment.settings.sim import gripper_spec

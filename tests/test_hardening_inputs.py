@@ -4,7 +4,7 @@ norm overflowed, a doubled sign, a key swept twice or swept to no effect."""
 import pytest
 
 from sdlrun.cli import app
-from sdlrun.experiment.schema import unit_direction
+from sdlrun.experiment.sections.base import unit_direction
 from tests.conftest import ROOT
 
 HOLD = str(ROOT / "configs" / "smoke" / "hold_step.yaml")

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from sdlrun.control.loop import AdmittanceExecutor
-from sdlrun.core.model import settling_time_after
-from sdlrun.core.trajectory import MinJerkLine
+from sdlrun.core.dynamics.model import settling_time_after
+from sdlrun.core.motion.trajectory import MinJerkLine
 from sdlrun.experiment.loader import load_experiment
 from sdlrun.experiment.settings.control import control_settings
 from sdlrun.experiment.settings.dynamics import force_profile

@@ -11,8 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from sdlrun.core.metrics import ClosedForm, DeviationExtent, InteractionMetrics, deviation_extent
-from sdlrun.core.units import unit_of
+from sdlrun.core.analysis.metrics import ClosedForm, DeviationExtent, InteractionMetrics, deviation_extent
 from sdlrun.experiment.docgen import metrics_doc
 from sdlrun.metrics import METRIC, UnknownMetric, lookup
 from sdlrun.metrics.definitions import ALL, CONSOLE, PATTERNS, TABLE_I, TABLE_II
@@ -20,6 +19,7 @@ from sdlrun.metrics.docs import metrics_markdown
 from sdlrun.metrics.registry import Kind, Table
 from sdlrun.metrics.table import metrics_frame, numeric, parse_bools, parse_list, typed
 from sdlrun.reporting.tables import load_reference
+from sdlrun.rundir.units import unit_of
 
 ROOT = Path(__file__).resolve().parents[1]
 

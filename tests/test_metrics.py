@@ -9,8 +9,7 @@ import control
 import numpy as np
 import pytest
 
-from sdlrun.core.admittance import AdmittanceGains
-from sdlrun.core.metrics import (
+from sdlrun.core.analysis.metrics import (
     deviation_overshoot_pct,
     energy_dissipated_J,
     force_tracking_rmse_N,
@@ -20,8 +19,9 @@ from sdlrun.core.metrics import (
     model_prediction,
     velocity_overshoot_pct,
 )
-from sdlrun.core.model import response_to_force, step_response
-from sdlrun.core.signals import savgol_derivatives
+from sdlrun.core.analysis.signals import savgol_derivatives
+from sdlrun.core.dynamics.admittance import AdmittanceGains
+from sdlrun.core.dynamics.model import response_to_force, step_response
 from sdlrun.core.stats import describe, wilson_interval
 from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.dynamics import metric_settings

@@ -48,7 +48,7 @@ def both():
 def test_the_book_rests_in_its_holder_alike_in_both_engines(both):
     """The book was placed 0.5 mm above the holder plate and settled with the arm: it stands upright
     on the plate in both engines, within a millimetre and a tenth of a degree of each other."""
-    from sdlrun.core.frames import geodesic_angle_rad
+    from sdlrun.core.geometry.frames import geodesic_angle_rad
 
     poses = {e: scene.T_B_book0 for e, (_, _, _, scene) in both.items()}
     np.testing.assert_allclose(poses["mujoco"][:3, 3], poses["pybullet"][:3, 3], atol=1e-3)

@@ -5,7 +5,7 @@ import cv2
 import numpy as np
 import pytest
 
-from sdlrun.core.planar_pose import apply_h
+from sdlrun.core.geometry.planar_pose import apply_h
 from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.vision import pair_settings
 from sdlrun.vision.pairs import PairMatcher, fginn_filter, root_sift

@@ -10,8 +10,8 @@ import pandas as pd
 import pytest
 
 from sdlrun.api import report, simulate
-from sdlrun.core.frames import transform
-from sdlrun.core.grasp import HolderGeometry, ShelfGeometry, holder_boxes, shelf_boxes
+from sdlrun.core.geometry.frames import transform
+from sdlrun.core.geometry.grasp import HolderGeometry, ShelfGeometry, holder_boxes, shelf_boxes
 from sdlrun.experiment.loader import ConfigError, experiment_from
 from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.sim import gripper_spec

@@ -7,9 +7,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from sdlrun.core.frames import geodesic_angle_rad, rot_z, transform
-from sdlrun.core.grasp import book_from_cover, grasp_candidates
-from sdlrun.core.joint_trajectory import JointTrajectory
+from sdlrun.core.geometry.frames import geodesic_angle_rad, rot_z, transform
+from sdlrun.core.geometry.grasp import book_from_cover, grasp_candidates
+from sdlrun.core.motion.joint_trajectory import JointTrajectory
 from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.planning import ik_settings, planner_settings
 from sdlrun.experiment.settings.sim import gripper_spec

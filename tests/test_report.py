@@ -258,8 +258,8 @@ def test_failure_taxonomy_counts_outcomes_and_groups_reasons_by_pattern():
 def test_table2_says_how_many_interacting_trials_lack_a_settling_time(tmp_path):
     import numpy as np
 
-    from sdlrun.reporting.runs import SimRun
     from sdlrun.reporting.tables import table2
+    from sdlrun.rundir.readers import SimRun
 
     exp = load_experiment(ROOT / "configs/smoke/hold_step.yaml")
     m = pd.DataFrame({"trial": [0, 1, 2], "outcome": ["success"] * 3, "max_deviation_cm": [11.9, 12.0, 11.8],

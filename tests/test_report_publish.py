@@ -49,7 +49,7 @@ def test_numbers_have_the_digits_their_std_supports():
 def test_the_console_uses_the_same_formatter_and_says_when_trials_repeat():
     import pandas as pd
 
-    from sdlrun.campaign.run_summary import RunSummary
+    from sdlrun.rundir.summary import RunSummary
 
     m = pd.DataFrame({"trial": [0, 1, 2], "outcome": ["ok"] * 3, "max_deviation_cm": [11.9684, 11.9690, 11.9620],
                       "damping_ratio": [1.1, 1.1, 1.1]})

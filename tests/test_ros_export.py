@@ -56,7 +56,7 @@ def test_the_wrench_is_in_tool0_and_tf_carries_the_tcp(hold_run, tmp_path):
     tcp gives the logged TCP position."""
     from rosbags.highlevel import AnyReader
 
-    from sdlrun.core.tf_tree import quat_wxyz_to_matrices
+    from sdlrun.recordings.tf_tree import quat_wxyz_to_matrices
 
     mcap = tmp_path / "h.mcap"
     export_mcap(hold_run, mcap)

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from sdlrun.choices import DepthProfile, SensorProfile
-from sdlrun.core.depth_sensor import DepthSensorSpec, degrade_depth, depth_rms_m
-from sdlrun.core.ft_sensor import FTSensorModel, FTSensorSpec
+from sdlrun.core.sensors.depth_sensor import DepthSensorSpec, degrade_depth, depth_rms_m
+from sdlrun.core.sensors.ft_sensor import FTSensorModel, FTSensorSpec
 from sdlrun.experiment.loader import load_experiment
 from sdlrun.experiment.profiles import DEPTH_PROFILES, FT_PROFILES
 from sdlrun.experiment.settings.dynamics import ft_sensor_spec
@@ -107,7 +107,7 @@ def test_camera_spec_takes_the_depth_profile_and_overrides():
 
 def test_noisiest_sensor_still_matches_the_closed_form_within_5pct():
     from sdlrun.control.loop import AdmittanceExecutor
-    from sdlrun.core.trajectory import HoldPose
+    from sdlrun.core.motion.trajectory import HoldPose
     from sdlrun.experiment.settings.control import control_settings
     from sdlrun.experiment.settings.dynamics import force_profile
     from sdlrun.experiment.settings.sim import world_spec

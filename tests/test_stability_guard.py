@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from sdlrun.core.oscillation import OscillationGuard
+from sdlrun.core.analysis.oscillation import OscillationGuard
 from tests.conftest import ROOT
 
 T = 0.002
@@ -86,7 +86,7 @@ def test_unstable_loops_end_as_unstable_and_their_neighbours_complete(tmp_path, 
 
 
 def test_joint_loop_radius_against_closed_forms_and_the_recurrence():
-    from sdlrun.core.joint_loop import joint_loop_radius
+    from sdlrun.core.stability.joint_loop import joint_loop_radius
 
     assert joint_loop_radius(300.0, 0.0, 0.002, 0) == pytest.approx(0.4)  # |1 − K_P T|
     assert joint_loop_radius(1200.0, 0.0, 0.002, 0) == pytest.approx(1.4)  # K_P T = 2.4 > 2

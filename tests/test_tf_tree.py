@@ -1,11 +1,11 @@
-"""The transform buffer (core/tf_tree.py) against composed matrices and closed-form rotations."""
+"""The transform buffer (recordings/tf_tree.py) against composed matrices and closed-form rotations."""
 
 import numpy as np
 import pytest
 
-from sdlrun.core.frames import inverse, rot_x, rot_y, rot_z, transform
-from sdlrun.core.planar_pose import quaternion_wxyz
-from sdlrun.core.tf_tree import TransformBuffer, TransformError, quat_wxyz_to_matrices, slerp_wxyz
+from sdlrun.core.geometry.frames import inverse, rot_x, rot_y, rot_z, transform
+from sdlrun.core.geometry.planar_pose import quaternion_wxyz
+from sdlrun.recordings.tf_tree import TransformBuffer, TransformError, quat_wxyz_to_matrices, slerp_wxyz
 
 
 def _T(R, p):

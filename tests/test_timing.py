@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from sdlrun.choices import TimingMethod
-from sdlrun.core.joint_trajectory import JointTrajectory
+from sdlrun.core.motion.joint_trajectory import JointTrajectory
 from sdlrun.planning.timing import LIMIT_SCALE, SplineTrajectory, parameterise, planned_jerk_rad_s3
 
 V = np.full(6, 0.47)

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sdlrun.core.virtual_wall import CONE_COS, DirectionalWall, wall_directions
+from sdlrun.core.dynamics.virtual_wall import CONE_COS, DirectionalWall, wall_directions
 from sdlrun.sim.bullet.planning_scene import BulletCollisionScene
 
 K_W, B_W = 3000.0, 200.0
@@ -60,7 +60,7 @@ def test_the_admittance_pushed_into_a_wall_settles_where_the_springs_balance():
     """eq10 with a constant 12 N along +x (K_d = 100 N/m: 12 cm unbounded) and a wall at ρ = 5 cm:
     the free response until the wall, then rest at (F + K_w ρ)/(K_d + K_w) = 5.226 cm."""
     from sdlrun.choices import Discretisation
-    from sdlrun.core.admittance import AdmittanceFilter, AdmittanceGains
+    from sdlrun.core.dynamics.admittance import AdmittanceFilter, AdmittanceGains
 
     gains = AdmittanceGains.from_diagonal(5.0, 50.0, 100.0)
     adm, free = (AdmittanceFilter(gains, 0.002, Discretisation.ZOH) for _ in range(2))
@@ -83,7 +83,7 @@ def test_the_bounds_find_a_box_at_a_known_distance():
     """A wall across the base's +x in front of the arm, at a clearance c (the arm's least distance
     to it): the +x bound is c less the planner's 1 cm margin, within the 1 cm step and the distance
     the arm's links move beside the TCP (−2 cm); −x, ±y and ±z are free up to the 20 cm range."""
-    from sdlrun.core.frames import transform
+    from sdlrun.core.geometry.frames import transform
     from sdlrun.planning.scene import Box
     from sdlrun.planning.wall import compliance_bounds
     from sdlrun.robot.description import GripperSpec, build_robot_urdf

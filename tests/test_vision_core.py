@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from skimage import data as skdata
 
-from sdlrun.core.frames import geodesic_angle_rad, quat_to_matrix, rpy_to_matrix
-from sdlrun.core.planar_pose import (
+from sdlrun.core.geometry.frames import geodesic_angle_rad, quat_to_matrix, rpy_to_matrix
+from sdlrun.core.geometry.planar_pose import (
     apply_h,
     euler_paper_eq6,
     euler_zyx,

@@ -12,8 +12,8 @@ import pytest
 from skimage import data as skdata
 
 from sdlrun.cli import app
-from sdlrun.core.frames import rot_y
-from sdlrun.core.planar_pose import plane_homography
+from sdlrun.core.geometry.frames import rot_y
+from sdlrun.core.geometry.planar_pose import plane_homography
 
 CONFIG = "configs/smoke/vision.yaml"
 

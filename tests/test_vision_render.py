@@ -7,8 +7,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from sdlrun.core.frames import geodesic_angle_rad, inverse, rot_z, transform
-from sdlrun.core.planar_pose import pose_plane_fit, pose_three_point
+from sdlrun.core.geometry.frames import geodesic_angle_rad, inverse, rot_z, transform
+from sdlrun.core.geometry.planar_pose import pose_plane_fit, pose_three_point
 from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.sim import camera_spec
 from sdlrun.experiment.settings.vision import detector_settings

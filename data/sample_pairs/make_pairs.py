@@ -17,8 +17,8 @@ import cv2
 import numpy as np
 from skimage import data as skdata
 
-from sdlrun.core.frames import rot_y
-from sdlrun.core.planar_pose import plane_homography
+from sdlrun.core.geometry.frames import rot_y
+from sdlrun.core.geometry.planar_pose import plane_homography
 
 HERE = Path(__file__).resolve().parent
 SCENE_WH = (600, 400)

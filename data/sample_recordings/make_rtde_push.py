@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sdlrun.core.model import predict_deviation
+from sdlrun.core.dynamics.model import predict_deviation
 
 M, B, K = 5.0, 50.0, 100.0
 RATE_HZ, DURATION_S = 125.0, 6.0

@@ -15,7 +15,7 @@ across the trials it runs.
   temp dir), with one it joins that cluster. Needs the ``sdlrun[ray]`` extra. Workers need no
   filesystem shared with the driver: each task gets the experiment JSON and a trial id, runs the trial
   in a scratch directory of its own and returns the trial's files as bytes with its result; the
-  driver writes them (:func:`sdlrun.campaign.trial.run_trial_packed`, :func:`sdlrun.campaign.trial.store_packed`).
+  driver writes them (:func:`sdlrun.campaign.trial.run_trial_packed`, :func:`sdlrun.rundir.trials.store_packed`).
 """
 
 from __future__ import annotations
@@ -32,10 +32,12 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from sdlrun.campaign.environ import temporary_env
-from sdlrun.campaign.trial import TrialResult, error_result, run_trial_json, run_trial_packed, store_packed, trial_seed
+from sdlrun.campaign.trial import error_result, run_trial_json, run_trial_packed
 from sdlrun.campaign.worker_init import one_thread_per_worker as _one_thread_per_worker
 from sdlrun.choices import Executor
 from sdlrun.errors import shown
+from sdlrun.rundir.trials import TrialResult, store_packed
+from sdlrun.tasks.common import trial_seed
 
 __all__ = ["ENDPOINT_TIMEOUT_S", "ExecutorUnavailable", "check_ray", "run_trials"]
 

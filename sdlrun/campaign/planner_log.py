@@ -30,11 +30,11 @@ import socket
 from importlib import metadata
 from pathlib import Path
 
-from sdlrun.campaign.trial import TrialResult
 from sdlrun.choices import PlannerAlgorithm
 from sdlrun.experiment.schema import Experiment
 from sdlrun.planning.rrt import OMPL_PLANNERS, STRAIGHT_LINE
 from sdlrun.rundir.directory import write_atomic
+from sdlrun.rundir.trials import TrialResult
 
 __all__ = ["TABLE_COLUMNS", "write_planner_log", "write_planner_table"]
 

@@ -6,8 +6,8 @@ import sys
 import time
 from collections.abc import Callable
 
-from sdlrun.campaign.trial import TrialResult
 from sdlrun.choices import Outcome
+from sdlrun.rundir.trials import TrialResult
 
 __all__ = ["PlainProgress", "Progress", "RichProgress", "make_progress"]
 

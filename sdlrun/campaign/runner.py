@@ -10,39 +10,20 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-import pandas as pd
-
 from sdlrun.campaign.executors import run_trials
 from sdlrun.campaign.planner_log import write_planner_log, write_planner_table
 from sdlrun.campaign.progress import Progress
-from sdlrun.campaign.run_summary import RunSummary, run_summary_frame
-from sdlrun.campaign.trial import TrialResult, load_result
 from sdlrun.choices import EffortBaseline, Executor, Outcome
 from sdlrun.experiment.schema import Experiment
 from sdlrun.metrics import METRIC
-from sdlrun.metrics.table import metrics_frame
-from sdlrun.rundir.directory import RunDir, default_run_dir, write_csv_atomic
+from sdlrun.rundir.directory import RunDir, default_run_dir
+from sdlrun.rundir.summary import RunSummary
+from sdlrun.rundir.tables import run_warnings, write_run_tables
+from sdlrun.rundir.trials import TrialResult, load_result
 from sdlrun.tasks.common import trial_seed
 from sdlrun.tasks.registry import task_spec
 
-__all__ = ["RunSummary", "finish_run", "run_experiment", "timing_row"]
-
-
-def timing_row(r: TrialResult) -> dict:
-    """The wall-clock figures of a trial (timing.csv): scalar timings, and the first plan's."""
-    row = {"trial": r.trial, "seed": r.seed}
-    row.update({k: v for k, v in r.timing.items() if isinstance(v, (int, float))})
-    plans = r.timing.get("plans") or []
-    if plans:
-        row["time_to_first_solution_s"] = plans[0]["time_to_first_solution_s"]
-        row["planning_time_s"] = sum(p["planning_time_s"] for p in plans)
-        row["collision_checks_per_s"] = plans[0]["checks_per_s"]
-    return row
-
-
-def run_warnings(results: list[TrialResult]) -> list[str]:
-    """Every trial's warnings (e.g. a phase-tied push that outlasted its phase), one line each."""
-    return [f"trial {r.trial}: {w}" for r in results for w in r.warnings]
+__all__ = ["RunSummary", "finish_run", "run_experiment"]
 
 
 def finish_run(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None) -> RunSummary:
@@ -50,10 +31,7 @@ def finish_run(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None)
     results = [load_result(run.path, t) or TrialResult(t, trial_seed(exp.seed, t), Outcome.ERROR,
                                                        "no result.json: the trial's directory could not be written")
                for t in range(exp.trials.count)]
-    metrics = metrics_frame([r.row() for r in results])
-    write_csv_atomic(run.path / "metrics.csv", metrics)
-    write_csv_atomic(run.path / "timing.csv", pd.DataFrame([timing_row(r) for r in results]))
-    write_csv_atomic(run.path / "summary.csv", run_summary_frame(metrics))
+    metrics = write_run_tables(run.path, results)
     if task_spec(exp.task).plans:
         write_planner_log(run.path / "planner.log", exp, results)
         write_planner_table(run.path / "planners.csv", results)

@@ -14,13 +14,13 @@ from pathlib import Path
 
 from sdlrun.campaign.executors import ExecutorUnavailable
 from sdlrun.campaign.progress import Progress
-from sdlrun.campaign.run_summary import RunSummary
 from sdlrun.campaign.sweep import SweepPoint, SweepSummary, expand_sweep, run_sweep
 from sdlrun.choices import Executor
 from sdlrun.errors import InputProblems
 from sdlrun.experiment.loader import ConfigError, experiment_from
 from sdlrun.experiment.schema import Experiment
 from sdlrun.rundir.directory import read_manifest
+from sdlrun.rundir.summary import RunSummary
 from sdlrun.tasks.registry import task_spec
 
 __all__ = ["ExecutorUnavailable", "Plan", "SimulateOptions", "flag_overrides", "plan", "run"]

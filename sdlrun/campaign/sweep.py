@@ -19,8 +19,6 @@ from typing import Any
 
 import pandas as pd
 
-from sdlrun.campaign.stability_map import COLUMNS as STABILITY_COLUMNS
-from sdlrun.campaign.stability_map import agreement, stability_row
 from sdlrun.choices import Executor, SweepMode
 from sdlrun.errors import InputProblems, shown
 from sdlrun.experiment.loader import ConfigError, load_experiment
@@ -28,6 +26,8 @@ from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.yaml_input import YamlInputError, load_value
 from sdlrun.metrics.definitions import SWEEP
 from sdlrun.rundir.directory import OutputDirError, RunDir, default_run_dir, write_csv_atomic
+from sdlrun.rundir.stability import COLUMNS as STABILITY_COLUMNS
+from sdlrun.rundir.stability import agreement, stability_row
 from sdlrun.tasks.registry import task_spec
 
 __all__ = ["SweepError", "SweepPoint", "SweepSummary", "expand_sweep", "run_sweep"]

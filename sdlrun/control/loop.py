@@ -2,7 +2,7 @@
 
 Each control period T = 1/rate_hz (base frame B, TCP point x, orientation R):
 
-1. F_meas: wrist F/T reading → :class:`~sdlrun.core.wrench.WristForceEstimator` (frame, weight and
+1. F_meas: wrist F/T reading → :class:`~sdlrun.core.dynamics.wrench.WristForceEstimator` (frame, weight and
    inertia of the distal mass, tare, noise, low-pass). The pulse list is never read here except to
    *apply* the ground-truth force to the simulated body.
 2. Admittance (eq10), exact ZOH: Δx, Δẋ ← AdmittanceFilter.step(F_meas).
@@ -43,11 +43,11 @@ from sdlrun.choices import ControlMode, Discretisation
 from sdlrun.control.log import ControlLog, Phase
 from sdlrun.control.period import PeriodGains, PidState, ReferenceSample, control_period
 from sdlrun.control.protocols import ForceSource, Monitor, Reference
-from sdlrun.core.admittance import AdmittanceFilter, AdmittanceGains
+from sdlrun.core.analysis.oscillation import OscillationGuard
 from sdlrun.core.constants import GRAVITY_WORLD_M_S2
-from sdlrun.core.ft_sensor import FTSensorModel, FTSensorSpec
-from sdlrun.core.oscillation import OscillationGuard
-from sdlrun.core.wrench import WristForceEstimator
+from sdlrun.core.dynamics.admittance import AdmittanceFilter, AdmittanceGains
+from sdlrun.core.dynamics.wrench import WristForceEstimator
+from sdlrun.core.sensors.ft_sensor import FTSensorModel, FTSensorSpec
 from sdlrun.robot.model import ArmModel
 from sdlrun.sim.protocol import WorldLike
 
@@ -224,7 +224,7 @@ class AdmittanceExecutor:
             r, kin, a_c, f_S = self._sense()
             f_meas = self.sensor.update(f_S, kin.R_base_sensor, a_c)
             f_ext = zero3 if forces is None else forces.at(t_abs, kin.p_base_tcp, kin.J_tcp[:3] @ r.qd)
-            if admittance:  # the reference's virtual wall pushes on the admittance (sdlrun.core.virtual_wall)
+            if admittance:  # the reference's virtual wall pushes on the admittance (sdlrun.core.dynamics.virtual_wall)
                 st = self.adm.step(f_meas if wall is None else f_meas + wall.force(k * T, self.adm.state))
                 dx, dxd = st[:3], st[3:]
             else:

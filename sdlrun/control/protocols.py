@@ -14,7 +14,7 @@ __all__ = ["ForceSource", "Monitor", "Reference"]
 
 
 class Reference(Protocol):
-    """The nominal motion x_d(t) (e.g. :class:`~sdlrun.core.trajectory.HoldPose`,
+    """The nominal motion x_d(t) (e.g. :class:`~sdlrun.core.motion.trajectory.HoldPose`,
     :class:`~sdlrun.control.reference.JointPathReference`)."""
 
     def sample(self, t_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -23,7 +23,7 @@ class Reference(Protocol):
 
 
 class ForceSource(Protocol):
-    """The external force on the tool (e.g. :class:`~sdlrun.core.forces.ForceProfile`, a simulated hand)."""
+    """The external force on the tool (e.g. :class:`~sdlrun.core.dynamics.forces.ForceProfile`, a simulated hand)."""
 
     def at(self, t_s: float, p_m: np.ndarray, v_m_s: np.ndarray) -> np.ndarray:
         """Force (3,) at execution time t_s, given the TCP position p_m and velocity v_m_s."""

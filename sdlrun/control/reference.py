@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sdlrun.core.joint_trajectory import JointTrajectory
+from sdlrun.core.motion.joint_trajectory import JointTrajectory
 from sdlrun.robot.model import ArmModel
 
 
@@ -34,7 +34,7 @@ class JointPathReference:
             self.v[k], self.w[k] = tw[:3], tw[3:]
         self.duration_s = traj.duration_s
         self._zero = np.zeros(3)
-        #: a :class:`~sdlrun.core.virtual_wall.DirectionalWall` the loop applies to the admittance (None: none)
+        #: a :class:`~sdlrun.core.dynamics.virtual_wall.DirectionalWall` the loop applies to the admittance (None: none)
         self.wall = None
 
     def sample(self, t_s: float):

@@ -16,7 +16,8 @@ from pathlib import Path
 from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
-from sdlrun.experiment.schema import Experiment, section_model
+from sdlrun.experiment.schema import Experiment
+from sdlrun.experiment.sections.base import section_model
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 
@@ -90,7 +91,8 @@ def _first_paragraph(doc: str | None) -> str:
 
 def config_reference() -> str:
     lines = ["# Experiment config reference", "",
-             "Generated from `sdlrun/experiment/schema.py` by `python -m sdlrun.experiment.docgen`; "
+             "Generated from `sdlrun/experiment/schema.py` and `sdlrun/experiment/sections/` by "
+             "`python -m sdlrun.experiment.docgen`; "
              "do not edit by hand.",
              "Units are in the field names (`_m`, `_s`, `_N`, `_deg`, `_rad`, `_hz`) and repeated in the meanings.",
              "Bounds are shown after the type (`float > 0`); unknown keys are refused.", ""]

@@ -15,7 +15,8 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from sdlrun.errors import InputProblems, shown
-from sdlrun.experiment.schema import Experiment, LocatedError, section_model
+from sdlrun.experiment.schema import Experiment
+from sdlrun.experiment.sections.base import LocatedError, section_model
 from sdlrun.experiment.yaml_input import YamlInputError, compose_and_load, load_value, read_text_file
 
 __all__ = ["ConfigError", "experiment_from", "load_experiment", "parse_overrides", "validate_data"]

@@ -1,7 +1,7 @@
 """Every metric sdlrun records or reports, defined once (:class:`~sdlrun.metrics.registry.Metric`).
 
 This module is where a metric's name is spelled; everything else refers to these records (or to
-the typed results of :mod:`sdlrun.core.metrics` whose fields carry the same names). The order of
+the typed results of :mod:`sdlrun.core.analysis.metrics` whose fields carry the same names). The order of
 :data:`TABLE_II` is the order of the report's Table II. Definitions in prose: docs/metrics.md
 (its metric table is generated from here: ``python -m sdlrun.experiment.docgen``).
 """
@@ -14,9 +14,9 @@ __all__ = ["ALL", "CONSOLE", "CONTACT", "PATTERNS", "RECORD", "SWEEP", "SWEEP_FI
 
 F, INT, B, T = Kind.FLOAT, Kind.INT, Kind.BOOL, Kind.TEXT
 LO, HI, NO = Better.LOWER, Better.HIGHER, Better.NONE
-_INTER = "sdlrun.core.metrics.interaction_metrics"
-_IDENT = "sdlrun.core.identify.identify_integral"
-_EXTENT = "sdlrun.core.metrics.deviation_extent"
+_INTER = "sdlrun.core.analysis.metrics.interaction_metrics"
+_IDENT = "sdlrun.core.analysis.identify.identify_integral"
+_EXTENT = "sdlrun.core.analysis.metrics.deviation_extent"
 _LOOK = "sdlrun.tasks.grasp_look.observe"
 _TARGETS = "sdlrun.tasks.grasp.GraspTrial.targets"
 _GRASP = "sdlrun.tasks.grasp.GraspTrial.grasp"
@@ -182,7 +182,7 @@ GRASP = (
     _o("book_lift_cm", "cm", F, HI, _GRASP, "the book's rise at the end of the hold (grasp judgement input)"),
     _o("finger_contacts_left", "", INT, NO, _GRASP, "contact points of the left finger with the book at the end"),
     _o("finger_contacts_right", "", INT, NO, _GRASP, "contact points of the right finger with the book at the end"),
-    _o("force_warnings", "", Kind.TEXT_LIST, NO, "sdlrun.core.forces.ForceProfile.outlasting",
+    _o("force_warnings", "", Kind.TEXT_LIST, NO, "sdlrun.core.dynamics.forces.ForceProfile.outlasting",
        "one entry per phase-tied pulse still acting when its phase ended; '; '-separated in metrics.csv",
        missing="no warning"),
     _o("planner", "", T, NO, _PLAN, "the first plan's planner"),
@@ -218,15 +218,15 @@ HOLD = (
     _o("steps", "", INT, NO, "sdlrun.control.loop.AdmittanceExecutor", "control periods executed"),
 )
 
-_CT = "sdlrun.core.contact.contact_metrics"
+_CT = "sdlrun.core.dynamics.contact.contact_metrics"
 _CTASK = "sdlrun.tasks.contact.run_contact_trial"
-_STAB = "sdlrun.core.contact_stability.analyse"
+_STAB = "sdlrun.core.stability.contact_stability.analyse"
 _NO_TOUCH = "the probe never touched the surface before the window's end"
 CONTACT = (
     _o("contact_force_N", "N", F, NO, _CT, "steady contact force: mean measured normal force (wrist F/T after "
        "compensation and filter, along the surface's outward normal) over the last contact.steady_window_s of "
        "the press before its first push", missing="the trial ended before the steady window"),
-    _o("contact_force_closed_form_N", "N", F, NO, "sdlrun.core.contact.closed_form_contact_force_N",
+    _o("contact_force_closed_form_N", "N", F, NO, "sdlrun.core.dynamics.contact.closed_form_contact_force_N",
        "K_d K_e / (K_d + K_e) · depth: the admittance and the surface as springs in series, K_d along the normal"),
     _o("contact_force_error_pct", "%", F, NO, _CT, "100 (contact_force_N / contact_force_closed_form_N − 1)",
        missing="no steady window, or a zero closed form (K_d = 0)"),

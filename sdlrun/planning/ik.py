@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg.lapack import dgesv
 
-from sdlrun.core.frames import inverse, rotation_log, transform
+from sdlrun.core.geometry.frames import inverse, rotation_log, transform
 from sdlrun.robot.model import ArmModel
 from sdlrun.robot.ur5e_ik import ik_tool0, nearest_equivalent
 

@@ -1,5 +1,5 @@
 """Time parameterisation along a planned joint path: TOPP-RA (``toppra``) over the whole path, or the
-per-segment trapezoid of :mod:`sdlrun.core.joint_trajectory`.
+per-segment trapezoid of :mod:`sdlrun.core.motion.joint_trajectory`.
 
 ``toppra`` (the default, ``planner.timing``): the waypoints are joined by a cubic spline q(s),
 s ∈ [0, 1] spaced by joint-space arc length (``natural``: straight through two waypoints); TOPP-RA finds the
@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sdlrun.choices import TimingMethod
-from sdlrun.core.joint_trajectory import JointTrajectory
+from sdlrun.core.motion.joint_trajectory import JointTrajectory
 
 __all__ = ["GRID", "LIMIT_SCALE", "SplineTrajectory", "TimedPath", "parameterise", "peak_jerk_rad_s3",
            "planned_jerk_rad_s3"]

@@ -1,4 +1,4 @@
-"""The virtual wall's bounds along a planned path (:class:`sdlrun.core.virtual_wall.DirectionalWall`):
+"""The virtual wall's bounds along a planned path (:class:`sdlrun.core.dynamics.virtual_wall.DirectionalWall`):
 how far the TCP may yield along each direction before the arm meets what the planning scene knows,
 or a singularity.
 
@@ -24,8 +24,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg.lapack import dgesv
 
-from sdlrun.core.frames import orientation_error_fast
-from sdlrun.core.virtual_wall import DirectionalWall, wall_directions
+from sdlrun.core.dynamics.virtual_wall import DirectionalWall, wall_directions
+from sdlrun.core.geometry.frames import orientation_error_fast
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.planning.singularity import SingularFloor, sigma_min, smallest_singular_value
 from sdlrun.robot.model import ArmModel

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sdlrun.core.tf_tree import TransformBuffer, TransformError
 from sdlrun.recordings.streams import BAG_SUFFIXES, RecordingError, Series, Streams
+from sdlrun.recordings.tf_tree import TransformBuffer, TransformError
 from sdlrun.robot.ur5e import ARM_JOINTS
 
 __all__ = ["BAG_SUFFIXES", "MAX_MESSAGES", "Topics", "bag_messages", "header_stamp_ns", "open_bag", "read_bag",

@@ -149,7 +149,7 @@ class McapWriter:
 
     def box_markers(self, stamp_ns: int, frame: str, boxes):
         """A MarkerArray of cubes: ``boxes`` (name, half extents (3,) m, T_frame_box (4, 4)) each."""
-        from sdlrun.core.planar_pose import quaternion_wxyz
+        from sdlrun.core.geometry.planar_pose import quaternion_wxyz
 
         T = self.ts.types
         markers = []

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sdlrun.core.planar_pose import quaternion_wxyz
+from sdlrun.core.geometry.planar_pose import quaternion_wxyz
 from sdlrun.recordings.streams import RecordingError
 
 __all__ = ["ExportResult", "export_mcap"]
@@ -47,11 +47,11 @@ class ExportResult:
 
 
 def _inputs(run_dir: Path, trial: int):
-    from sdlrun.campaign.trial import trial_dir
     from sdlrun.control.log import LogFormatError
     from sdlrun.experiment.loader import ConfigError, load_experiment
-    from sdlrun.reporting.checks import read_manifest_checked
+    from sdlrun.rundir.checks import read_manifest_checked
     from sdlrun.rundir.timeseries import find_log, read_log
+    from sdlrun.rundir.trials import trial_dir
 
     problems: list[str] = []
     manifest = read_manifest_checked(run_dir, problems)

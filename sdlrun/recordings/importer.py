@@ -8,7 +8,7 @@ the closed-form column and the metric settings. Every recording is read and chec
 anything is written.
 
 A trial's outcome is ``unstable`` when the stability guard that watches a simulated execution
-(:class:`~sdlrun.core.oscillation.OscillationGuard`, the config's ``controller.stability_guard``)
+(:class:`~sdlrun.core.analysis.oscillation.OscillationGuard`, the config's ``controller.stability_guard``)
 fires on the recorded force, else ``ok``.
 """
 
@@ -23,7 +23,7 @@ import numpy as np
 
 from sdlrun.choices import Outcome, Task
 from sdlrun.control.log import ControlLog
-from sdlrun.core.oscillation import OscillationGuard
+from sdlrun.core.analysis.oscillation import OscillationGuard
 from sdlrun.experiment.loader import ConfigError, experiment_from
 from sdlrun.experiment.schema import Experiment
 from sdlrun.recordings.bag import Topics, read_bag
@@ -86,12 +86,13 @@ def _sha256(path: Path) -> str | None:
 def import_recordings(config, overrides: Sequence[str], recordings: Sequence[Path], options: ImportOptions,
                       out: Path | None = None, echo: Callable[[str], None] | None = None, plots: bool = True):
     """Score ``recordings`` (one trial each) into a run directory; its
-    :class:`~sdlrun.campaign.run_summary.RunSummary` and the experiment as resolved. Raises :class:`RecordingError` or
+    :class:`~sdlrun.rundir.summary.RunSummary` and the experiment as resolved. Raises :class:`RecordingError` or
     :class:`~sdlrun.experiment.loader.ConfigError` before anything is written."""
-    from sdlrun.campaign.runner import finish_run
-    from sdlrun.campaign.trial import fresh_trial_dir, trial_dir, write_result
     from sdlrun.rundir.directory import RunDir, default_run_dir
-    from sdlrun.tasks.common import TrialResult, trial_seed
+    from sdlrun.rundir.summary import RunSummary
+    from sdlrun.rundir.tables import run_warnings, write_run_tables
+    from sdlrun.rundir.trials import TrialResult, fresh_trial_dir, trial_dir, write_result
+    from sdlrun.tasks.common import trial_seed
     from sdlrun.tasks.hold import write_hold_outputs
 
     if not recordings:
@@ -120,13 +121,21 @@ def import_recordings(config, overrides: Sequence[str], recordings: Sequence[Pat
                              "frames": {"base": options.base_frame, "tool": options.tool_frame},
                              "wrench_sign": "reaction (flipped)" if options.reaction else "applied (F_ext)",
                              "tare_s": options.tare_s, "push_filter_hz": frames.push_filter_hz}
+    results = []
     for i, log in enumerate(logs):
         tdir = trial_dir(run.path, i)
         fresh_trial_dir(tdir)
         metrics = write_hold_outputs(exp, log, tdir, plots)
         outcome, reason = recorded_outcome(log, exp)
-        write_result(TrialResult(i, trial_seed(exp.seed, i), outcome, reason, metrics,
-                                 {"source": provenance[i]["file"]}), tdir)
+        results.append(write_result(TrialResult(i, trial_seed(exp.seed, i), outcome, reason, metrics,
+                                                {"source": provenance[i]["file"]}), tdir))
         if echo:
             echo(f"trial {i}: {provenance[i]['file']}: {len(log)} samples over {log.t_s[-1]:.2f} s, {outcome}")
-    return finish_run(run, exp, echo), exp
+    metrics = write_run_tables(run.path, results)
+    extra = {"trials": exp.trials.count, "timing": {str(r.trial): r.timing for r in results},
+             "warnings": run_warnings(results)}
+    for w in extra["warnings"] if echo else []:
+        echo(f"warning: {w}")
+    run.write_manifest(complete=True, extra=extra)
+    run.release()
+    return RunSummary(run.path, metrics), exp

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sdlrun.core.tf_tree import TransformBuffer
 from sdlrun.errors import InputProblems
+from sdlrun.recordings.tf_tree import TransformBuffer
 
 __all__ = ["BAG_SUFFIXES", "MAX_GAP_PERIODS", "RecordingError", "Series", "Streams", "check_stamps",
            "recording_kind"]

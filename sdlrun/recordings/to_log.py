@@ -32,9 +32,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from sdlrun.control.log import ControlLog, Phase
-from sdlrun.core.metrics import pulse_window
-from sdlrun.core.tf_tree import TransformError
+from sdlrun.core.analysis.metrics import pulse_window
 from sdlrun.recordings.streams import RecordingError, Series, Streams, check_stamps
+from sdlrun.recordings.tf_tree import TransformError
 
 __all__ = ["Frames", "push_estimate", "recording_log"]
 

@@ -19,12 +19,12 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from sdlrun.campaign.stability_map import agreement
-from sdlrun.core.contact import normal_axis
+from sdlrun.core.dynamics.contact import normal_axis
 from sdlrun.core.numbers import fmt, fmt_pm
 from sdlrun.experiment.settings.dynamics import contact_loop
 from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import numeric
+from sdlrun.rundir.stability import agreement
 
 __all__ = ["CONTACT_ROWS", "contact_lines", "stability_lines", "stability_map_figure"]
 

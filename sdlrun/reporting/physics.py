@@ -4,7 +4,7 @@ the condition it was reported for.
 Every paper figure in data/paper_reference.yaml carries its condition (push magnitude and duration,
 per column; a metric may state its own, e.g. the energy "for a 10 N perturbation"). For each, the
 ideal target model of eq10 with the paper's gains is driven by that push (a ramped pulse, 50 ms
-ramps) and scored by the same estimator as a trial (:func:`~sdlrun.core.metrics.model_prediction`).
+ramps) and scored by the same estimator as a trial (:func:`~sdlrun.core.analysis.metrics.model_prediction`).
 A figure is flagged when it lies outside ±25 % of that closed-form value; ζ and the peak deviation
 get a sentence that says what the gains would have to be for the paper's figure.
 """
@@ -16,8 +16,8 @@ from dataclasses import asdict
 
 import numpy as np
 
-from sdlrun.core.metrics import model_prediction
-from sdlrun.experiment.schema import AdmittanceConfig
+from sdlrun.core.analysis.metrics import model_prediction
+from sdlrun.experiment.sections.control import AdmittanceConfig
 from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.dynamics import admittance_gains, metric_settings
 from sdlrun.metrics import METRIC, lookup

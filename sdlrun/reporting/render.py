@@ -29,10 +29,10 @@ from sdlrun.reporting.outcomes import failure_table, outcome_counts
 from sdlrun.reporting.pairs import pair_figures, pairs_lines
 from sdlrun.reporting.physics import paper_vs_physics
 from sdlrun.reporting.planners import planner_lines
-from sdlrun.reporting.runs import SimRun, VisionRun
 from sdlrun.reporting.sections import links_lines, settings_lines, sweep_lines, sweep_table
 from sdlrun.reporting.tables import Row, fmt, table1, table2
 from sdlrun.rundir.directory import prepare_output_dir, write_atomic, write_csv_atomic
+from sdlrun.rundir.readers import SimRun, VisionRun
 from sdlrun.rundir.safe_files import read_regular
 from sdlrun.tasks.registry import task_spec
 

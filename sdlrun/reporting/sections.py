@@ -9,10 +9,10 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from sdlrun.campaign.trial import trial_dir
 from sdlrun.core.numbers import fmt_pm
 from sdlrun.reporting.grouping import recording_label, sensing_label
 from sdlrun.reporting.tables import table2
+from sdlrun.rundir.trials import trial_dir
 from sdlrun.tasks.registry import task_spec
 
 __all__ = ["links_lines", "settings_lines", "sweep_lines", "sweep_table"]

@@ -20,7 +20,8 @@ from sdlrun.core.stats import describe, reduction_pct, wilson_interval
 from sdlrun.metrics import METRIC, lookup
 from sdlrun.metrics.definitions import TABLE_I, TABLE_II
 from sdlrun.metrics.table import numeric, parse_bools
-from sdlrun.reporting.runs import SimRun, VisionRun
+from sdlrun.reporting.closed_form import closed_form
+from sdlrun.rundir.readers import SimRun, VisionRun
 from sdlrun.tasks.registry import task_spec
 from sdlrun.tasks.scoring import frames_summary
 
@@ -219,7 +220,7 @@ def _effort(sims: list[SimRun]) -> tuple[list[float], str]:
 
 def table2(sims: list[SimRun], ref: dict) -> list[Row]:
     rows = _rows(ref, "table2")
-    models = [r.model for r in sims]
+    models = [closed_form(r) for r in sims]
     pulsed = [r for r, m in zip(sims, models, strict=True) if m]
     if not sims:
         reason = "no simulate run given"

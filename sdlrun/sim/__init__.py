@@ -1,11 +1,13 @@
-"""The simulated world behind one boundary: the :class:`~sdlrun.sim.protocol.WorldLike` protocol
-(step, arm state by name, joint torques, the wrist F/T reading, the eye-in-hand RGB-D frame, scene
-bodies and contact queries), its PyBullet implementation (:mod:`.world`, :mod:`.bullet_scene`,
-:mod:`.camera`, :mod:`.book`, :mod:`.contact_surface`; :mod:`.native` imports PyBullet quietly and
-:mod:`.bullet` reads its tuples by name) and its MuJoCo implementation (:mod:`.mujoco_world` and the
-``mujoco_*`` modules); :mod:`.engines` picks one. :mod:`.grasp_scene` and :mod:`.distractors` build
-the grasp scene through the boundary, for either engine.
+"""The simulated world behind one boundary, and the engines that implement it.
 
-May import: ``sdlrun.core``, ``sdlrun.robot``, the engine. Nothing above ``sim/`` imports
-``pybullet`` itself.
+Engine-neutral: the protocols (:mod:`.protocol`: ``WorldLike``, ``VisionSceneLike``,
+``CollisionSceneLike``), the specs and types every engine builds from or returns (:mod:`.spec`: world,
+arm reading, camera, light, frame, surface, the vision scene's layout), the cover texture
+(:mod:`.cover`), the workcell (:mod:`.workcell`), the grasp scene and distractors built through the
+boundary (:mod:`.grasp_scene`, :mod:`.distractors`), and the registry (:mod:`.engines`) that maps
+``sim.engine`` and ``camera.renderer`` to a kit. The kits: :mod:`.bullet` (PyBullet) and
+:mod:`.mujoco` (MuJoCo); each is the only importer of its engine, and kits never import each other.
+
+May import: ``sdlrun.core``, ``sdlrun.robot``, ``sdlrun.cache``, ``sdlrun.choices``; a kit also its
+engine and ``sdlrun.planning.scene``. Nothing outside ``sim/`` imports an engine or names one.
 """

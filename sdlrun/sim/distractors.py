@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sdlrun.choices import DistractorKind
-from sdlrun.core.frames import inverse, rot_z, transform
+from sdlrun.core.geometry.frames import inverse, rot_z, transform
 from sdlrun.sim.cover import cover_template
 from sdlrun.sim.protocol import WorldLike
 

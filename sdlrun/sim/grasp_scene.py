@@ -10,8 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sdlrun.core.frames import inverse, transform
-from sdlrun.core.grasp import HolderGeometry, book_centre_in_holder, holder_boxes
+from sdlrun.core.geometry.frames import inverse, transform
+from sdlrun.core.geometry.grasp import HolderGeometry, book_centre_in_holder, holder_boxes
 from sdlrun.sim.protocol import WorldLike
 
 HOLDER_RGBA = (0.45, 0.45, 0.5, 1.0)

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sdlrun.core.depth_sensor import DepthSensorSpec, degrade_depth
-from sdlrun.core.planar_pose import intrinsics
+from sdlrun.core.geometry.planar_pose import intrinsics
+from sdlrun.core.sensors.depth_sensor import DepthSensorSpec, degrade_depth
 from sdlrun.robot.description import GripperSpec
 
 __all__ = ["BAR_HALF_THICKNESS_M", "BAR_HEIGHT_SHARE", "BAR_OFFSET_M", "BAR_RGBA", "BOOK_POSITION_W_M",

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sdlrun.core.frames import rot_z, transform
+from sdlrun.core.geometry.frames import rot_z, transform
 from sdlrun.sim.spec import WorldSpec
 
 __all__ = ["StaticBox", "static_boxes", "table_top_z_world_m"]

@@ -1,16 +1,14 @@
-"""What every task shares: trial seeds, the trial result, writing a control log."""
+"""What every task shares: trial seeds, a stage's failure, writing a control log (the trial's
+record, :class:`~sdlrun.rundir.trials.TrialResult`, is the run format's)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from sdlrun.choices import Outcome
 from sdlrun.control.log import ControlLog
-from sdlrun.metrics import METRIC
-from sdlrun.metrics.table import parse_list
 
 
 def trial_seed(run_seed: int, trial_id: int) -> int:
@@ -26,27 +24,6 @@ def write_log(path, log: ControlLog, fmt="csv"):
     path = Path(path)
     return write(path.parent, log, fmt, stem=path.stem)
 
-
-
-@dataclass
-class TrialResult:
-    """A trial's recorded outcome. ``metrics`` holds the metrics.csv row (deterministic values only);
-    ``timing`` wall-clock figures (kept out of metrics.csv so that it is byte-reproducible)."""
-
-    trial: int
-    seed: int
-    outcome: Outcome
-    reason: str
-    metrics: dict = field(default_factory=dict)
-    timing: dict = field(default_factory=dict)
-
-    def row(self) -> dict:
-        return {"trial": self.trial, "seed": self.seed, "outcome": self.outcome, "reason": self.reason, **self.metrics}
-
-    @property
-    def warnings(self) -> list[str]:
-        """The trial's warnings (a list: metric ``force_warnings``), e.g. a pulse that outlasted its phase."""
-        return parse_list(self.metrics.get(METRIC.force_warnings.name))
 
 
 class TrialFailed(Exception):

@@ -6,8 +6,8 @@ the ball probe, settle and tare in free space, then three segments with the admi
 tied to ``phase: press`` count from its start) and ``retract`` (min-jerk back). The measured force
 is the simulated wrist F/T reading through the loop's sensor model, compensation and filter; the
 engine's own normal force is recorded beside it. The metrics row holds the contact metrics
-(:mod:`sdlrun.core.contact`), their closed form, and the analytic stability verdict of the sampled
-loop (:mod:`sdlrun.core.contact_stability`) beside the simulated one (no ``unstable`` outcome).
+(:mod:`sdlrun.core.dynamics.contact`), their closed form, and the analytic stability verdict of the sampled
+loop (:mod:`sdlrun.core.stability.contact_stability`) beside the simulated one (no ``unstable`` outcome).
 """
 
 from __future__ import annotations
@@ -20,24 +20,25 @@ import numpy as np
 from sdlrun.choices import ForcePhase, Outcome
 from sdlrun.control.log import ControlLog, Phase
 from sdlrun.control.loop import AdmittanceExecutor, SegmentOutcome
-from sdlrun.core.contact import (
+from sdlrun.core.analysis.oscillation import BounceGuard
+from sdlrun.core.dynamics.contact import (
     closed_form_contact_force_N,
     contact_geometry,
     contact_metrics,
     normal_axis,
     settled_band_N,
 )
-from sdlrun.core.contact_stability import analyse
-from sdlrun.core.oscillation import BounceGuard
-from sdlrun.core.trajectory import MinJerkLine
+from sdlrun.core.motion.trajectory import MinJerkLine
+from sdlrun.core.stability.contact_stability import analyse
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.control import control_settings
 from sdlrun.experiment.settings.dynamics import contact_loop, force_profile, ft_sensor_spec
 from sdlrun.experiment.settings.sim import surface_spec, world_spec
 from sdlrun.robot.model import ArmModel
+from sdlrun.rundir.trials import TrialResult
 from sdlrun.sim.engines import open_world
 from sdlrun.sim.protocol import WorldLike
-from sdlrun.tasks.common import TrialResult, pulse_draws, write_log
+from sdlrun.tasks.common import pulse_draws, write_log
 
 __all__ = ["arm_mass_along_kg", "run_contact_trial"]
 

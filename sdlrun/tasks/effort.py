@@ -43,9 +43,9 @@ import pandas as pd
 from sdlrun.choices import EffortBaseline
 from sdlrun.control.log import ControlLog
 from sdlrun.control.loop import AdmittanceExecutor, SegmentOutcome
-from sdlrun.core.oscillation import OscillationGuard
+from sdlrun.core.analysis.oscillation import OscillationGuard
+from sdlrun.core.motion.trajectory import HoldPose
 from sdlrun.core.stats import reduction_pct
-from sdlrun.core.trajectory import HoldPose
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.control import control_settings
 from sdlrun.experiment.settings.sim import world_spec
@@ -145,7 +145,7 @@ BOUNCE_SHARE = 0.2
 
 def hand_oscillation(t_s: np.ndarray, F_N: np.ndarray, u: np.ndarray, exp: Experiment) -> str:
     """Why the hand's force oscillated during a pull, or "": the stability guard's test
-    (:class:`~sdlrun.core.oscillation.OscillationGuard`) over the logged hand force, or a bounce —
+    (:class:`~sdlrun.core.analysis.oscillation.OscillationGuard`) over the logged hand force, or a bounce —
     the force along the pull reversing by more than ``BOUNCE_SHARE`` of its peak (a stiff grip
     ringing against the tool's mass: its "effort" is then no steady pull)."""
     g = exp.controller.stability_guard

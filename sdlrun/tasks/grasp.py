@@ -30,7 +30,7 @@ import numpy as np
 from sdlrun.choices import CameraMount, ForcePhase, OnRelease, Outcome
 from sdlrun.control.log import Phase
 from sdlrun.control.loop import AdmittanceExecutor, ExecutionResult, SegmentOutcome
-from sdlrun.core.trajectory import HoldPose, MinJerkLine
+from sdlrun.core.motion.trajectory import HoldPose, MinJerkLine
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.control import control_settings
 from sdlrun.experiment.settings.dynamics import force_profile, metric_settings
@@ -40,13 +40,14 @@ from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.planning.ik import solve_ik
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.robot.model import ArmModel
+from sdlrun.rundir.trials import TrialResult
 from sdlrun.sim.cover import cover_template
 from sdlrun.sim.distractors import add_static_box, place_distractors
 from sdlrun.sim.engines import open_collision_scene, open_world
 from sdlrun.sim.grasp_scene import add_book_in_holder, book_pose_base
 from sdlrun.sim.protocol import WorldLike
 from sdlrun.tasks import grasp_setup as gs
-from sdlrun.tasks.common import TrialFailed, TrialResult, pulse_draws
+from sdlrun.tasks.common import TrialFailed, pulse_draws
 from sdlrun.tasks.grasp_look import Observation, observe
 from sdlrun.tasks.grasp_monitor import DescentMonitor, RecoveryMonitor, ReleaseMonitor
 from sdlrun.tasks.grasp_outputs import write_grasp_outputs

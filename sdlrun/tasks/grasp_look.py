@@ -25,9 +25,9 @@ import numpy as np
 from sdlrun.control.log import Phase
 from sdlrun.control.loop import ExecutionResult
 from sdlrun.control.reference import JointPathReference
-from sdlrun.core.frames import geodesic_angle_rad, inverse, transform
-from sdlrun.core.grasp import book_from_cover
-from sdlrun.core.trajectory import HoldPose
+from sdlrun.core.geometry.frames import geodesic_angle_rad, inverse, transform
+from sdlrun.core.geometry.grasp import book_from_cover
+from sdlrun.core.motion.trajectory import HoldPose
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.sim import camera_spec
 from sdlrun.planning.scene import CollisionScene

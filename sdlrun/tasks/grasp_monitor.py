@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sdlrun.core.wrench import lowpass_alpha
+from sdlrun.core.dynamics.wrench import lowpass_alpha
 
 
 class _Smoothed:

@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from sdlrun.control.log import INTERACTION_PHASES, ControlLog
-from sdlrun.core.metrics import MetricSettings, deviation_extent
-from sdlrun.core.model import predict_deviation
+from sdlrun.core.analysis.metrics import MetricSettings, deviation_extent
+from sdlrun.core.dynamics.model import predict_deviation
 from sdlrun.rundir.directory import write_array_csv_atomic, write_atomic
 from sdlrun.tasks.common import write_log
 from sdlrun.tasks.grasp_record import GraspFiles, GraspRecord
@@ -53,7 +53,7 @@ def write_camera_frames(root: Path, looks, T_base_cover_true) -> None:
     """Every look's frame in the recorded-frames format (``evaluate-vision --recorded root`` reads it;
     the truth is the cover's pose in each look's camera frame), and ``stamps.csv``: frame, the
     execution clock t_s at the look, T_base_cam (row-major 16)."""
-    from sdlrun.core.frames import inverse
+    from sdlrun.core.geometry.frames import inverse
     from sdlrun.vision.recorded import write_recorded
 
     T_true = None if T_base_cover_true is None else np.asarray(T_base_cover_true, float)

@@ -8,8 +8,8 @@ import math
 import numpy as np
 
 from sdlrun.choices import CameraMount
-from sdlrun.core.frames import inverse, rot_z, rpy_to_matrix, transform
-from sdlrun.core.grasp import ShelfGeometry, book_centre_in_holder, holder_boxes, shelf_boxes
+from sdlrun.core.geometry.frames import inverse, rot_z, rpy_to_matrix, transform
+from sdlrun.core.geometry.grasp import ShelfGeometry, book_centre_in_holder, holder_boxes, shelf_boxes
 from sdlrun.experiment.schema import Experiment
 from sdlrun.planning.scene import Box
 from sdlrun.sim.protocol import WorldLike

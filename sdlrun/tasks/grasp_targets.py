@@ -4,7 +4,7 @@ Rule (docs/grasp.md): the fingers close along the book's detected cover normal m
 (its yaw), the TCP comes straight down (the book stands upright in its holder; a detection that is
 not upright was refused as implausible before), ``grasp.depth_m`` below the top edge, the pre-grasp
 ``grasp.pregrasp_offset_m`` above. The top edge is the detected one, corrected along the cover's up
-axis by where the depth image shows it (:func:`~sdlrun.core.top_edge.top_edge_offset`) when
+axis by where the depth image shows it (:func:`~sdlrun.core.geometry.top_edge.top_edge_offset`) when
 ``grasp.refine_from_depth``, the depth image disagrees by more than REFINE_DEADBAND_M (the two
 agree to about a millimetre on a book of the configured size: the measurement's own uncertainty,
 docs/grasp.md) and by no more than MAX_REFINE_M (more is not trusted).
@@ -24,9 +24,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from sdlrun.choices import Outcome
-from sdlrun.core.frames import inverse
-from sdlrun.core.grasp import grasp_candidates
-from sdlrun.core.top_edge import top_edge_offset
+from sdlrun.core.geometry.frames import inverse
+from sdlrun.core.geometry.grasp import grasp_candidates
+from sdlrun.core.geometry.top_edge import top_edge_offset
 from sdlrun.planning.scene import CollisionScene
 
 __all__ = ["GraspTargets", "choose_grasp", "measure_top_edge", "refinement"]

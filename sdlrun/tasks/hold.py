@@ -15,16 +15,17 @@ import numpy as np
 from sdlrun.choices import Outcome
 from sdlrun.control.log import ControlLog
 from sdlrun.control.loop import AdmittanceExecutor
-from sdlrun.core.metrics import deviation_extent
-from sdlrun.core.model import predict_deviation
-from sdlrun.core.trajectory import MinJerkLine
+from sdlrun.core.analysis.metrics import deviation_extent
+from sdlrun.core.dynamics.model import predict_deviation
+from sdlrun.core.motion.trajectory import MinJerkLine
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.control import control_settings
 from sdlrun.experiment.settings.dynamics import force_profile, metric_settings
 from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.robot.model import ArmModel
+from sdlrun.rundir.trials import TrialResult
 from sdlrun.sim.engines import open_world
-from sdlrun.tasks.common import TrialResult, write_log
+from sdlrun.tasks.common import write_log
 from sdlrun.tasks.scoring import log_interaction_metrics
 
 

@@ -9,8 +9,14 @@ from __future__ import annotations
 import numpy as np
 
 from sdlrun.control.log import INTERACTION_PHASES, ControlLog
+from sdlrun.core.analysis.metrics import (
+    ClosedForm,
+    InteractionMetrics,
+    MetricSettings,
+    interaction_metrics,
+    model_prediction,
+)
 from sdlrun.core.detection_metrics import detection_summary
-from sdlrun.core.metrics import ClosedForm, InteractionMetrics, MetricSettings, interaction_metrics, model_prediction
 from sdlrun.metrics.table import parse_bools
 
 __all__ = ["frames_summary", "interaction_span", "log_interaction_metrics", "log_model_metrics"]
@@ -23,7 +29,7 @@ def interaction_span(log: ControlLog) -> slice:
 
 
 def log_interaction_metrics(log: ControlLog, gains, settings: MetricSettings) -> InteractionMetrics:
-    """The Table II per-trial metrics of a log (:func:`~sdlrun.core.metrics.interaction_metrics`)."""
+    """The Table II per-trial metrics of a log (:func:`~sdlrun.core.analysis.metrics.interaction_metrics`)."""
     phase = log.phase
     breaks = np.r_[False, phase[1:] != phase[:-1]]  # a segment of another phase starts
     return interaction_metrics(log.t_s, log.x, log.x_d, log.f_ext, log.f_meas, gains, settings,
@@ -57,7 +63,7 @@ def frames_summary(frames) -> dict:
 def log_model_metrics(log: ControlLog, gains, settings: MetricSettings) -> ClosedForm | None:
     """The closed-form counterpart for the same trial: the ideal target model driven by the force
     the trial logged as applied over the same span, scored by the same estimator
-    (:func:`~sdlrun.core.metrics.model_prediction`); None without a pulse."""
+    (:func:`~sdlrun.core.analysis.metrics.model_prediction`); None without a pulse."""
     span = interaction_span(log)
     if span.stop - span.start < 3:
         return None

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sdlrun.core.frames import geodesic_angle_rad, inverse
+from sdlrun.core.geometry.frames import geodesic_angle_rad, inverse
 from sdlrun.errors import InputProblems
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.sim import camera_spec

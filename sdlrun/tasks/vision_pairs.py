@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 
 from sdlrun.core.detection_metrics import PAIR_RECOVERED_PX, pair_error_px
-from sdlrun.core.planar_pose import apply_h
+from sdlrun.core.geometry.planar_pose import apply_h
 from sdlrun.errors import InputProblems
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.vision import pair_settings

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from sdlrun.core.planar_pose import apply_h
+from sdlrun.core.geometry.planar_pose import apply_h
 
 
 @dataclass

@@ -26,7 +26,7 @@ import cv2
 import numpy as np
 
 from sdlrun.choices import FeatureDetector, HomographyEstimator, RatioTest
-from sdlrun.core.planar_pose import apply_h
+from sdlrun.core.geometry.planar_pose import apply_h
 from sdlrun.vision.features import FLANN_KDTREE, Features, is_binary, to_gray
 from sdlrun.vision.homography import HomographyResult, judge
 

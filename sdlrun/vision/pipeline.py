@@ -14,7 +14,13 @@ import cv2
 import numpy as np
 
 from sdlrun.choices import FeatureDetector, MatcherKind, PoseMethod
-from sdlrun.core.planar_pose import euler_paper_eq6, euler_zyx, pose_plane_fit, pose_three_point, quaternion_wxyz
+from sdlrun.core.geometry.planar_pose import (
+    euler_paper_eq6,
+    euler_zyx,
+    pose_plane_fit,
+    pose_three_point,
+    quaternion_wxyz,
+)
 from sdlrun.vision.features import Features, Matcher, Template, detect, is_binary, make_detector, to_gray
 from sdlrun.vision.homography import HomographyResult, estimate
 

@@ -39,8 +39,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from sdlrun.core.frames import quat_to_matrix, transform
-from sdlrun.core.planar_pose import quaternion_wxyz
+from sdlrun.core.geometry.frames import quat_to_matrix, transform
+from sdlrun.core.geometry.planar_pose import quaternion_wxyz
 from sdlrun.errors import InputProblems
 from sdlrun.experiment.yaml_input import YamlInputError, compose_and_load, read_text_file
 from sdlrun.rundir.directory import write_atomic

@@ -9,15 +9,17 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sdlrun.core.contact_stability import ContactLoop
-from sdlrun.core.forces import ForceProfile, Pulse
-from sdlrun.core.ft_sensor import FTSensorSpec
-from sdlrun.core.metrics import MetricSettings
-from sdlrun.core.wrench import lowpass_alpha
-from sdlrun.experiment.schema import RANDOM_HORIZONTAL, AdmittanceConfig, Experiment
+from sdlrun.core.analysis.metrics import MetricSettings
+from sdlrun.core.dynamics.forces import ForceProfile, Pulse
+from sdlrun.core.dynamics.wrench import lowpass_alpha
+from sdlrun.core.sensors.ft_sensor import FTSensorSpec
+from sdlrun.core.stability.contact_stability import ContactLoop
+from sdlrun.experiment.schema import Experiment
+from sdlrun.experiment.sections.base import RANDOM_HORIZONTAL
+from sdlrun.experiment.sections.control import AdmittanceConfig
 
 if TYPE_CHECKING:
-    from sdlrun.core.admittance import AdmittanceGains
+    from sdlrun.core.dynamics.admittance import AdmittanceGains
 
 __all__ = ["PUSH_STREAM", "admittance_gains", "contact_loop", "force_profile", "ft_sensor_spec", "metric_settings"]
 
@@ -27,7 +29,7 @@ PUSH_STREAM = 0x9054
 
 def admittance_gains(source: Experiment | AdmittanceConfig) -> AdmittanceGains:
     """The diagonal target dynamics of eq10 from an experiment (``controller.admittance``) or an
-    :class:`~sdlrun.experiment.schema.AdmittanceConfig` (e.g. the paper's gains, validated as one)."""
+    :class:`~sdlrun.experiment.sections.control.AdmittanceConfig` (e.g. the paper's gains, validated as one)."""
     a = source.controller.admittance if isinstance(source, Experiment) else source
     return a.gains()
 
@@ -79,7 +81,7 @@ def metric_settings(exp: Experiment) -> MetricSettings:
 
 
 def contact_loop(exp: Experiment, axis: int, arm_mass_kg: float, sensor_mass_kg: float) -> ContactLoop:
-    """The sampled contact loop (:class:`sdlrun.core.contact_stability.ContactLoop`) of a config, along
+    """The sampled contact loop (:class:`sdlrun.core.stability.contact_stability.ContactLoop`) of a config, along
     base axis ``axis`` (the surface normal), with the arm's operational-space mass m_a along it and the
     mass beyond the wrist sensor m_s. The sensor delay is ``sensor.latency_s``, the actuation delay
     ``controller.latency_s`` (both rounded to control periods, as the loop does)."""

@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 
 from sdlrun.choices import Task
-from sdlrun.core.contact import ContactGeometry
-from sdlrun.core.depth_sensor import DepthSensorSpec
+from sdlrun.core.dynamics.contact import ContactGeometry
+from sdlrun.core.sensors.depth_sensor import DepthSensorSpec
 from sdlrun.experiment.schema import Experiment
 from sdlrun.robot.description import GripperSpec
 from sdlrun.sim.spec import CameraSpec, SurfaceSpec, WorldSpec
@@ -23,7 +23,8 @@ def gripper_spec(exp: Experiment) -> GripperSpec:
 
 
 def surface_spec(exp: Experiment, geometry: ContactGeometry) -> SurfaceSpec:
-    """The compliant surface of ``task: contact`` at ``geometry`` (:func:`sdlrun.core.contact.contact_geometry`)."""
+    """The compliant surface of ``task: contact`` at ``geometry``
+    (:func:`sdlrun.core.dynamics.contact.contact_geometry`)."""
     c = exp.contact
     return SurfaceSpec(tuple(geometry.surface_point_B_m.tolist()), tuple(geometry.normal_B.tolist()),
                        c.stiffness_N_m, c.damping_Ns_m, c.friction)

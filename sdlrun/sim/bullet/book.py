@@ -20,8 +20,8 @@ import numpy as np
 import pybullet_data
 
 from sdlrun.cache import cache_dir, write_cached
-from sdlrun.core.frames import quat_xyzw_from_wxyz
-from sdlrun.core.planar_pose import quaternion_wxyz
+from sdlrun.core.geometry.frames import quat_xyzw_from_wxyz
+from sdlrun.core.geometry.planar_pose import quaternion_wxyz
 from sdlrun.sim.bullet.native import pb
 
 _TEXTURES: dict[int, Path] = {}  # id(template) → its texture file, for the cached templates

@@ -3,7 +3,7 @@
 View: computeViewMatrix(eye, eye + z_C, −y_C) (OpenGL looks down −z with y up; the GL→CV flip is
 diag(1, −1, −1)). Projection from the vertical fov, near and far. Depth buffer d ∈ [0, 1] → metric
 z-depth: z = far·near / (far − (far − near)·d). Intrinsics: f_y = (H/2)/tan(fov_v/2), f_x = f_y,
-c = (W/2, H/2) (see :func:`sdlrun.core.planar_pose.intrinsics`). Renderer: TinyRenderer (CPU).
+c = (W/2, H/2) (see :func:`sdlrun.core.geometry.planar_pose.intrinsics`). Renderer: TinyRenderer (CPU).
 """
 
 from __future__ import annotations

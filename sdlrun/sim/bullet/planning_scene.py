@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sdlrun.core.frames import quat_xyzw_from_wxyz
-from sdlrun.core.planar_pose import quaternion_wxyz
+from sdlrun.core.geometry.frames import quat_xyzw_from_wxyz
+from sdlrun.core.geometry.planar_pose import quaternion_wxyz
 from sdlrun.planning.scene import Box
 from sdlrun.robot.ur5e import ARM_JOINTS, FINGER_JOINTS
 from sdlrun.sim.bullet.native import pb

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from sdlrun.core.frames import quat_to_matrix, quat_wxyz_from_xyzw, quat_xyzw_from_wxyz, transform
-from sdlrun.core.planar_pose import quaternion_wxyz
+from sdlrun.core.geometry.frames import quat_to_matrix, quat_wxyz_from_xyzw, quat_xyzw_from_wxyz, transform
+from sdlrun.core.geometry.planar_pose import quaternion_wxyz
 from sdlrun.sim.bullet import book as book_body
 from sdlrun.sim.bullet.camera import render as tiny_render
 from sdlrun.sim.bullet.native import pb

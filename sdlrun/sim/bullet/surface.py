@@ -16,7 +16,7 @@ normal; the box is built in the world frame W through ``T_W_B``.
 
 from __future__ import annotations
 
-from sdlrun.core.frames import rot_z, transform
+from sdlrun.core.geometry.frames import rot_z, transform
 from sdlrun.sim.bullet.native import pb
 from sdlrun.sim.bullet.tuples import contact_points
 from sdlrun.sim.spec import SurfaceSpec, surface_box

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sdlrun.core.frames import rot_z, transform
+from sdlrun.core.geometry.frames import rot_z, transform
 from sdlrun.sim.bullet.book import add_book
 from sdlrun.sim.bullet.camera import render
 from sdlrun.sim.bullet.native import pb

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from sdlrun.core.constants import GRAVITY_WORLD_M_S2
-from sdlrun.core.frames import rot_z, transform
+from sdlrun.core.geometry.frames import rot_z, transform
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.ur5e import ARM_JOINTS, FINGER_JOINTS, SENSOR_JOINT, TCP_JOINT
 from sdlrun.sim.bullet.native import pb

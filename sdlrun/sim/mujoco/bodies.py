@@ -25,7 +25,7 @@ TORSIONAL_M, ROLLING_M = 0.005, 1e-4
 
 def quat_wxyz(R: np.ndarray) -> list[float]:
     """The unit quaternion (w, x, y, z) of a rotation matrix (3, 3)."""
-    from sdlrun.core.planar_pose import quaternion_wxyz
+    from sdlrun.core.geometry.planar_pose import quaternion_wxyz
 
     return [float(v) for v in quaternion_wxyz(np.asarray(R, float))]
 

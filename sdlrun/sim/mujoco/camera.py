@@ -4,7 +4,7 @@ the MuJoCo world (the eye-in-hand frame of a grasp trial) and the ``evaluate-vis
 MuJoCo's camera looks along its −z with y up; from the OpenCV pose T_W_cam (x right, y down, z
 forward) its axes are x_mj = x_cv, y_mj = −y_cv. ``fovy`` is the vertical field of view, the
 principal point the image centre, pixels square: the intrinsics of
-:func:`sdlrun.core.planar_pose.intrinsics`. Depth is MuJoCo's linearised z-depth (m); beyond
+:func:`sdlrun.core.geometry.planar_pose.intrinsics`. Depth is MuJoCo's linearised z-depth (m); beyond
 ``far_m`` (the background) it is NaN. The light is a directional light along −``Light.direction``
 with the light's ambient and diffuse coefficients (without one, TinyRenderer's default light,
 ``TINY_DEFAULT_LIGHT``); the headlight is off; the background is white (TinyRenderer's). No

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sdlrun.core.frames import transform
+from sdlrun.core.geometry.frames import transform
 from sdlrun.sim.mujoco.bodies import ROLLING_M, TORSIONAL_M, add_book, quat_wxyz
 from sdlrun.sim.mujoco.camera import MujocoCamera
 from sdlrun.sim.spec import FINGER_CONTACT_GAP_M, CameraSpec, Frame, Light

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sdlrun.core.frames import rot_z, transform
+from sdlrun.core.geometry.frames import rot_z, transform
 from sdlrun.sim.cover import T_W_cover
 from sdlrun.sim.mujoco.bodies import add_book, quat_z
 from sdlrun.sim.mujoco.camera import MujocoCamera, add_camera

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from sdlrun.core.constants import GRAVITY_WORLD_M_S2
-from sdlrun.core.frames import rot_z, transform
+from sdlrun.core.geometry.frames import rot_z, transform
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.ur5e import ARM_JOINTS, FINGER_JOINTS
 from sdlrun.sim.mujoco import surface as mujoco_surface

@@ -1,5 +1,5 @@
 """Stability of the admittance loop in contact with a compliant environment, in discrete time at
-the control rate. numpy only (the admittance's ZOH matrices come from :mod:`sdlrun.core.admittance`).
+the control rate. numpy only (the admittance's ZOH matrices come from :mod:`sdlrun.core.dynamics.admittance`).
 
 One axis ξ along the contact normal (into the surface), about the equilibrium in contact. Per
 control period T (physics step h = T / substeps), in the order the simulated loop runs them
@@ -45,7 +45,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from sdlrun.choices import Discretisation
-from sdlrun.core.admittance import AdmittanceGains, discrete_matrices
+from sdlrun.core.dynamics.admittance import AdmittanceGains, discrete_matrices
 
 __all__ = ["K_E_MAX", "K_E_MIN", "ContactLoop", "StabilityVerdict", "analyse"]
 

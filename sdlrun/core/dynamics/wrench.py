@@ -15,7 +15,7 @@ hangs below the sensor; otherwise the admittance would feel M_d + m. The tare me
 Then a first-order low-pass
 y⁺ = y + α (u − y), α = 1 − exp(−2π f_c T), and a deadband that shrinks the force vector by d N
 (zero inside the band). The sensor's own errors (noise, drift, latency ...) are modelled before
-this, in :mod:`sdlrun.core.ft_sensor`.
+this, in :mod:`sdlrun.core.sensors.ft_sensor`.
 """
 
 from __future__ import annotations

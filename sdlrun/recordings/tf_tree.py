@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sdlrun.core.frames import quat_wxyz_to_matrices
+from sdlrun.core.geometry.frames import quat_wxyz_to_matrices
 
 __all__ = ["TransformBuffer", "TransformError", "quat_wxyz_to_matrices", "slerp_wxyz"]
 

@@ -3,7 +3,7 @@
 A logged execution is cut into *pieces* wherever the reference jumps (a replan restarts the
 nominal x_d from where the person left the arm; the admittance state is reset) or the segment
 changes (``breaks``). Each piece is differentiated on its own (Savitzky–Golay,
-:func:`~sdlrun.core.signals.savgol_derivatives`), and the samples within half a filter window of
+:func:`~sdlrun.core.analysis.signals.savgol_derivatives`), and the samples within half a filter window of
 an internal cut are marked invalid, so no metric differentiates across a jump:
 
     piece boundaries = {k : ‖x_d[k] − x_d[k−1]‖ > max(JUMP_FLOOR_M, JUMP_FACTOR · median_k ‖Δx_d‖)} ∪ breaks
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sdlrun.core.signals import savgol_derivatives, savgol_window_samples
+from sdlrun.core.analysis.signals import savgol_derivatives, savgol_window_samples
 
 __all__ = ["JUMP_FACTOR", "JUMP_FLOOR_M", "piece_starts", "piecewise_derivatives"]
 

@@ -9,26 +9,23 @@ from __future__ import annotations
 import json
 import os
 import re
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from sdlrun.campaign.trial import trial_dir
 from sdlrun.control.log import COLUMNS, ControlLog, LogFormatError
-from sdlrun.core.metrics import model_prediction
 from sdlrun.errors import InputProblems
 from sdlrun.experiment.loader import ConfigError, load_experiment
 from sdlrun.experiment.schema import Experiment
-from sdlrun.experiment.settings.dynamics import admittance_gains, force_profile, metric_settings
 from sdlrun.metrics.table import parse_bools, typed
-from sdlrun.reporting.checks import check_written, read_manifest_checked, read_table
+from sdlrun.rundir.checks import check_written, read_manifest_checked, read_table
 from sdlrun.rundir.directory import FILES_KEY
 from sdlrun.rundir.safe_files import UnsafeFileError, read_regular
 from sdlrun.rundir.timeseries import check_parquet_log, find_log, read_log
-from sdlrun.tasks.scoring import log_model_metrics
+from sdlrun.rundir.trials import trial_dir
 
 __all__ = ["PairsRun", "ReportInputError", "SimRun", "SweepRun", "VisionRun", "load_runs"]
 
@@ -54,6 +51,8 @@ class SimRun:
     effort: pd.DataFrame | None
     manifest: dict = field(default_factory=dict, repr=False)  # manifest.json as read by the checks
     planners: pd.DataFrame | None = None  # planners.csv (planner.compare), None without one
+    #: what readers derive from the run once per report (e.g. the closed-form column), by name
+    derived: dict = field(default_factory=dict, repr=False, compare=False)
 
     @cached_property
     def timeseries(self) -> list[ControlLog]:
@@ -81,25 +80,6 @@ class SimRun:
             if os.path.lexists(f):
                 return _scene_boxes(f)
         return []
-
-    @cached_property
-    def model(self) -> dict:
-        """The closed-form column: for each trial, the ideal target model (x_d fixed) driven by the
-        force the trial logged as applied, over the same span and scored by the same estimator as
-        the trial (:func:`~sdlrun.tasks.scoring.log_model_metrics`); the mean over trials. Without
-        logs, the configured absolute pulses over ``sim.max_duration_s``. {} without a pulse."""
-        exp = self.exp
-        gains, settings = admittance_gains(exp), metric_settings(exp)
-        per_trial = [asdict(m) for m in (log_model_metrics(log, gains, settings) for log in self.timeseries) if m]
-        if not per_trial:
-            if self.timeseries or any(p.phase is not None for p in exp.forces):
-                return {}
-            T = 1.0 / exp.controller.rate_hz
-            t = np.arange(0.0, exp.sim.max_duration_s + T / 2, T)
-            m = model_prediction(gains, t, force_profile(exp).sample(t), settings)
-            return asdict(m) if m is not None else {}
-        keys = [k for k, v in per_trial[0].items() if isinstance(v, (int, float)) and not isinstance(v, bool)]
-        return {k: _finite_mean([m.get(k, np.nan) for m in per_trial]) for k in keys}
 
 
 @dataclass
@@ -145,7 +125,7 @@ class SweepRun:
     exp: Experiment
     table: pd.DataFrame
     points: list[SimRun]
-    stability: pd.DataFrame | None = None  # stability.csv of a contact sweep (sdlrun.campaign.stability_map)
+    stability: pd.DataFrame | None = None  # stability.csv of a contact sweep (sdlrun.rundir.stability)
 
     @property
     def parameters(self) -> list[str]:

@@ -7,7 +7,7 @@ from the header's, lacks a required column, or holds a value its column's kind c
 ``int`` (whole numbers), ``num`` (numbers or empty), ``bool`` (True/False), ``outcome`` (an
 :class:`~sdlrun.choices.Outcome`). A column that is a defined metric is checked as its kind says
 (:mod:`sdlrun.metrics.definitions`); another column named with a unit suffix (``_cm``, ``_N``,
-``_s``: the naming rule of :func:`sdlrun.core.units.unit_of`) is ``num`` unless said otherwise.
+``_s``: the naming rule of :func:`sdlrun.rundir.units.unit_of`) is ``num`` unless said otherwise.
 """
 
 from __future__ import annotations
@@ -23,11 +23,11 @@ import numpy as np
 import pandas as pd
 
 from sdlrun.choices import Outcome
-from sdlrun.core.units import unit_of
 from sdlrun.metrics import is_known, lookup
 from sdlrun.metrics.registry import Kind
 from sdlrun.rundir.directory import field_type_problem
 from sdlrun.rundir.safe_files import UnsafeFileError, read_regular
+from sdlrun.rundir.units import unit_of
 
 __all__ = ["CHECKED_SUFFIXES", "check_written", "read_manifest_checked", "read_table", "text_columns"]
 

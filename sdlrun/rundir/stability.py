@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from sdlrun.core.contact import normal_axis
+from sdlrun.core.dynamics.contact import normal_axis
 from sdlrun.experiment.settings.dynamics import admittance_gains, ft_sensor_spec
 from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import parse_bools

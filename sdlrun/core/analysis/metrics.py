@@ -2,7 +2,7 @@
 
 Notation (all in the robot base frame): x the actual tool position, x_d the nominal one,
 Δ = x − x_d (m), F the external force (N), u the force axis (unit vector of ∫F dt), T the
-sample period. Derivatives come from a Savitzky–Golay differentiator (:mod:`sdlrun.core.signals`).
+sample period. Derivatives come from a Savitzky–Golay differentiator (:mod:`sdlrun.core.analysis.signals`).
 The *interaction window* runs from the first pulse onset (‖F_applied‖ > threshold) to the
 release of the last pulse plus the 2 % settling time (or the end of the log if it never settles).
 """
@@ -14,9 +14,9 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
-from sdlrun.core.identify import identify_integral, scaled_lstsq
-from sdlrun.core.model import predict_response, settling_time_after
-from sdlrun.core.segments import piece_starts, piecewise_derivatives
+from sdlrun.core.analysis.identify import identify_integral, scaled_lstsq
+from sdlrun.core.analysis.segments import piece_starts, piecewise_derivatives
+from sdlrun.core.dynamics.model import predict_response, settling_time_after
 
 __all__ = ["ClosedForm", "DeviationExtent", "InteractionMetrics", "MetricSettings", "damping_ratio_from_gains",
            "deviation_extent", "deviation_overshoot_pct", "energy_dissipated_J",
@@ -306,7 +306,7 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     each (n, 3), base frame; ``gains`` has diagonal M, B, K (3,). ``mask`` (n,) bool selects the
     samples where the admittance was live (their contiguous span is used); ``breaks`` (n,) bool marks
     samples that start a new segment. Derivatives never cross a segment start or a jump of x_d
-    (:mod:`sdlrun.core.segments`). Without a pulse every value is nan except the design ζ.
+    (:mod:`sdlrun.core.analysis.segments`). Without a pulse every value is nan except the design ζ.
     """
     M, B, K = (np.asarray(v, float) for v in (gains.M, gains.B, gains.K))
     out = InteractionMetrics()
