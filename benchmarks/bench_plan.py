@@ -26,9 +26,9 @@ from sdlrun.experiment.settings.sim import world_spec
 from sdlrun.planning.rrt import plan_with_restarts
 from sdlrun.sim.bullet.planning_scene import BulletCollisionScene
 from sdlrun.sim.bullet.world import World
-from sdlrun.tasks import grasp_setup as gs
 from sdlrun.tasks.common import trial_seed
-from sdlrun.tasks.grasp import GraspTrial, TrialFailed, run_grasp_trial
+from sdlrun.tasks.grasp import setup as gs
+from sdlrun.tasks.grasp.trial import GraspTrial, TrialFailed, run_grasp_trial
 
 ROOT = Path(__file__).resolve().parent.parent
 

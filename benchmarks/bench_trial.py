@@ -24,7 +24,7 @@ from bench_hold import bare_rate  # the same bare-stepping baseline (script dire
 
 from sdlrun.experiment.loader import load_experiment
 from sdlrun.tasks.common import trial_seed
-from sdlrun.tasks.grasp import run_grasp_trial
+from sdlrun.tasks.grasp.trial import run_grasp_trial
 
 ROOT = Path(__file__).resolve().parent.parent
 SPLIT = ("setup_s", "render_s", "ik_s", "plan_wall_s", "execute_s", "write_s")

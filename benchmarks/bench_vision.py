@@ -29,7 +29,7 @@ from sdlrun.core.geometry.planar_pose import pose_plane_fit  # noqa: E402
 from sdlrun.experiment.loader import load_experiment  # noqa: E402
 from sdlrun.experiment.settings.vision import detector_settings  # noqa: E402
 from sdlrun.sim.cover import cover_template  # noqa: E402
-from sdlrun.tasks.vision_eval import sample_frames, score  # noqa: E402
+from sdlrun.tasks.vision.rendered import sample_frames, score  # noqa: E402
 from sdlrun.vision.features import Template, to_gray  # noqa: E402
 from sdlrun.vision.homography import gate  # noqa: E402
 from sdlrun.vision.pipeline import Detection, Detector  # noqa: E402
@@ -94,7 +94,7 @@ def _tutorial_H(tpl_gray: np.ndarray, gray: np.ndarray) -> np.ndarray | None:
 def pairs_main(pairs_dir: Path, config: Path) -> None:
     from sdlrun.core.detection_metrics import pair_error_px
     from sdlrun.core.geometry.planar_pose import apply_h
-    from sdlrun.tasks.vision_pairs import evaluate_pairs, read_pairs
+    from sdlrun.tasks.vision.pairs import evaluate_pairs, read_pairs
 
     exp = load_experiment(config)
     pairs = read_pairs(pairs_dir, allow_absolute=True)

@@ -141,12 +141,12 @@ def evaluate_vision(config: str | Path | Experiment | dict, overrides: Sequence[
     exp = experiment_from(config, extra)
     where = Path(out) if out is not None else default_run_dir(exp)
     if pairs is not None:
-        from sdlrun.tasks.vision_pairs import run_pairs_eval
+        from sdlrun.tasks.vision.pairs import run_pairs_eval
 
         path, summary = run_pairs_eval(exp, Path(pairs), where, allow_absolute_paths)
         return VisionResult(path, summary, _csv(path / "pairs.csv"))
     if recorded is not None:
-        from sdlrun.tasks.vision_recorded import run_recorded_eval
+        from sdlrun.tasks.vision.recorded import run_recorded_eval
 
         topics = None
         if camera_topics is not None:
@@ -155,7 +155,7 @@ def evaluate_vision(config: str | Path | Experiment | dict, overrides: Sequence[
             topics = CameraTopics(*camera_topics)
         path, summary = run_recorded_eval(exp, Path(recorded), where, allow_absolute_paths, topics)
         return VisionResult(path, summary, _csv(path / "frames.csv"))
-    from sdlrun.tasks.vision_eval import run_vision_eval
+    from sdlrun.tasks.vision.rendered import run_vision_eval
 
     path, summary = run_vision_eval(exp, where, exp.vision.frames,
                                     Path(save_frames) if save_frames is not None else None)

@@ -28,7 +28,7 @@ def _trial(engine: str):
     from sdlrun.experiment.loader import load_experiment
     from sdlrun.experiment.settings.sim import world_spec
     from sdlrun.sim.engines import open_world
-    from sdlrun.tasks.grasp import GraspTrial
+    from sdlrun.tasks.grasp.trial import GraspTrial
 
     exp = load_experiment(SMOKE, [f"sim.engine={engine}"])
     world = open_world(world_spec(exp))
@@ -59,7 +59,7 @@ def test_the_book_rests_in_its_holder_alike_in_both_engines(both):
 def test_the_eye_in_hand_frame_is_detected_where_the_truth_puts_the_cover(both):
     """Each engine's own rendering of its own scene: the detected cover within 3 mm and 1 degree of
     the simulator's truth, and the two frames' depth at the image centre within 2 mm."""
-    from sdlrun.tasks.grasp_look import observe
+    from sdlrun.tasks.grasp.look import observe
 
     depth = {}
     for engine, (_, _, trial, scene) in both.items():

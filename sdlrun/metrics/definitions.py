@@ -17,10 +17,10 @@ LO, HI, NO = Better.LOWER, Better.HIGHER, Better.NONE
 _INTER = "sdlrun.core.analysis.metrics.interaction_metrics"
 _IDENT = "sdlrun.core.analysis.identify.identify_integral"
 _EXTENT = "sdlrun.core.analysis.metrics.deviation_extent"
-_LOOK = "sdlrun.tasks.grasp_look.observe"
-_TARGETS = "sdlrun.tasks.grasp.GraspTrial.targets"
-_GRASP = "sdlrun.tasks.grasp.GraspTrial.grasp"
-_PLAN = "sdlrun.tasks.grasp_outputs.plan_metrics"
+_LOOK = "sdlrun.tasks.grasp.look.observe"
+_TARGETS = "sdlrun.tasks.grasp.trial.GraspTrial.targets"
+_GRASP = "sdlrun.tasks.grasp.trial.GraspTrial.grasp"
+_PLAN = "sdlrun.tasks.grasp.outputs.plan_metrics"
 _TIMING = "sdlrun.planning.timing.parameterise"  # and peak_jerk_rad_s3 on the reference's samples
 _HOLD = "sdlrun.tasks.hold.deviation_metrics"
 _NO_PULSE = "no force pulse was felt in the interaction phases (no window to score)"
@@ -149,13 +149,13 @@ TABLE_I = (
            level="run", missing="no detections timed"),
 )
 
-_G = "sdlrun.tasks.grasp"
+_G = "sdlrun.tasks.grasp.trial"
 GRASP = (
     _o("grasp_success", "", B, HI, _GRASP, "book raised ≥ grasp.success_lift_m and touching both fingers at "
        "the end (physics)"),
     _o("rot_error_deg", "deg", F, LO, _LOOK, "geodesic angle between the detected and the true cover "
        "orientation", missing="no detection"),
-    _o("distractors", "", INT, NO, "sdlrun.tasks.grasp.GraspTrial.setup", "distractor objects on the table"),
+    _o("distractors", "", INT, NO, "sdlrun.tasks.grasp.trial.GraspTrial.setup", "distractor objects on the table"),
     _o("looks", "", INT, NO, _LOOK, "observations taken: 1 + the retries from vision.retry_viewpoints"),
     _o("inliers", "", INT, HI, _LOOK, "RANSAC inliers of the last look's detection"),
     _o("top_edge_offset_mm", "mm", F, NO, _TARGETS, "where the depth image puts the top edge, from the "

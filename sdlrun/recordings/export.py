@@ -107,7 +107,7 @@ def export_mcap(run_dir: Path, out: Path, trial: int = 0) -> ExportResult:
     from sdlrun.robot.description import build_robot_urdf
     from sdlrun.robot.model import ArmModel
     from sdlrun.robot.ur5e import ARM_JOINTS, TCP_LINK, TOOL0_LINK
-    from sdlrun.tasks.grasp_setup import T_tool0_cam
+    from sdlrun.tasks.grasp.setup import T_tool0_cam
     from sdlrun.tasks.registry import task_spec
 
     require_rosbags()

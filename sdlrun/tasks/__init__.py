@@ -1,6 +1,11 @@
-"""One module per task: how a single trial of that task runs and what it records (the registry in
-:mod:`.registry` maps a config's ``task`` to its trial function).
+"""The tasks: how a single trial of each task runs and what it records, and the evaluate-vision
+commands. :mod:`.hold`, :mod:`.contact` and :mod:`.grasp` (a package of typed stages: setup, look,
+targets, plan, monitor, record, outputs, the trial) are the trial tasks, mapped from a config's
+``task`` by :mod:`.registry`; :mod:`.effort` is the human-effort study after a run; :mod:`.vision`
+holds ``evaluate-vision`` (rendered frames, recorded frames, image pairs); :mod:`.scoring` and
+:mod:`.common` are shared.
 
-May import every layer below (``core``, ``robot``, ``sim``, ``control``, ``planning``, ``vision``,
-``experiment``, ``metrics``, ``rundir``, ``figures``); never ``campaign``, ``reporting`` or the CLI.
+May import every layer below (``core``, ``robot``, ``sim`` — through its registry and engine-neutral
+modules, never a kit —, ``control``, ``planning``, ``vision``, ``experiment``, ``metrics``,
+``rundir``, ``figures``, ``recordings``); never ``campaign``, ``reporting`` or the CLI.
 """

@@ -34,7 +34,7 @@ class TaskSpec:
 
 TASKS: dict[Task, TaskSpec] = {
     Task.HOLD: TaskSpec(Task.HOLD, "sdlrun.tasks.hold:run_hold_trial", plans=False, grasps=False),
-    Task.GRASP: TaskSpec(Task.GRASP, "sdlrun.tasks.grasp:run_grasp_trial", plans=True, grasps=True),
+    Task.GRASP: TaskSpec(Task.GRASP, "sdlrun.tasks.grasp.trial:run_grasp_trial", plans=True, grasps=True),
     Task.CONTACT: TaskSpec(Task.CONTACT, "sdlrun.tasks.contact:run_contact_trial", plans=False, grasps=False,
                            maps_stability=True, interaction_metrics=False),
 }

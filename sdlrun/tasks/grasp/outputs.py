@@ -17,7 +17,7 @@ from sdlrun.core.analysis.metrics import MetricSettings, deviation_extent
 from sdlrun.core.dynamics.model import predict_deviation
 from sdlrun.rundir.directory import write_array_csv_atomic, write_atomic
 from sdlrun.tasks.common import write_log
-from sdlrun.tasks.grasp_record import GraspFiles, GraspRecord
+from sdlrun.tasks.grasp.record import GraspFiles, GraspRecord
 from sdlrun.tasks.scoring import log_interaction_metrics
 
 PLAN_COLUMNS = ("plan", "waypoint", *(f"q{j}_rad" for j in range(1, 7)))
@@ -71,7 +71,7 @@ def write_grasp_outputs(trial_dir: Path, record: GraspRecord, files: GraspFiles,
                         camera_frames: bool = False) -> dict:
     """Write the trial's files; return its metrics row (``trial``/``seed``/``outcome`` added by the caller):
     the stages' ``record``, the first plan's figures, the deviation extent and Table II over the
-    interaction phases. ``targets`` the trial's :class:`~sdlrun.tasks.grasp_targets.GraspTargets`,
+    interaction phases. ``targets`` the trial's :class:`~sdlrun.tasks.grasp.targets.GraspTargets`,
     None when the trial ended before them; ``camera_frames``: every look's RGB-D frame too
     (:func:`write_camera_frames`)."""
     log = ControlLog.concat(files.logs)

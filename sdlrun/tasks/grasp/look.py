@@ -10,7 +10,7 @@ has found the book — the static world, the known distractors and a keep-out bo
 region — executed under admittance (phase ``look``), then held still for LOOK_SETTLE_S.
 The trial ends as ``no_detection`` when every viewpoint has failed, with every look's reason.
 A look reads its trial only through :class:`LookContext` and returns what it measured (a
-:class:`~sdlrun.tasks.grasp_record.LookRecord`).
+:class:`~sdlrun.tasks.grasp.record.LookRecord`).
 """
 
 from __future__ import annotations
@@ -36,9 +36,9 @@ from sdlrun.sim.cover import T_W_cover
 from sdlrun.sim.engines import open_collision_scene
 from sdlrun.sim.protocol import WorldLike
 from sdlrun.sim.spec import Frame
-from sdlrun.tasks import grasp_setup as gs
 from sdlrun.tasks.common import TrialFailed
-from sdlrun.tasks.grasp_record import LookRecord
+from sdlrun.tasks.grasp import setup as gs
+from sdlrun.tasks.grasp.record import LookRecord
 from sdlrun.vision.pipeline import Detector
 
 __all__ = ["LOOK_SETTLE_S", "LookContext", "Observation", "implausible", "observe"]

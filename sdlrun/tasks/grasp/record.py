@@ -26,7 +26,7 @@ __all__ = ["GraspFiles", "GraspJudgement", "GraspRecord", "GraspScene", "LookRec
 
 @dataclass
 class LookRecord:
-    """What the look stage measured (:func:`sdlrun.tasks.grasp_look.observe`), found or not."""
+    """What the look stage measured (:func:`sdlrun.tasks.grasp.look.observe`), found or not."""
 
     looks: int = 0
     inliers: int | None = None

@@ -1,4 +1,4 @@
-"""The planning stage of a grasp trial (:class:`sdlrun.tasks.grasp.GraspTrial` mixes it in): one plan
+"""The planning stage of a grasp trial (:class:`sdlrun.tasks.grasp.trial.GraspTrial` mixes it in): one plan
 from a configuration to another through a planning scene, timed, as the admittance loop's reference.
 
 The straight joint segment when it is free (``planner.straight_line_first``), else RRT* (or the

@@ -18,7 +18,7 @@ from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.rundir.directory import RunDir, write_atomic, write_csv_atomic
 from sdlrun.sim.cover import cover_template
-from sdlrun.tasks.vision_eval import score_detection, stage_timings, summarise
+from sdlrun.tasks.vision.rendered import score_detection, stage_timings, summarise
 from sdlrun.vision.features import Template
 from sdlrun.vision.overlay import cover_quad_px, overlay_png
 from sdlrun.vision.pipeline import Detector

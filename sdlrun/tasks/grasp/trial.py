@@ -3,11 +3,11 @@
 1. Scene: the holder and book at a seeded pose within the config ranges, the distractors, the
    trial's light; the arm at the observation pose (IK of ``camera.observe_*``, or of the first retry
    viewpoint whose pose clears the map when it does not); settle and tare.
-2. Vision (:mod:`.grasp_look`): render the eye-in-hand RGB-D frame, detect the cover, check the
+2. Vision (:mod:`.look`): render the eye-in-hand RGB-D frame, detect the cover, check the
    detection is plausible; otherwise look again from the next retry viewpoint.
-3. Targets from the *detection* (:mod:`.grasp_targets`): both finger orientations, ranked by
+3. Targets from the *detection* (:mod:`.targets`): both finger orientations, ranked by
    reachability, clearance and IK margin; the top edge refined from the depth image.
-4. A plan (:mod:`.grasp_plan`: the straight joint-space segment when free, else RRT*, forked and
+4. A plan (:mod:`.plan`: the straight joint-space segment when free, else RRT*, forked and
    seeded) to the pre-grasp in a planning scene of the known world and the detected book, timed by
    ``planner.timing``; x_d(t) = FK(q(t)).
 5. Execution under admittance with the force pulses (``transit``). On release: ``resume`` keeps the
@@ -46,14 +46,14 @@ from sdlrun.sim.distractors import add_static_box, place_distractors
 from sdlrun.sim.engines import open_collision_scene, open_world
 from sdlrun.sim.grasp_scene import add_book_in_holder, book_pose_base
 from sdlrun.sim.protocol import WorldLike
-from sdlrun.tasks import grasp_setup as gs
 from sdlrun.tasks.common import TrialFailed, pulse_draws
-from sdlrun.tasks.grasp_look import Observation, observe
-from sdlrun.tasks.grasp_monitor import DescentMonitor, RecoveryMonitor, ReleaseMonitor
-from sdlrun.tasks.grasp_outputs import write_grasp_outputs
-from sdlrun.tasks.grasp_plan import PlanStage
-from sdlrun.tasks.grasp_record import GraspFiles, GraspJudgement, GraspRecord, GraspScene
-from sdlrun.tasks.grasp_targets import GraspTargets, NoGrasp, choose_grasp, measure_top_edge, refinement
+from sdlrun.tasks.grasp import setup as gs
+from sdlrun.tasks.grasp.look import Observation, observe
+from sdlrun.tasks.grasp.monitor import DescentMonitor, RecoveryMonitor, ReleaseMonitor
+from sdlrun.tasks.grasp.outputs import write_grasp_outputs
+from sdlrun.tasks.grasp.plan import PlanStage
+from sdlrun.tasks.grasp.record import GraspFiles, GraspJudgement, GraspRecord, GraspScene
+from sdlrun.tasks.grasp.targets import GraspTargets, NoGrasp, choose_grasp, measure_top_edge, refinement
 from sdlrun.vision.features import Template
 from sdlrun.vision.pipeline import Detector, DetectorSettings
 
@@ -84,7 +84,7 @@ class GraspTrial(PlanStage):
     the typed ``record`` (deterministic: the metrics row), ``files`` (logs, plans, the vision record,
     the true boxes) and ``timing`` (wall clock). Its public motion stages (:meth:`joints`,
     :meth:`solve_ik`, :meth:`plan`, :meth:`execute`) are what a look uses
-    (:class:`~sdlrun.tasks.grasp_look.LookContext`)."""
+    (:class:`~sdlrun.tasks.grasp.look.LookContext`)."""
 
     def __init__(self, exp: Experiment, seed: int, world: WorldLike):
         self.exp, self.seed, self.world = exp, seed, world
@@ -205,7 +205,7 @@ class GraspTrial(PlanStage):
         raise TrialFailed(outcome, "; ".join(skipped))
 
     def observe(self, scene: GraspScene) -> Observation:
-        """The detected book (:func:`sdlrun.tasks.grasp_look.observe`: looks again when needed)."""
+        """The detected book (:func:`sdlrun.tasks.grasp.look.observe`: looks again when needed)."""
         obs, look, why = observe(self, scene)
         self.record.take_look(look)
         self.files.vision = look.vision
@@ -218,7 +218,7 @@ class GraspTrial(PlanStage):
         return obs
 
     def targets(self, obs: Observation, planning_scene: CollisionScene) -> GraspTargets:
-        """The ranked grasp (:func:`sdlrun.tasks.grasp_targets.choose_grasp`), its top edge refined
+        """The ranked grasp (:func:`sdlrun.tasks.grasp.targets.choose_grasp`), its top edge refined
         from the look's depth image."""
         exp = self.exp
         measured = measure_top_edge(obs.frame, obs.T_B_cam, obs.T_B_cover, exp.object.size_m) \
