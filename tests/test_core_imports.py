@@ -6,7 +6,7 @@ import sys
 
 import sdlrun.core
 
-FORBIDDEN = ("cv2", "pybullet", "ompl", "pinocchio", "pydantic", "yaml", "pandas", "matplotlib", "typer")
+FORBIDDEN = ("cv2", "pybullet", "mujoco", "ompl", "pinocchio", "pydantic", "yaml", "pandas", "matplotlib", "typer")
 
 
 def test_every_core_module_imports_no_heavy_or_adapter_module():

@@ -23,12 +23,12 @@ from sdlrun.choices import Executor, SweepMode
 from sdlrun.errors import InputProblems, shown
 from sdlrun.experiment.loader import ConfigError, load_experiment
 from sdlrun.experiment.schema import Experiment
-from sdlrun.experiment.yaml_input import YamlInputError, load_value
 from sdlrun.metrics.definitions import SWEEP
 from sdlrun.rundir.directory import OutputDirError, RunDir, default_run_dir, write_csv_atomic
 from sdlrun.rundir.stability import COLUMNS as STABILITY_COLUMNS
 from sdlrun.rundir.stability import agreement, stability_row
 from sdlrun.tasks.registry import task_spec
+from sdlrun.yaml_input import YamlInputError, load_value
 
 __all__ = ["SweepError", "SweepPoint", "SweepSummary", "expand_sweep", "run_sweep"]
 

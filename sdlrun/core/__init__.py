@@ -13,6 +13,7 @@ directory or an engine:
 - at the top: statistics (:mod:`.stats`), detection scores (:mod:`.detection_metrics`), number
   formatting (:mod:`.numbers`) and physical constants (:mod:`.constants`).
 
-May import: numpy, scipy, ``sdlrun.choices`` (enums) and itself. Never cv2, pybullet, mujoco, ompl,
-pinocchio, pydantic, yaml, pandas, matplotlib (a test holds it, transitively).
+May import: numpy, scipy, ``sdlrun.choices`` (enums) and itself; no other library (cv2, pybullet,
+mujoco, ompl, pinocchio, pydantic, yaml, pandas, matplotlib: a test holds it, in a fresh interpreter).
+Never: ``sdlrun.robot``, ``sdlrun.sim``, ``sdlrun.experiment``.
 """

@@ -17,7 +17,7 @@ from pydantic import BaseModel, ValidationError
 from sdlrun.errors import InputProblems, shown
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.sections.base import LocatedError, section_model
-from sdlrun.experiment.yaml_input import YamlInputError, compose_and_load, load_value, read_text_file
+from sdlrun.yaml_input import YamlInputError, compose_and_load, load_value, read_text_file
 
 __all__ = ["ConfigError", "experiment_from", "load_experiment", "parse_overrides", "validate_data"]
 
@@ -52,7 +52,7 @@ def _marks(node: yaml.Node, path: Path_t, out: dict[Path_t, tuple[int, int]], du
 
 def _read_yaml(path: Path) -> tuple[Any, dict[Path_t, tuple[int, int]]]:
     """The mapping in ``path`` and the (line, col) of each key, through the bounded front door
-    (:mod:`sdlrun.experiment.yaml_input`)."""
+    (:mod:`sdlrun.yaml_input`)."""
     name = str(path)
     try:
         node, data = compose_and_load(read_text_file(path))

@@ -23,7 +23,7 @@ from sdlrun.experiment.sections.planning import GraspConfig, IKConfig, PlannerCo
 from sdlrun.experiment.sections.run import OutputConfig, SweepConfig, TrialsConfig
 from sdlrun.experiment.sections.sim import CameraConfig, GripperConfig, ObjectConfig, RobotConfig, SimConfig
 from sdlrun.experiment.sections.vision import MIN_FEATURE_IMAGE_PX, VisionConfig
-from sdlrun.sim import engines
+import sdlrun.sim.engines as engines
 
 
 class Experiment(_Model):

@@ -1,4 +1,6 @@
 """Figures: per-trial plots (force, displacement, 3-D path) and the shared plot style.
 
-May import: matplotlib, numpy, ``sdlrun.control.log`` (phases). Never a simulator or a task.
+May import: matplotlib, numpy, ``sdlrun.control.log`` (phases), ``sdlrun.rundir.directory`` (atomic
+writes).
+Never: ``sdlrun.tasks``, ``sdlrun.campaign``, ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
 """

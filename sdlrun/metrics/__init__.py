@@ -7,8 +7,9 @@ Refer to a metric by its record, never by a string spelled again::
     METRIC.max_deviation_cm.unit      # 'cm'
     lookup("force0_magnitude_N").unit # 'N' (a pattern family)
 
-May import: nothing but the standard library (:mod:`.table` uses pandas). Imported by the tasks,
-the campaign, the report and the docs generator alike.
+May import: nothing of sdlrun but itself and the shared root pieces; the standard library
+(:mod:`.table` uses pandas). Imported by the tasks, the campaign, the report and the docs generator
+alike.
 """
 
 from __future__ import annotations

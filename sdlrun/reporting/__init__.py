@@ -1,7 +1,9 @@
 """``sdlrun report``: Table I / Table II, paper vs physics, figures, summary.csv from run directories.
 
-Reads written files only. May import: ``sdlrun.core``, ``sdlrun.metrics``, ``sdlrun.experiment``
-(schema, loader, ``settings.dynamics``), ``sdlrun.rundir``, ``sdlrun.figures``, ``sdlrun.control.log``
-and ``sdlrun.tasks.scoring``/``registry``; never a simulator, a planner or the vision pipeline
-(a test walks the import graph).
+Reads written files only, through the run format's typed readers (:mod:`sdlrun.rundir.readers`).
+
+May import: ``sdlrun.core``, ``sdlrun.metrics``, ``sdlrun.experiment``, ``sdlrun.rundir``,
+``sdlrun.figures``, ``sdlrun.control.log``, ``sdlrun.tasks.scoring`` and ``sdlrun.tasks.registry``,
+``sdlrun.sim.engines`` (the registry's names).
+Never: ``sdlrun.campaign``, ``sdlrun.planning``, ``sdlrun.vision``, ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
 """

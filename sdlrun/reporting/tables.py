@@ -37,7 +37,7 @@ def default_reference_path() -> Path:
 def load_reference(path: Path | None = None) -> dict:
     """The paper's figures: {'table1': {key: {label, unit, simulation, experiment}}, 'table2': {...}},
     read through the bounded YAML front door; a malformed file → ValueError naming what is wrong."""
-    from sdlrun.experiment.yaml_input import YamlInputError, compose_and_load, read_text_file
+    from sdlrun.yaml_input import YamlInputError, compose_and_load, read_text_file
 
     f = path or default_reference_path()
     try:

@@ -2,4 +2,7 @@
 pinocchio model (:mod:`.model`), shared by control, planning and simulation alike.
 
 Importing this package imports nothing heavy; :mod:`.model` pulls in pinocchio.
+
+May import: ``sdlrun.core``.
+Never: ``sdlrun.sim``, ``sdlrun.experiment``.
 """

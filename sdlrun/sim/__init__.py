@@ -8,6 +8,8 @@ boundary (:mod:`.grasp_scene`, :mod:`.distractors`), and the registry (:mod:`.en
 ``sim.engine`` and ``camera.renderer`` to a kit. The kits: :mod:`.bullet` (PyBullet) and
 :mod:`.mujoco` (MuJoCo); each is the only importer of its engine, and kits never import each other.
 
-May import: ``sdlrun.core``, ``sdlrun.robot``, ``sdlrun.cache``, ``sdlrun.choices``; a kit also its
-engine and ``sdlrun.planning.scene``. Nothing outside ``sim/`` imports an engine or names one.
+Nothing outside ``sim/`` imports an engine or names one; the kits have rules of their own.
+
+May import: ``sdlrun.core``, ``sdlrun.robot``, ``sdlrun.cache``.
+Never: ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco`` (the registry imports a kit by its name, at run time).
 """

@@ -5,7 +5,8 @@ targets, plan, monitor, record, outputs, the trial) are the trial tasks, mapped 
 holds ``evaluate-vision`` (rendered frames, recorded frames, image pairs); :mod:`.scoring` and
 :mod:`.common` are shared.
 
-May import every layer below (``core``, ``robot``, ``sim`` — through its registry and engine-neutral
-modules, never a kit —, ``control``, ``planning``, ``vision``, ``experiment``, ``metrics``,
-``rundir``, ``figures``, ``recordings``); never ``campaign``, ``reporting`` or the CLI.
+May import every layer below: ``sdlrun.core``, ``sdlrun.robot``, ``sdlrun.sim`` (its registry and
+engine-neutral modules, never a kit), ``sdlrun.control``, ``sdlrun.planning``, ``sdlrun.vision``,
+``sdlrun.experiment``, ``sdlrun.metrics``, ``sdlrun.rundir``, ``sdlrun.figures``, ``sdlrun.recordings``.
+Never: ``sdlrun.campaign``, ``sdlrun.reporting``, ``sdlrun.cli``, ``sdlrun.api``, ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
 """

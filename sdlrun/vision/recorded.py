@@ -42,9 +42,9 @@ import numpy as np
 from sdlrun.core.geometry.frames import quat_to_matrix, transform
 from sdlrun.core.geometry.planar_pose import quaternion_wxyz
 from sdlrun.errors import InputProblems
-from sdlrun.experiment.yaml_input import YamlInputError, compose_and_load, read_text_file
 from sdlrun.rundir.directory import write_atomic
 from sdlrun.rundir.input_paths import confined_file
+from sdlrun.yaml_input import YamlInputError, compose_and_load, read_text_file
 
 __all__ = ["RecordedFrame", "RecordedInputError", "RecordedSet", "index_recorded", "read_recorded", "write_recorded"]
 

@@ -13,7 +13,7 @@ from typing import Annotated
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 from pydantic_core import PydanticCustomError
 
-from sdlrun.sim import engines
+import sdlrun.sim.engines as engines
 
 Vec3 = tuple[float, float, float]
 PosFloat = Annotated[float, Field(gt=0)]

@@ -27,7 +27,7 @@ from sdlrun.experiment.sections.base import (
 )
 from sdlrun.experiment.sections.files import Texture
 from sdlrun.robot import ur5e
-from sdlrun.sim import engines
+import sdlrun.sim.engines as engines
 
 
 class RobotConfig(_Model):

@@ -11,6 +11,10 @@ settings of each layer, one module per layer, each importing only its own layer:
 The settings dataclasses carry no defaults of their own: every value comes from the config schema,
 by keyword, here. Code that wants the defaults (tests, benchmarks) translates :func:`defaults`, the
 experiment with every field at its schema default.
+
+May import: ``sdlrun.experiment``, ``sdlrun.core``, ``sdlrun.robot``, ``sdlrun.control``,
+``sdlrun.sim.spec``, ``sdlrun.planning``, ``sdlrun.vision`` (each module only its own layer: a test).
+Never: ``sdlrun.tasks``, ``sdlrun.campaign``, ``sdlrun.rundir``, ``sdlrun.reporting``, ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
 """
 
 from __future__ import annotations

@@ -7,4 +7,5 @@ registry (:mod:`sdlrun.sim.engines`) loads.
 May import: ``pybullet`` (only this package does), ``sdlrun.sim`` (the engine-neutral modules, never
 another kit), ``sdlrun.planning.scene`` (the obstacle boxes), ``sdlrun.core``, ``sdlrun.robot``,
 ``sdlrun.cache``, ``sdlrun.choices``.
+Never: ``sdlrun.sim.mujoco``.
 """

@@ -6,4 +6,5 @@ its OpenGL platform chosen first and probes rendering in a child. :mod:`.kit` is
 
 May import: ``mujoco`` (only this package does), ``sdlrun.sim`` (the engine-neutral modules, never
 another kit), ``sdlrun.core``, ``sdlrun.robot``, ``sdlrun.cache``, ``sdlrun.choices``.
+Never: ``sdlrun.sim.bullet``.
 """

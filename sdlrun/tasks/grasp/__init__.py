@@ -3,5 +3,5 @@ eye-in-hand frame, detection, retry viewpoints), :mod:`.targets` (grasp candidat
 IK), :mod:`.plan` (RRT* through OMPL), :mod:`.monitor` (push, release, resume or replan, contact),
 :mod:`.record` and :mod:`.outputs` (the typed record and the trial's files), :mod:`.trial` (the trial).
 
-May import what :mod:`sdlrun.tasks` may.
+Its import rules are those of :mod:`sdlrun.tasks`.
 """
