@@ -1,6 +1,5 @@
 """The math core stays free of heavy and adapter imports (numpy/scipy only)."""
 
-import pkgutil
 import subprocess
 import sys
 
