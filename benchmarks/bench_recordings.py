@@ -38,11 +38,12 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as d:
         d = Path(d)
         for k in range(a.repeats):
-            dt, _ = _timed(lambda k=k: simulate(CONFIG, over, out=d / f"sim{k}"))
+            dt, _ = _timed(lambda k=k: simulate(config=CONFIG, overrides=over, out=d / f"sim{k}"))
             times["simulate (baseline)"].append(dt)
-            dt, res = _timed(lambda k=k: export_mcap(d / f"sim{k}", d / f"h{k}.mcap"))
+            dt, res = _timed(lambda k=k: export_mcap(run_dir=d / f"sim{k}", mcap=d / f"h{k}.mcap"))
             times["export"].append(dt)
-            dt, back = _timed(lambda k=k: import_recordings([d / f"h{k}.mcap"], d / f"sim{k}" / "config.resolved.yaml",
+            dt, back = _timed(lambda k=k: import_recordings(recordings=[d / f"h{k}.mcap"],
+                                                            config=d / f"sim{k}" / "config.resolved.yaml",
                                                             tf="base:tcp", out=d / f"back{k}"))
             times["import"].append(dt)
         size_mb = (d / "h0.mcap").stat().st_size / 1e6

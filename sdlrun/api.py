@@ -2,13 +2,14 @@
 
     from sdlrun import simulate, evaluate_vision, report
 
-    run = simulate("configs/paper_sim.yaml", overrides=["trials.count=2"], out="results/nb")
+    run = simulate(config="configs/paper_sim.yaml", overrides=["trials.count=2"], out="results/nb")
     run.metrics          # metrics.csv as a DataFrame (one row per trial)
     run.summary          # summary.csv (name, unit, mean, std, n, p95, count)
     run.timing           # timing.csv (wall clock)
     run.completion()     # {completed, trials, pct, wilson95_pct}
 
-Each mirrors its command (``sdlrun simulate``, ``evaluate-vision``, ``report``): the config is a YAML
+Each mirrors its command (``sdlrun simulate``, ``evaluate-vision``, ``report``) and takes keyword
+arguments only: the config is a YAML
 path, an :class:`~sdlrun.experiment.schema.Experiment` or a mapping, ``overrides`` are ``--set`` strings, ``out``
 is the run directory (default ``results/<name>/<time>``). Bad input raises
 :class:`~sdlrun.errors.InputProblems` (``ConfigError``, ``ReportInputError``, …), whose ``problems``
@@ -101,7 +102,7 @@ class ReportResult:
         return _csv(self.out / "failures.csv")
 
 
-def simulate(config: str | Path | Experiment | dict | None, overrides: Sequence[str] = (),
+def simulate(*, config: str | Path | Experiment | dict | None = None, overrides: Sequence[str] = (),
              out: str | Path | None = None, trials: int | None = None, seed: int | None = None, workers: int = 1,
              executor: Executor | str = Executor.LOCAL, address: str | None = None,
              echo: Callable[[str], None] | None = None, mlflow_uri: str | None = None,
@@ -122,7 +123,7 @@ def simulate(config: str | Path | Experiment | dict | None, overrides: Sequence[
     return SimulateRun(result.run_dir, checked.exp, result, run_id, checked.mlflow_uri)
 
 
-def evaluate_vision(config: str | Path | Experiment | dict, overrides: Sequence[str] = (),
+def evaluate_vision(*, config: str | Path | Experiment | dict, overrides: Sequence[str] = (),
                     out: str | Path | None = None, frames: int | None = None,
                     pairs: str | Path | None = None, recorded: str | Path | None = None,
                     save_frames: str | Path | None = None, allow_absolute_paths: bool = False,
@@ -162,7 +163,7 @@ def evaluate_vision(config: str | Path | Experiment | dict, overrides: Sequence[
     return VisionResult(path, summary, _csv(path / "frames.csv"))
 
 
-def report(run_dirs: Sequence[str | Path], out: str | Path | None = None,
+def report(*, run_dirs: Sequence[str | Path], out: str | Path | None = None,
            reference: str | Path | None = None) -> ReportResult:
     """Aggregate run directories into report.md, report.html, report.tex, summary.csv and
     failures.csv (``sdlrun report``; ``out`` defaults to ``RUN_DIR/report`` for one run, else
@@ -195,7 +196,7 @@ def report(run_dirs: Sequence[str | Path], out: str | Path | None = None,
     return ReportResult(Path(out), files)
 
 
-def import_recordings(recordings: Sequence[str | Path], config: str | Path | Experiment | dict,
+def import_recordings(*, recordings: Sequence[str | Path], config: str | Path | Experiment | dict,
                       overrides: Sequence[str] = (), wrench_topic: str = "/force_torque_sensor_broadcaster/wrench",
                       tf: str = "base:tool0", pose_topic: str | None = None, reference_topic: str | None = None,
                       joint_states_topic: str | None = None, reaction: bool = False, out: str | Path | None = None,
@@ -219,7 +220,7 @@ def import_recordings(recordings: Sequence[str | Path], config: str | Path | Exp
     return SimulateRun(summary.run_dir, exp, summary)
 
 
-def export_mcap(run_dir: str | Path, mcap: str | Path, trial: int = 0):
+def export_mcap(*, run_dir: str | Path, mcap: str | Path, trial: int = 0):
     """Write one trial of a simulated run as a ROS 2 MCAP (``sdlrun export``;
     :mod:`sdlrun.recordings.export`); an :class:`~sdlrun.recordings.export.ExportResult`."""
     from sdlrun.recordings.export import export_mcap as run

@@ -213,8 +213,9 @@ def simulate(
         typer.echo(text, err=as_json)
 
     try:
-        res = run(config, overrides or [], out, trials, seed, workers, executor, address, None if quiet else say,
-                  mlflow, resume, force, sweep or [], gui, make_progress(quiet, say, to_stderr=as_json))
+        res = run(config=config, overrides=overrides or [], out=out, trials=trials, seed=seed, workers=workers,
+                  executor=executor, address=address, echo=None if quiet else say, mlflow_uri=mlflow, resume=resume,
+                  force=force, sweep=sweep or [], gui=gui, progress=make_progress(quiet, say, to_stderr=as_json))
     except ExecutorUnavailable as e:
         _fail_config(InputProblems([str(e)]))
     except InputProblems as e:  # the config, the sweep, MLflow, the run directory (a file, read-only, in use)
@@ -250,8 +251,9 @@ def evaluate_vision(
     from sdlrun.api import evaluate_vision as run  # lazy: --help stays fast
 
     try:
-        res = run(config, list(overrides or []), out, frames, pairs, recorded, save_frames, allow_absolute,
-                  (color_topic, depth_topic, info_topic))
+        res = run(config=config, overrides=list(overrides or []), out=out, frames=frames, pairs=pairs,
+                  recorded=recorded, save_frames=save_frames, allow_absolute_paths=allow_absolute,
+                  camera_topics=(color_topic, depth_topic, info_topic))
     except InputProblems as e:  # the config, the inputs, the run directory
         _fail_config(e)
     _echo_summary(res.summary)
@@ -271,7 +273,7 @@ def report(
     from sdlrun.api import report as make_report
 
     try:
-        written = make_report(run_dirs, out, reference)
+        written = make_report(run_dirs=run_dirs, out=out, reference=reference)
     except InputProblems as e:  # runs, reference or --out refused; or a trial log found damaged while read
         _fail_config(e)
     out = written.out
@@ -303,8 +305,10 @@ def import_(
     from sdlrun.api import import_recordings
 
     try:
-        res = import_recordings(recordings, config, overrides or [], wrench_topic, tf, pose_topic, reference_topic,
-                                joint_states_topic, reaction, out, None if quiet else typer.echo, tare_s)
+        res = import_recordings(recordings=recordings, config=config, overrides=overrides or [],
+                                wrench_topic=wrench_topic, tf=tf, pose_topic=pose_topic,
+                                reference_topic=reference_topic, joint_states_topic=joint_states_topic,
+                                reaction=reaction, out=out, echo=None if quiet else typer.echo, tare_s=tare_s)
     except InputProblems as e:  # the config, a recording, the run directory
         _fail_config(e)
     typer.echo(f"{res.result.table(False)}\nresults: {res.run_dir}")
@@ -323,7 +327,7 @@ def export(
     from sdlrun.api import export_mcap
 
     try:
-        res = export_mcap(run_dir, mcap, trial)
+        res = export_mcap(run_dir=run_dir, mcap=mcap, trial=trial)
     except InputProblems as e:  # the run directory, the trial, the target file
         _fail_config(e)
     if res.note:

@@ -26,7 +26,8 @@ COMPARE = ["rrt_star", "rrt_connect", "bit_star"]
 @pytest.fixture(scope="module")
 def compared(tmp_path_factory):
     out = tmp_path_factory.mktemp("cmp") / "run"
-    simulate(ROOT / "configs/smoke/grasp.yaml", [f"planner.compare=[{','.join(COMPARE)}]", "output.plots=none"],
+    simulate(config=ROOT / "configs/smoke/grasp.yaml", overrides=[f"planner.compare=[{','.join(COMPARE)}]",
+             "output.plots=none"],
              out=out)
     return out
 
@@ -50,7 +51,7 @@ def test_every_listed_planner_runs_on_every_problem_and_planner_arena_reads_them
 
 
 def test_the_report_has_a_planner_table(compared, tmp_path):
-    md = (report([compared], tmp_path / "rep").out / "report.md").read_text()
+    md = (report(run_dirs=[compared], out=tmp_path / "rep").out / "report.md").read_text()
     assert "## Planners compared: smoke_grasp" in md
     rows = [line for line in md.splitlines() if line.startswith(("| rrt_star |", "| rrt_connect |", "| bit_star |"))]
     assert len(rows) == 3 and all("| 1/1 |" in r for r in rows)
@@ -102,8 +103,8 @@ def test_a_workcell_trial_is_seeded_and_docking_moves_the_bench(tmp_path):
     true poses; the same seed twice, the same scene.json and metrics."""
     over = ["trials.docking_error_m=[0.02,0.02]", "trials.docking_error_deg=3", "output.plots=none",
             "object.shelf={}", "trials.count=2"]
-    a = simulate(ROOT / "configs/smoke/grasp.yaml", over, out=tmp_path / "a")
-    b = simulate(ROOT / "configs/smoke/grasp.yaml", over, out=tmp_path / "b")
+    a = simulate(config=ROOT / "configs/smoke/grasp.yaml", overrides=over, out=tmp_path / "a")
+    b = simulate(config=ROOT / "configs/smoke/grasp.yaml", overrides=over, out=tmp_path / "b")
     assert (tmp_path / "a/metrics.csv").read_bytes() == (tmp_path / "b/metrics.csv").read_bytes()
     import json
 

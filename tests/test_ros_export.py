@@ -20,14 +20,16 @@ ROOT = Path(__file__).resolve().parent.parent
 @pytest.fixture(scope="module")
 def hold_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("hold") / "run"
-    simulate(ROOT / "configs/smoke/hold_step.yaml", ["effort.enabled=false", "output.plots=none"], out=out)
+    simulate(config=ROOT / "configs/smoke/hold_step.yaml", overrides=["effort.enabled=false", "output.plots=none"],
+             out=out)
     return out
 
 
 @pytest.fixture(scope="module")
 def grasp_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("grasp") / "run"
-    simulate(ROOT / "configs/smoke/grasp.yaml", ["output.camera_frames=true", "output.plots=none"], out=out)
+    simulate(config=ROOT / "configs/smoke/grasp.yaml", overrides=["output.camera_frames=true", "output.plots=none"],
+             out=out)
     return out
 
 
@@ -41,9 +43,10 @@ def test_a_hold_run_round_trips_through_mcap(hold_run, tmp_path):
     """Exported, then imported back with the exported TCP frame: the same outcome, the same peak
     deviation within 1 % (the acceptance), and the identified gains alike."""
     mcap = tmp_path / "hold.mcap"
-    res = export_mcap(hold_run, mcap)
+    res = export_mcap(run_dir=hold_run, mcap=mcap)
     assert res.counts["/tf"] == res.counts["/force_torque_sensor_broadcaster/wrench"] > 1000
-    back = import_recordings([mcap], hold_run / "config.resolved.yaml", tf="base:tcp", out=tmp_path / "back")
+    back = import_recordings(recordings=[mcap], config=hold_run / "config.resolved.yaml", tf="base:tcp",
+                             out=tmp_path / "back")
     a, b = pd.read_csv(hold_run / "metrics.csv").iloc[0], back.metrics.iloc[0]
     assert a.outcome == b.outcome == "ok"
     assert b.max_deviation_cm == pytest.approx(a.max_deviation_cm, rel=0.01)
@@ -59,7 +62,7 @@ def test_the_wrench_is_in_tool0_and_tf_carries_the_tcp(hold_run, tmp_path):
     from sdlrun.recordings.tf_tree import quat_wxyz_to_matrices
 
     mcap = tmp_path / "h.mcap"
-    export_mcap(hold_run, mcap)
+    export_mcap(run_dir=hold_run, mcap=mcap)
     log = pd.read_csv(hold_run / "trials/0000/timeseries.csv")
     k = 600  # mid-push
     with AnyReader([mcap]) as r:
@@ -81,7 +84,7 @@ def test_the_wrench_is_in_tool0_and_tf_carries_the_tcp(hold_run, tmp_path):
 
 def test_an_exported_grasp_has_the_channels_foxglove_needs(grasp_run, tmp_path):
     mcap = tmp_path / "grasp.mcap"
-    res = export_mcap(grasp_run, mcap)
+    res = export_mcap(run_dir=grasp_run, mcap=mcap)
     ch = _channels(mcap)
     assert ch["/tf"] == "tf2_msgs/msg/TFMessage" and ch["/tf_static"] == "tf2_msgs/msg/TFMessage"
     assert ch["/joint_states"] == "sensor_msgs/msg/JointState"
@@ -99,11 +102,11 @@ def test_the_exported_camera_frames_evaluate_like_the_trial(grasp_run, tmp_path)
     truth in a bag: detection only)."""
     trial = pd.read_csv(grasp_run / "metrics.csv").iloc[0]
     cfg = grasp_run / "config.resolved.yaml"
-    from_dir = evaluate_vision(cfg, recorded=grasp_run / "trials/0000/camera", out=tmp_path / "dir")
+    from_dir = evaluate_vision(config=cfg, recorded=grasp_run / "trials/0000/camera", out=tmp_path / "dir")
     assert from_dir.frames.pos_error_cm.iloc[-1] == pytest.approx(trial.pose_error_cm, abs=1e-6)
     mcap = tmp_path / "g.mcap"
-    export_mcap(grasp_run, mcap)
-    from_bag = evaluate_vision(cfg, recorded=mcap, out=tmp_path / "bag")
+    export_mcap(run_dir=grasp_run, mcap=mcap)
+    from_bag = evaluate_vision(config=cfg, recorded=mcap, out=tmp_path / "bag")
     assert bool(from_bag.frames.detected.iloc[-1]) and len(from_bag.frames) == trial.looks
     manifest = json.loads((tmp_path / "bag" / "manifest.json").read_text())
     assert manifest["recorded_bag"]["topics"]["color"] == "/camera/color/image_raw"
@@ -111,18 +114,20 @@ def test_the_exported_camera_frames_evaluate_like_the_trial(grasp_run, tmp_path)
 
 def test_a_grasp_without_frames_exports_without_images_and_says_so(tmp_path):
     out = tmp_path / "g"
-    simulate(ROOT / "configs/smoke/grasp.yaml", ["output.plots=none", "forces.0.start_s=0.1", "forces.0.duration_s=0.5",
+    simulate(config=ROOT / "configs/smoke/grasp.yaml", overrides=["output.plots=none", "forces.0.start_s=0.1",
+             "forces.0.duration_s=0.5",
                                                  "sim.max_duration_s=2.0"], out=out)  # cut short: any trial exports
-    res = export_mcap(out, tmp_path / "g.mcap")
+    res = export_mcap(run_dir=out, mcap=tmp_path / "g.mcap")
     assert "/camera/color/image_raw" not in _channels(tmp_path / "g.mcap")
     assert res.note == "no camera images: the run kept no frames (output.camera_frames: true keeps them)"
 
 
 def test_report_puts_a_recording_beside_the_simulation(hold_run, tmp_path):
     mcap = tmp_path / "hold.mcap"
-    export_mcap(hold_run, mcap)
-    back = import_recordings([mcap], hold_run / "config.resolved.yaml", tf="base:tcp", out=tmp_path / "rec")
-    rep = report([hold_run, back.run_dir], tmp_path / "report")
+    export_mcap(run_dir=hold_run, mcap=mcap)
+    back = import_recordings(recordings=[mcap], config=hold_run / "config.resolved.yaml", tf="base:tcp",
+                             out=tmp_path / "rec")
+    rep = report(run_dirs=[hold_run, back.run_dir], out=tmp_path / "report")
     md = (rep.out / "report.md").read_text()
     assert "## Table II: compliant interaction (smoke_hold_step)" in md
     assert "## Table II: compliant interaction (smoke_hold_step (recorded: hold.mcap))" in md
@@ -147,7 +152,7 @@ def test_export_refuses_bad_targets_in_one_line(hold_run, tmp_path, runner):
 
 def test_evaluate_vision_refuses_a_bag_without_the_camera_topics(hold_run, tmp_path, runner):
     mcap = tmp_path / "hold.mcap"
-    export_mcap(hold_run, mcap)
+    export_mcap(run_dir=hold_run, mcap=mcap)
     r = runner.invoke(app, ["evaluate-vision", str(ROOT / "configs/smoke/vision.yaml"), "--recorded", str(mcap),
                             "--out", str(tmp_path / "ev")])
     assert r.exit_code == 2

@@ -75,7 +75,7 @@ def test_stable_signals_never_trip_the_guard(signal):
 def test_unstable_loops_end_as_unstable_and_their_neighbours_complete(tmp_path, sets, outcome):
     import sdlrun
 
-    run = sdlrun.simulate(str(ROOT / "configs" / "smoke" / "hold_step.yaml"), trials=1, out=tmp_path / "r",
+    run = sdlrun.simulate(config=str(ROOT / "configs" / "smoke" / "hold_step.yaml"), trials=1, out=tmp_path / "r",
                           overrides=[*sets, "effort.enabled=false", "output.plots=none"])
     m = run.metrics.iloc[0]
     assert m.outcome == outcome, m.reason

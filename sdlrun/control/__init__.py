@@ -4,5 +4,6 @@ compiled control-period kernel behind one named call (:mod:`.kernel`), the contr
 
 May import: ``sdlrun.core``, ``sdlrun.robot``, ``sdlrun.sim.protocol`` and ``sdlrun.sim.spec`` (the
 world through its protocol only).
-Never: ``sdlrun.experiment``, ``sdlrun.tasks``, ``sdlrun.planning``, ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
+Never: ``sdlrun.experiment``, ``sdlrun.tasks``, ``sdlrun.planning``, ``sdlrun.sim.bullet``,
+``sdlrun.sim.mujoco``.
 """

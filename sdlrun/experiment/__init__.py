@@ -8,5 +8,6 @@ its own). YAML itself is read through :mod:`sdlrun.yaml_input`.
 
 May import: ``sdlrun.core``, ``sdlrun.robot``, ``sdlrun.sim.engines`` (the registry's names),
 ``sdlrun.metrics.docs`` and ``sdlrun.control.log`` (the generated docs).
-Never: ``sdlrun.tasks``, ``sdlrun.campaign``, ``sdlrun.rundir``, ``sdlrun.reporting``, ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
+Never: ``sdlrun.tasks``, ``sdlrun.campaign``, ``sdlrun.rundir``, ``sdlrun.reporting``,
+``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
 """

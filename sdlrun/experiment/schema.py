@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from pydantic import Field, field_validator, model_validator
 
+import sdlrun.sim.engines as engines
 from sdlrun.choices import (
     ForcePhase,
     Task,
@@ -23,7 +24,6 @@ from sdlrun.experiment.sections.planning import GraspConfig, IKConfig, PlannerCo
 from sdlrun.experiment.sections.run import OutputConfig, SweepConfig, TrialsConfig
 from sdlrun.experiment.sections.sim import CameraConfig, GripperConfig, ObjectConfig, RobotConfig, SimConfig
 from sdlrun.experiment.sections.vision import MIN_FEATURE_IMAGE_PX, VisionConfig
-import sdlrun.sim.engines as engines
 
 
 class Experiment(_Model):

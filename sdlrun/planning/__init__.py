@@ -4,5 +4,6 @@ virtual wall's bounds, time parameterisation.
 
 May import: ``sdlrun.core``, ``sdlrun.robot``, ``sdlrun.sim.protocol`` (the collision checks'
 protocol), ompl.
-Never: ``sdlrun.tasks``, ``sdlrun.campaign``, ``sdlrun.reporting``, ``sdlrun.experiment``, ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
+Never: ``sdlrun.tasks``, ``sdlrun.campaign``, ``sdlrun.reporting``, ``sdlrun.experiment``,
+``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
 """

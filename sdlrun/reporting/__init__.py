@@ -5,5 +5,6 @@ Reads written files only, through the run format's typed readers (:mod:`sdlrun.r
 May import: ``sdlrun.core``, ``sdlrun.metrics``, ``sdlrun.experiment``, ``sdlrun.rundir``,
 ``sdlrun.figures``, ``sdlrun.control.log``, ``sdlrun.tasks.scoring`` and ``sdlrun.tasks.registry``,
 ``sdlrun.sim.engines`` (the registry's names).
-Never: ``sdlrun.campaign``, ``sdlrun.planning``, ``sdlrun.vision``, ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
+Never: ``sdlrun.campaign``, ``sdlrun.planning``, ``sdlrun.vision``, ``sdlrun.sim.bullet``,
+``sdlrun.sim.mujoco``.
 """

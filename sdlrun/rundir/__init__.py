@@ -6,5 +6,6 @@ directory; and the typed readers ``report``, ``--resume``, ``export`` and ``impo
 
 May import: ``sdlrun.experiment`` (the resolved config and its settings), ``sdlrun.control.log`` (the
 log's columns), ``sdlrun.metrics``, ``sdlrun.core``.
-Never: ``sdlrun.tasks``, ``sdlrun.campaign``, ``sdlrun.reporting``, ``sdlrun.recordings``, ``sdlrun.figures``, ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
+Never: ``sdlrun.tasks``, ``sdlrun.campaign``, ``sdlrun.reporting``, ``sdlrun.recordings``,
+``sdlrun.figures``, ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
 """

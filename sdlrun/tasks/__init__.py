@@ -8,5 +8,6 @@ holds ``evaluate-vision`` (rendered frames, recorded frames, image pairs); :mod:
 May import every layer below: ``sdlrun.core``, ``sdlrun.robot``, ``sdlrun.sim`` (its registry and
 engine-neutral modules, never a kit), ``sdlrun.control``, ``sdlrun.planning``, ``sdlrun.vision``,
 ``sdlrun.experiment``, ``sdlrun.metrics``, ``sdlrun.rundir``, ``sdlrun.figures``, ``sdlrun.recordings``.
-Never: ``sdlrun.campaign``, ``sdlrun.reporting``, ``sdlrun.cli``, ``sdlrun.api``, ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
+Never: ``sdlrun.campaign``, ``sdlrun.reporting``, ``sdlrun.cli``, ``sdlrun.api``,
+``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
 """

@@ -8,6 +8,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
+import sdlrun.sim.engines as engines
 from sdlrun.choices import (
     CameraMount,
     DepthProfile,
@@ -27,7 +28,6 @@ from sdlrun.experiment.sections.base import (
 )
 from sdlrun.experiment.sections.files import Texture
 from sdlrun.robot import ur5e
-import sdlrun.sim.engines as engines
 
 
 class RobotConfig(_Model):

@@ -14,7 +14,8 @@ experiment with every field at its schema default.
 
 May import: ``sdlrun.experiment``, ``sdlrun.core``, ``sdlrun.robot``, ``sdlrun.control``,
 ``sdlrun.sim.spec``, ``sdlrun.planning``, ``sdlrun.vision`` (each module only its own layer: a test).
-Never: ``sdlrun.tasks``, ``sdlrun.campaign``, ``sdlrun.rundir``, ``sdlrun.reporting``, ``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
+Never: ``sdlrun.tasks``, ``sdlrun.campaign``, ``sdlrun.rundir``, ``sdlrun.reporting``,
+``sdlrun.sim.bullet``, ``sdlrun.sim.mujoco``.
 """
 
 from __future__ import annotations
