@@ -46,6 +46,27 @@ def test_each_table_ii_name_is_spelled_as_a_literal_in_at_most_two_modules():
         assert "sdlrun/metrics/definitions.py" in hits
 
 
+#: metric names that are also config keys (``seed``: the run's seed in a config and a manifest, the
+#: trial's seed in metrics.csv); those spellings name the config, not the metric
+CONFIG_KEYS_TOO = {"seed"}
+
+
+def test_every_registered_metric_is_spelled_as_a_literal_in_at_most_two_modules():
+    from sdlrun.experiment.schema import Experiment
+
+    assert CONFIG_KEYS_TOO <= {m.name for m in ALL} & set(Experiment.model_fields)
+    modules = {p: set(_string_literals(p)) for p in (ROOT / "sdlrun").rglob("*.py")}
+    over = {}
+    for m in ALL:
+        if m.name in CONFIG_KEYS_TOO:
+            continue
+        hits = sorted(str(p.relative_to(ROOT)) for p, lits in modules.items() if m.name in lits)
+        assert "sdlrun/metrics/definitions.py" in hits, m.name
+        if len(hits) > 2:
+            over[m.name] = hits
+    assert not over, over
+
+
 def test_literal_counter_sees_a_literal():
     assert "max_deviation_cm" in _string_literals(ROOT / "sdlrun" / "metrics" / "definitions.py")
 

@@ -32,9 +32,10 @@ from pathlib import Path
 
 from sdlrun.choices import PlannerAlgorithm
 from sdlrun.experiment.schema import Experiment
+from sdlrun.metrics import METRIC
 from sdlrun.planning.rrt import OMPL_PLANNERS, STRAIGHT_LINE
 from sdlrun.rundir.directory import write_atomic
-from sdlrun.rundir.trials import TrialResult
+from sdlrun.rundir.trials import PLANS_KEY, TrialResult
 
 __all__ = ["TABLE_COLUMNS", "write_planner_log", "write_planner_table"]
 
@@ -53,11 +54,12 @@ _PROPS = (
     ("collision checks", "INTEGER", "collision_checks"),
     ("attempts", "INTEGER", "attempts"),
     ("clearance", "REAL", "clearance_m"),
-    ("trial", "INTEGER", "trial"),
+    (METRIC.trial.name, "INTEGER", METRIC.trial.name),
     ("problem", "INTEGER", "problem"),
 )
 #: planners.csv: one row per (trial, problem, planner) of planner.compare
-TABLE_COLUMNS = ("trial", "problem", "planner", "solved", "status", "time_to_first_solution_s", "planning_time_s",
+TABLE_COLUMNS = (METRIC.trial.name, "problem", METRIC.planner.name, "solved", "status", "time_to_first_solution_s",
+                 "planning_time_s",
                  "length_rad", "clearance_m", "iterations", "collision_checks")
 
 
@@ -73,7 +75,7 @@ def _value(v) -> str:
 
 def _compared(results: list[TrialResult]) -> list[dict]:
     """Every planner.compare run of the trials, with its trial id."""
-    return [{**c, "trial": r.trial} for r in results for c in (r.timing.get("compare") or [])]
+    return [{**c, METRIC.trial.name: r.trial} for r in results for c in (r.timing.get("compare") or [])]
 
 
 def write_planner_table(path: Path, results: list[TrialResult]) -> Path | None:
@@ -95,13 +97,15 @@ def write_planner_log(path: Path, exp: Experiment, results: list[TrialResult]) -
     by_planner: dict[str, list[dict]] = {}
     total = 0.0
     for r in results:
-        for i, p in enumerate(r.timing.get("plans") or []):
-            by_planner.setdefault(p.get("planner", exp.planner.algorithm), []).append({**p, "trial": r.trial,
+        for i, p in enumerate(r.timing.get(PLANS_KEY) or []):
+            by_planner.setdefault(p.get(METRIC.planner.name, exp.planner.algorithm), []).append({**p,
+                                  METRIC.trial.name: r.trial,
                                                                                        "problem": i})
             t = p.get("planning_time_s")
             total += t if isinstance(t, float) and math.isfinite(t) else 0.0
     for c in _compared(results):
-        key = f"compare:{c.get('planner')}" if c.get("planner") in by_planner else str(c.get("planner"))
+        planner = c.get(METRIC.planner.name)
+        key = f"compare:{planner}" if planner in by_planner else str(planner)
         by_planner.setdefault(key, []).append(c)
         t = c.get("planning_time_s")
         total += t if isinstance(t, float) and math.isfinite(t) else 0.0

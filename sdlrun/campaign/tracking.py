@@ -26,6 +26,7 @@ from pathlib import Path
 import pandas as pd
 
 from sdlrun.errors import shown
+from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import numeric
 
 __all__ = ["MlflowUnavailable", "artifact_location", "check_mlflow", "flatten", "log_run", "log_sweep"]
@@ -165,7 +166,7 @@ def log_run(uri: str, run_dir: Path, exp, metrics: pd.DataFrame, completion: dic
         finite = [v for v in vals if math.isfinite(v)]
         if finite:
             batch.append(Metric(_clean(col), sum(finite) / len(finite), ts, 0))
-        trial_ids = metrics["trial"].astype(int).tolist()
+        trial_ids = metrics[METRIC.trial.name].astype(int).tolist()
         batch += [Metric(_clean(f"trial/{col}"), float(v), ts, t) for t, v in zip(trial_ids, vals, strict=True)
                   if math.isfinite(v)]
     if completion:
@@ -189,7 +190,7 @@ def log_sweep(uri: str, sweep_dir: Path, exp, points: list[tuple[Path, object, p
     """A sweep: a parent run (its config, sweep.csv) with one nested child run per point."""
     from mlflow.tracking import MlflowClient
 
-    parent = log_run(uri, sweep_dir, exp, pd.DataFrame({"trial": []}))
+    parent = log_run(uri, sweep_dir, exp, pd.DataFrame({METRIC.trial.name: []}))
     client = MlflowClient(tracking_uri=uri)
     client.set_tag(parent, "sdlrun.sweep_points", str(len(points)))
     for run_dir, p_exp, metrics in points:

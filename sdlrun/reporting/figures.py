@@ -15,6 +15,7 @@ from sdlrun.core.dynamics.model import predict_deviation
 from sdlrun.experiment.settings.dynamics import admittance_gains
 from sdlrun.figures.style import BOX_COLOURS, PUSHED_COLOUR, box_kind, draw_box, equal_3d, robust_ylim, shade_phases
 from sdlrun.figures.trial_plots import png_bytes
+from sdlrun.metrics import METRIC
 from sdlrun.metrics.definitions import SWEEP_FIGURE
 from sdlrun.metrics.table import numeric, parse_bools
 from sdlrun.reporting.grouping import recording_label
@@ -163,7 +164,7 @@ def vision_figure(run: VisionRun) -> dict[str, bytes] | None:
     ok = flag(pos, "correct")
     fig, axes = plt.subplots(1, 2, figsize=(9.5, 3.8))
     for ax, col, label in ((axes[0], "pos_error_cm", "position error (cm)"),
-                           (axes[1], "rot_error_deg", "rotation error (deg)")):
+                           (axes[1], METRIC.rot_error_deg.name, "rotation error (deg)")):
         for mask, style in (((det & ok & ~occ), dict(marker="o", color="tab:blue", label="correct")),
                             ((det & ok & occ), dict(marker="^", color="tab:green", label="correct, occluded")),
                             ((det & ~ok), dict(marker="D", color="crimson", label="detected, incorrect"))):

@@ -13,10 +13,11 @@ import re
 import pandas as pd
 
 from sdlrun.choices import Outcome
+from sdlrun.metrics import METRIC
 
 __all__ = ["FAILURE_COLUMNS", "experiment_labels", "failure_table", "outcome_counts", "reason_pattern"]
 
-FAILURE_COLUMNS = ("experiment", "outcome", "pattern", "trials", "share_pct", "example_run", "example_trial",
+FAILURE_COLUMNS = ("experiment", METRIC.outcome.name, "pattern", "trials", "share_pct", "example_run", "example_trial",
                    "example_reason")
 _NUMBER = re.compile(r"[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?")
 
@@ -39,12 +40,12 @@ def outcome_counts(sims) -> pd.DataFrame:
     """experiment × outcome trial counts (rows: experiments in order; columns: outcomes seen, total)."""
     rows = []
     for r, name in zip(sims, experiment_labels(sims), strict=True):
-        for o in r.metrics["outcome"].astype(str):
+        for o in r.metrics[METRIC.outcome.name].astype(str):
             rows.append((name, o))
     if not rows:
         return pd.DataFrame()
-    df = pd.DataFrame(rows, columns=["experiment", "outcome"])
-    t = df.groupby(["experiment", "outcome"], sort=False).size().unstack(fill_value=0)
+    df = pd.DataFrame(rows, columns=["experiment", METRIC.outcome.name])
+    t = df.groupby(["experiment", METRIC.outcome.name], sort=False).size().unstack(fill_value=0)
     t["total"] = t.sum(axis=1)
     return t
 
@@ -56,18 +57,19 @@ def failure_table(sims, top: int = 8) -> pd.DataFrame:
     for r, name in zip(sims, experiment_labels(sims), strict=True):
         m = r.metrics
         totals[name] = totals.get(name, 0) + len(m)
-        for t, o, why in zip(m["trial"], m["outcome"].astype(str), m.get("reason", pd.Series([""] * len(m))),
+        for t, o, why in zip(m[METRIC.trial.name], m[METRIC.outcome.name].astype(str), m.get(METRIC.reason.name,
+                             pd.Series([""] * len(m))),
                              strict=True):
             if not Outcome(o).completed:
                 rows.append((name, o, reason_pattern(why), str(r.path), int(t), str(why)))
     if not rows:
         return pd.DataFrame(columns=list(FAILURE_COLUMNS))
-    df = pd.DataFrame(rows, columns=["experiment", "outcome", "pattern", "example_run", "example_trial",
+    df = pd.DataFrame(rows, columns=["experiment", METRIC.outcome.name, "pattern", "example_run", "example_trial",
                                      "example_reason"])
-    g = df.groupby(["experiment", "outcome", "pattern"], sort=True)
+    g = df.groupby(["experiment", METRIC.outcome.name, "pattern"], sort=True)
     out = g.first().reset_index()
     out["trials"] = g.size().values
     out["share_pct"] = [100.0 * n / totals[e] for e, n in zip(out.experiment, out.trials, strict=True)]
-    out = out.sort_values(["trials", "experiment", "outcome", "pattern"], ascending=[False, True, True, True],
+    out = out.sort_values(["trials", "experiment", METRIC.outcome.name, "pattern"], ascending=[False, True, True, True],
                           kind="stable").head(top)
     return out[list(FAILURE_COLUMNS)].reset_index(drop=True)

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from sdlrun.metrics import METRIC
+
 __all__ = ["planner_lines"]
 
 
@@ -29,9 +31,9 @@ def planner_lines(sims) -> list[str]:
         t = r.planners
         if t is None or t.empty:
             continue
-        problems = t.groupby(["trial", "problem"]).ngroups
+        problems = t.groupby([METRIC.trial.name, "problem"]).ngroups
         rows = []
-        for name, g in t.groupby("planner", sort=False):
+        for name, g in t.groupby(METRIC.planner.name, sort=False):
             ok = g[g.solved.astype(bool)]
             rows.append(f"| {name} | {len(ok)}/{len(g)} | {_med(ok.time_to_first_solution_s, 1e3)} | "
                         f"{_med(ok.planning_time_s, 1e3)} | {_p95(ok.planning_time_s, 1e3)} | "

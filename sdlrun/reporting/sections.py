@@ -10,6 +10,7 @@ import os
 from pathlib import Path
 
 from sdlrun.core.numbers import fmt_pm
+from sdlrun.metrics import METRIC
 from sdlrun.reporting.grouping import recording_label, sensing_label
 from sdlrun.reporting.tables import table2
 from sdlrun.rundir.trials import trial_dir
@@ -95,7 +96,7 @@ def links_lines(sims, visions, out: Path) -> list[str]:
                              "planner.log", "config.resolved.yaml", "manifest.json") if (r.path / f).is_file()]
         parts = [f"[{f}]({_rel(r.path / f, out)})" for f in files]
         if hasattr(r, "metrics"):
-            ids = [int(t) for t in r.metrics["trial"]]
+            ids = [int(t) for t in r.metrics[METRIC.trial.name]]
             if len(ids) <= MAX_TRIAL_LINKS:
                 parts += [f"[trial {t}]({_rel(trial_dir(r.path, t), out)}/)" for t in ids]
             else:

@@ -150,7 +150,7 @@ def _vision_rows(rows: dict[str, Row], frames: pd.DataFrame) -> None:
     s = frames_summary(frames)
     src = "evaluate-vision: every detected positive frame"
     for row, key in ((rows[METRIC.pose_error_cm.name], "pos_error_cm"), (rows[METRIC.pose_error_deg.name],
-                                                                         "rot_error_deg")):
+                                                                         METRIC.rot_error_deg.name)):
         row.mean, row.std, row.p95, row.n, row.source = (s[f"{key}_mean"], s[f"{key}_std"], s[f"{key}_p95"],
                                                          s["pose_errors_n"], src)
         none = (f"n/a: no true pose for the {s['detected_without_truth']} detected frame(s)"
@@ -227,7 +227,7 @@ def table2(sims: list[SimRun], ref: dict) -> list[Row]:
     elif not pulsed:
         reason = "no force pulse in these runs"
     else:
-        counts = pd.concat([r.metrics["outcome"] for r in pulsed]).value_counts().sort_index()
+        counts = pd.concat([r.metrics[METRIC.outcome.name] for r in pulsed]).value_counts().sort_index()
         reason = "no trial logged an interaction (outcomes: " + ", ".join(f"{k} ×{v}" for k, v in counts.items()) + ")"
     interacted = int(np.isfinite(_column(pulsed, METRIC.max_deviation_cm.name)).sum()) if pulsed else 0
     for key, row in rows.items():

@@ -4,7 +4,7 @@ typed as its writer wrote it, and consistent with the run's manifest.
 A table is refused (one line naming the file, and the row where there is one) when it is not UTF-8,
 ends mid-row (sdlrun's writers end every file with a newline), has a row whose field count differs
 from the header's, lacks a required column, or holds a value its column's kind cannot take:
-``int`` (whole numbers), ``num`` (numbers or empty), ``bool`` (True/False), ``outcome`` (an
+``int`` (whole numbers), ``num`` (numbers or empty), ``bool`` (True/False), ``outcome_value`` (an
 :class:`~sdlrun.choices.Outcome`). A column that is a defined metric is checked as its kind says
 (:mod:`sdlrun.metrics.definitions`); another column named with a unit suffix (``_cm``, ``_N``,
 ``_s``: the naming rule of :func:`sdlrun.rundir.units.unit_of`) is ``num`` unless said otherwise.
@@ -120,7 +120,7 @@ def _kind_problem(series: pd.Series, kind: str) -> int | None:
     raw = series.astype(str).where(series.notna(), "")
     if kind == "bool":
         bad = ~raw.isin(_BOOLS)
-    elif kind == "outcome":
+    elif kind == "outcome_value":
         bad = ~raw.isin(_OUTCOMES)
     else:
         num = pd.to_numeric(series, errors="coerce")

@@ -20,6 +20,7 @@ from sdlrun.control.log import COLUMNS, ControlLog, LogFormatError
 from sdlrun.errors import InputProblems
 from sdlrun.experiment.loader import ConfigError, load_experiment
 from sdlrun.experiment.schema import Experiment
+from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import parse_bools, typed
 from sdlrun.rundir.checks import check_written, read_manifest_checked, read_table
 from sdlrun.rundir.directory import FILES_KEY
@@ -59,7 +60,7 @@ class SimRun:
         """Each trial's timeseries.csv as a :class:`ControlLog`, in trial order (missing or empty ones
         skipped); read once per report."""
         out = []
-        for t in self.metrics["trial"]:
+        for t in self.metrics[METRIC.trial.name]:
             f = find_log(trial_dir(self.path, int(t)))
             if f is not None:
                 try:
@@ -75,7 +76,7 @@ class SimRun:
     def scene_boxes(self) -> list[dict]:
         """The first trial's scene.json boxes ({name, half_m, T_base}), [] without one; a damaged one
         is refused (ReportInputError naming the box and field)."""
-        for t in self.metrics["trial"]:
+        for t in self.metrics[METRIC.trial.name]:
             f = trial_dir(self.path, int(t)) / "scene.json"
             if os.path.lexists(f):
                 return _scene_boxes(f)
@@ -148,13 +149,13 @@ class PairsRun:
         return f if f.is_file() and not f.is_symlink() else None
 
 
-_PAIRS = {"pair": "int", "scene": "str", "estimated": "bool", "detected": "bool", "reason": "str",
-          "corner_error_px": "num", "transfer_error_px": "num", "inliers": "int", "latency_ms": "num"}
+_PAIRS = {"pair": "int", "scene": "str", "estimated": "bool", "detected": "bool", METRIC.reason.name: "str",
+          "corner_error_px": "num", "transfer_error_px": "num", METRIC.inliers.name: "int", "latency_ms": "num"}
 _FRAMES = {"frame": "int", "object_present": "bool", "detected": "bool", "correct": "bool", "pos_error_cm": "num",
-           "rot_error_deg": "num", "latency_ms": "num"}
-_STABILITY = {"point": "int", "M_d_kg": "num", "K_e_N_m": "num", "tau_s": "num", "predicted_stable": "bool",
-              "stable": "bool", "margin": "num", "agree": "bool", "outcome": "str"}
-_PLANNERS = {"trial": "int", "problem": "int", "planner": "str", "solved": "bool", "status": "str",
+           METRIC.rot_error_deg.name: "num", "latency_ms": "num"}
+_STABILITY = {"point": "int", "M_d_kg": "num", "K_e_N_m": "num", "tau_s": "num", METRIC.predicted_stable.name: "bool",
+              "stable": "bool", "margin": "num", "agree": "bool", METRIC.outcome.name: "str"}
+_PLANNERS = {METRIC.trial.name: "int", "problem": "int", METRIC.planner.name: "str", "solved": "bool", "status": "str",
              "time_to_first_solution_s": "num", "planning_time_s": "num", "length_rad": "num", "clearance_m": "num",
              "iterations": "int", "collision_checks": "int"}
 _SWEEP_RUN_DIR = re.compile(r"^points/p\d{3,}$")
@@ -238,10 +239,11 @@ def _check_trial_files(d: Path, problems: list[str]) -> None:
 
 
 def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRun | None:
-    metrics = read_table(path / "metrics.csv", problems, {"trial": "int", "outcome": "outcome"})
+    metrics = read_table(path / "metrics.csv", problems, {METRIC.trial.name: "int",
+                         METRIC.outcome.name: "outcome_value"})
     if metrics is None:
         return None
-    ids = [int(t) for t in metrics["trial"]]
+    ids = [int(t) for t in metrics[METRIC.trial.name]]
     n = m.get("trials")
     if ids != list(range(len(ids))):
         problems.append(f"{path / 'metrics.csv'}: trial ids are not 0..{len(ids) - 1} in order")
@@ -275,7 +277,8 @@ def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRu
                 _check_trial_files(d, problems)
     if len(problems) > before:
         return None
-    timing = read_table(path / "timing.csv", problems, {"trial": "int"}) if (path / "timing.csv").is_file() else None
+    timing = read_table(path / "timing.csv", problems,
+                        {METRIC.trial.name: "int"}) if (path / "timing.csv").is_file() else None
     effort = read_table(path / "effort.csv", problems, {"mode": "str", "effort_N": "num"}) \
         if (path / "effort.csv").is_file() else None
     planners = read_table(path / "planners.csv", problems, _PLANNERS, unit_columns_numeric=False) \

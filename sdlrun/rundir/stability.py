@@ -20,8 +20,8 @@ from sdlrun.metrics.table import parse_bools
 
 __all__ = ["COLUMNS", "agreement", "stability_row"]
 
-COLUMNS = ("point", "M_d_kg", "K_e_N_m", "tau_s", "latency_s", "predicted_stable", "stable", "margin",
-           "spectral_radius", "critical_stiffness_N_m", "agree", "outcome", "run_dir")
+COLUMNS = ("point", "M_d_kg", "K_e_N_m", "tau_s", "latency_s", METRIC.predicted_stable.name, "stable", "margin",
+           "spectral_radius", METRIC.critical_stiffness_N_m.name, "agree", METRIC.outcome.name, "run_dir")
 
 
 def stability_row(index: int, exp, metrics: pd.DataFrame, run_dir: str) -> dict:
@@ -41,10 +41,10 @@ def stability_row(index: int, exp, metrics: pd.DataFrame, run_dir: str) -> dict:
     return {
         "point": index, "M_d_kg": float(g.M[axis]), "K_e_N_m": exp.contact.stiffness_N_m,
         "tau_s": ft_sensor_spec(exp).latency_s, "latency_s": exp.controller.latency_s,
-        "predicted_stable": predicted, "stable": stable, "margin": col(METRIC.stability_margin.name),
+        METRIC.predicted_stable.name: predicted, "stable": stable, "margin": col(METRIC.stability_margin.name),
         "spectral_radius": col(METRIC.stability_spectral_radius.name),
-        "critical_stiffness_N_m": col(METRIC.critical_stiffness_N_m.name), "agree": predicted == stable,
-        "outcome": "; ".join(sorted(set(map(str, metrics["outcome"])))) if len(metrics) else "",
+        METRIC.critical_stiffness_N_m.name: col(METRIC.critical_stiffness_N_m.name), "agree": predicted == stable,
+        METRIC.outcome.name: "; ".join(sorted(set(map(str, metrics[METRIC.outcome.name])))) if len(metrics) else "",
         "run_dir": run_dir,
     }
 

@@ -21,7 +21,7 @@ import pandas as pd
 from sdlrun.choices import Outcome
 from sdlrun.core.numbers import fmt, fmt_pm
 from sdlrun.core.stats import describe, wilson_interval
-from sdlrun.metrics import lookup
+from sdlrun.metrics import METRIC, lookup
 from sdlrun.metrics.definitions import CONSOLE, VERBOSE
 from sdlrun.metrics.table import numeric as _numeric
 
@@ -39,7 +39,7 @@ def run_summary_frame(metrics: pd.DataFrame) -> pd.DataFrame:
     numeric metric (unit, mean, std, n, p95)."""
     n = int(len(metrics))
     rows = [{"name": f"outcome_{k}", "unit": "trials", "n": n, "count": int(v)}
-            for k, v in metrics["outcome"].value_counts().sort_index().items()]
+            for k, v in metrics[METRIC.outcome.name].value_counts().sort_index().items()]
     for col in metrics.columns:
         s = _numeric(col, metrics[col])
         if s is not None:
@@ -61,14 +61,14 @@ class RunSummary:
     @property
     def failed_runs(self) -> int:
         """Trials whose software failed (outcome ``error``); other outcomes are results."""
-        return int((self.metrics["outcome"] == Outcome.ERROR).sum()) if len(self.metrics) else 0
+        return int((self.metrics[METRIC.outcome.name] == Outcome.ERROR).sum()) if len(self.metrics) else 0
 
     def outcomes(self) -> dict[str, int]:
-        return {str(k): int(v) for k, v in self.metrics["outcome"].value_counts().sort_index().items()}
+        return {str(k): int(v) for k, v in self.metrics[METRIC.outcome.name].value_counts().sort_index().items()}
 
     def completion(self) -> dict:
         """{completed, trials, pct, wilson95_pct: [low, high]} (module docstring)."""
-        k = int(sum(Outcome(o).completed for o in self.metrics["outcome"]))
+        k = int(sum(Outcome(o).completed for o in self.metrics[METRIC.outcome.name]))
         n = int(len(self.metrics))
         lo, hi = wilson_interval(k, n) if n else (math.nan, math.nan)
         return {"completed": k, "trials": n, "pct": 100.0 * k / n if n else math.nan,

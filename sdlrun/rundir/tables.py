@@ -9,19 +9,20 @@ from pathlib import Path
 
 import pandas as pd
 
+from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import metrics_frame
 from sdlrun.rundir.directory import write_csv_atomic
 from sdlrun.rundir.summary import run_summary_frame
-from sdlrun.rundir.trials import TrialResult
+from sdlrun.rundir.trials import PLANS_KEY, TrialResult
 
 __all__ = ["run_warnings", "timing_row", "write_run_tables"]
 
 
 def timing_row(r: TrialResult) -> dict:
     """The wall-clock figures of a trial (timing.csv): scalar timings, and the first plan's."""
-    row = {"trial": r.trial, "seed": r.seed}
+    row = {METRIC.trial.name: r.trial, METRIC.seed.name: r.seed}
     row.update({k: v for k, v in r.timing.items() if isinstance(v, (int, float))})
-    plans = r.timing.get("plans") or []
+    plans = r.timing.get(PLANS_KEY) or []
     if plans:
         row["time_to_first_solution_s"] = plans[0]["time_to_first_solution_s"]
         row["planning_time_s"] = sum(p["planning_time_s"] for p in plans)

@@ -16,10 +16,12 @@ from sdlrun.metrics.table import parse_list
 from sdlrun.rundir.directory import FILES_KEY, write_atomic, written_sizes
 from sdlrun.rundir.safe_files import is_regular_file
 
-__all__ = ["RESULT_FILE", "TrialResult", "fresh_trial_dir", "load_result", "store_packed", "trial_dir",
+__all__ = ["PLANS_KEY", "RESULT_FILE", "TrialResult", "fresh_trial_dir", "load_result", "store_packed", "trial_dir",
            "write_result"]
 
 RESULT_FILE = "result.json"
+#: the entry of a record's ``timing`` that holds the statistics of each of its plans (a list)
+PLANS_KEY = "plans"
 
 
 @dataclass
@@ -35,7 +37,8 @@ class TrialResult:
     timing: dict = field(default_factory=dict)
 
     def row(self) -> dict:
-        return {"trial": self.trial, "seed": self.seed, "outcome": self.outcome, "reason": self.reason, **self.metrics}
+        return {METRIC.trial.name: self.trial, METRIC.seed.name: self.seed, METRIC.outcome.name: self.outcome,
+                METRIC.reason.name: self.reason, **self.metrics}
 
     @property
     def warnings(self) -> list[str]:
@@ -98,7 +101,7 @@ def load_result(run_path: Path, trial: int) -> TrialResult | None:
         return None
     timing = d.pop("timing", {})
     d.pop(FILES_KEY, None)
-    keys = ("trial", "seed", "outcome", "reason")
+    keys = (METRIC.trial.name, METRIC.seed.name, METRIC.outcome.name, METRIC.reason.name)
     if not all(k in d for k in keys):
         return None
     base = [d.pop(k) for k in keys]

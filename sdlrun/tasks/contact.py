@@ -34,6 +34,7 @@ from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.control import control_settings
 from sdlrun.experiment.settings.dynamics import contact_loop, force_profile, ft_sensor_spec
 from sdlrun.experiment.settings.sim import surface_spec, world_spec
+from sdlrun.metrics import METRIC
 from sdlrun.robot.model import ArmModel
 from sdlrun.rundir.trials import TrialResult
 from sdlrun.sim.engines import open_world
@@ -124,7 +125,7 @@ def run_contact_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, p
     write_log(trial_dir / "timeseries.csv", log, exp.output.timeseries_format)
     metrics = _metrics(exp, log, f_engine, geo, m_a, arm.distal_mass_kg, outcome, forces)
     metrics.update(pulse_draws(exp, forces))
-    metrics["steps"] = len(log)
+    metrics[METRIC.steps.name] = len(log)
     if plots and len(log) > 1:
         from sdlrun.figures.trial_plots import contact_plot, force_plot
 
@@ -160,10 +161,10 @@ def _metrics(exp: Experiment, log: ControlLog, f_engine: np.ndarray, geo, m_a: f
         "contact_force_closed_form_N": closed,
         "contact_settled": settled,
         "contact_stable": outcome is not Outcome.UNSTABLE and settled,
-        "predicted_stable": verdict.stable,
+        METRIC.predicted_stable.name: verdict.stable,
         "stability_margin": verdict.margin,
         "stability_spectral_radius": verdict.spectral_radius,
-        "critical_stiffness_N_m": verdict.critical_stiffness_N_m,
+        METRIC.critical_stiffness_N_m.name: verdict.critical_stiffness_N_m,
         "arm_mass_normal_kg": m_a,
         "sensor_mass_kg": m_s,
     }

@@ -63,7 +63,8 @@ GIVE_UP_S = 0.5
 #: the controllers compared, in the order they run: the configured admittance, the compliant
 #: baselines (free drive, a high-damping admittance) and the stiff position servo (a bound)
 MODES = ("admittance", *(b.value for b in EffortBaseline))
-EFFORT_COLUMNS = ("mode", "hand", "hand_stiffness_N_m", "hand_damping_Ns_m", "outcome", "reached", "extrapolated",
+EFFORT_COLUMNS = ("mode", "hand", "hand_stiffness_N_m", "hand_damping_Ns_m", METRIC.outcome.name, "reached",
+                  "extrapolated",
                   "distance_m", "duration_s", "work_J", "effort_N", "mean_force_N", "peak_force_N", "stiffness_N_m",
                   "hand_oscillates", "hand_oscillation")
 
@@ -200,7 +201,7 @@ def pull(exp: Experiment, mode: str, seed: int, hand: int = 0) -> tuple[dict, Co
             log = res.log
     x_u, F_u = (log.x - x0) @ u, log.f_ext @ u
     why = hand_oscillation(log.t_s, log.f_ext, u, exp)
-    row = {**ident, "outcome": res.outcome, "distance_m": float(x_u.max()) if len(log) else 0.0,
+    row = {**ident, METRIC.outcome.name: res.outcome, "distance_m": float(x_u.max()) if len(log) else 0.0,
            "duration_s": len(log) / exp.controller.rate_hz,
            "mean_force_N": float(np.mean(F_u)) if len(log) else float("nan"),
            "peak_force_N": float(np.linalg.norm(log.f_ext, axis=1).max()) if len(log) else 0.0,

@@ -22,6 +22,7 @@ from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.control import control_settings
 from sdlrun.experiment.settings.dynamics import force_profile, metric_settings
 from sdlrun.experiment.settings.sim import world_spec
+from sdlrun.metrics import METRIC
 from sdlrun.robot.model import ArmModel
 from sdlrun.rundir.trials import TrialResult
 from sdlrun.sim.engines import open_world
@@ -53,7 +54,7 @@ def write_hold_outputs(exp: Experiment, log: ControlLog, trial_dir: Path, plots:
     write_log(trial_dir / "timeseries.csv", log, exp.output.timeseries_format)
     metrics, dev, model = deviation_metrics(log, gains)
     metrics.update(log_interaction_metrics(log, gains, metric_settings(exp)).row())
-    metrics["steps"] = len(log)
+    metrics[METRIC.steps.name] = len(log)
     if plots and len(log) > 1:
         from sdlrun.figures.trial_plots import displacement_plot, force_plot
 
@@ -76,7 +77,7 @@ def run_hold_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plot
         res = executor.run(reference, force_profile(exp, seed), exp.sim.max_duration_s)
     t_exec = time.perf_counter() - t0 - t_build
     metrics = write_hold_outputs(exp, res.log, trial_dir, plots)
-    metrics["steps"] = res.steps
+    metrics[METRIC.steps.name] = res.steps
     sim_s = res.steps / settings.rate_hz
     timing = {"build_s": t_build, "execute_s": t_exec, "real_time_factor": sim_s / t_exec if t_exec > 0 else None}
     return TrialResult(trial, seed, Outcome(str(res.outcome)), res.reason, metrics, timing)

@@ -17,6 +17,7 @@ from sdlrun.core.analysis.metrics import (
     model_prediction,
 )
 from sdlrun.core.detection_metrics import detection_summary
+from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import parse_bools
 
 __all__ = ["frames_summary", "interaction_span", "log_interaction_metrics", "log_model_metrics"]
@@ -56,7 +57,7 @@ def frames_summary(frames) -> dict:
     some frames have no true pose, ``judged``)."""
     judged = _bools(frames["judged"]) if "judged" in frames else None
     return detection_summary(_bools(frames["object_present"]), _bools(frames["detected"]), _bools(frames["correct"]),
-                             _floats(frames["pos_error_cm"]), _floats(frames["rot_error_deg"]),
+                             _floats(frames["pos_error_cm"]), _floats(frames[METRIC.rot_error_deg.name]),
                              _floats(frames["latency_ms"]), judged)
 
 

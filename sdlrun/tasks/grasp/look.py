@@ -30,6 +30,7 @@ from sdlrun.core.geometry.grasp import book_from_cover
 from sdlrun.core.motion.trajectory import HoldPose
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.sim import camera_spec
+from sdlrun.metrics import METRIC
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.robot.model import ArmModel
 from sdlrun.sim.cover import T_W_cover
@@ -146,8 +147,8 @@ def observe(ctx: LookContext, scene) -> tuple[Observation | None, LookRecord, st
                 reasons.append(f"look {k + 1}: {why}")
                 continue
         det, frame, T_B_cam = _look(ctx, scene, record)
-        record.vision = {"found": det.found, "reason": det.reason, "inliers": det.inliers, "look": k + 1,
-                         "T_base_cam": T_B_cam.tolist(), "T_base_cover_true": truth.tolist(),
+        record.vision = {"found": det.found, METRIC.reason.name: det.reason, METRIC.inliers.name: det.inliers,
+                         "look": k + 1, "T_base_cam": T_B_cam.tolist(), "T_base_cover_true": truth.tolist(),
                          "timings_ms": det.timings_ms, "failed_looks": list(reasons)}
         record.inliers = det.inliers
         if not det.found:

@@ -15,6 +15,7 @@ import numpy as np
 from sdlrun.control.log import INTERACTION_PHASES, ControlLog
 from sdlrun.core.analysis.metrics import MetricSettings, deviation_extent
 from sdlrun.core.dynamics.model import predict_deviation
+from sdlrun.metrics import METRIC
 from sdlrun.rundir.directory import write_array_csv_atomic, write_atomic
 from sdlrun.tasks.common import write_log
 from sdlrun.tasks.grasp.record import GraspFiles, GraspRecord
@@ -29,7 +30,7 @@ def plan_metrics(plans, timings=()) -> dict:
         return {}
     first = plans[0]
     out = {
-        "planner": first.planner,
+        METRIC.planner.name: first.planner,
         "plan_solved": first.solved,
         "path_length_rad": first.length_rad,
         "path_length_first_rad": first.length_first_rad,
@@ -40,7 +41,7 @@ def plan_metrics(plans, timings=()) -> dict:
         "plan_collision_checks": first.collision_checks,
         "plan_hit_time_limit": any(p.hit_time_limit for p in plans),
         "path_clearance_m": first.clearance_m,
-        "plans": len(plans),
+        METRIC.plans.name: len(plans),
         "plan_attempts": sum(p.attempts for p in plans),
     }
     if timings:
@@ -87,7 +88,7 @@ def write_grasp_outputs(trial_dir: Path, record: GraspRecord, files: GraspFiles,
     dev = log.deviation
     m.update(deviation_extent(dev, log.in_phases(INTERACTION_PHASES)).row())
     m.update(log_interaction_metrics(log, gains, metric_settings).row())
-    m["steps"] = len(log)
+    m[METRIC.steps.name] = len(log)
     if plots and len(log) > 1:
         from sdlrun.figures.trial_plots import displacement_plot, force_plot, path3d_plot
 

@@ -40,7 +40,7 @@ from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.planning.ik import solve_ik
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.robot.model import ArmModel
-from sdlrun.rundir.trials import TrialResult
+from sdlrun.rundir.trials import PLANS_KEY, TrialResult
 from sdlrun.sim.cover import cover_template
 from sdlrun.sim.distractors import add_static_box, place_distractors
 from sdlrun.sim.engines import open_collision_scene, open_world
@@ -381,7 +381,7 @@ def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plo
     metrics = write_grasp_outputs(trial_dir, tr.record, tr.files, tr.settings.gains, exp.output.timeseries_format,
                                   plots, metric_settings(exp), targets, exp.output.camera_frames)
     if tr.files.plans:  # every plan's record (wall clock and counts): planner.log, timing.csv
-        tr.timing["plans"] = [{"plan": i, **p.row()} for i, p in enumerate(tr.files.plans)]
+        tr.timing[PLANS_KEY] = [{"plan": i, **p.row()} for i, p in enumerate(tr.files.plans)]
     tr.timing["write_s"] = time.perf_counter() - t_write
     tr.timing["trial_wall_s"] = time.perf_counter() - t0
     return TrialResult(trial, seed, outcome, reason, metrics, tr.timing)

@@ -32,6 +32,7 @@ from sdlrun.core.geometry.planar_pose import apply_h
 from sdlrun.errors import InputProblems
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.vision import pair_settings
+from sdlrun.metrics import METRIC
 from sdlrun.rundir.directory import RunDir, write_atomic, write_csv_atomic
 from sdlrun.rundir.input_paths import confined_file
 from sdlrun.vision.features import Template
@@ -39,8 +40,8 @@ from sdlrun.vision.pairs import PairMatcher
 
 __all__ = ["PAIR_COLUMNS", "PairsInputError", "read_pairs", "run_pairs_eval"]
 
-PAIR_COLUMNS = ("pair", "template", "scene", "estimated", "gates", "detected", "reason", "corner_error_px",
-                "transfer_error_px", "inliers", "scale", "latency_ms", "template_ms")
+PAIR_COLUMNS = ("pair", "template", "scene", "estimated", "gates", "detected", METRIC.reason.name, "corner_error_px",
+                "transfer_error_px", METRIC.inliers.name, "scale", "latency_ms", "template_ms")
 class PairsInputError(InputProblems):
     """A pairs directory whose pairs.csv or files cannot be used."""
 
@@ -197,8 +198,8 @@ def evaluate_pairs(exp: Experiment, pairs: list[Pair], root: Path, overlay_dir: 
             msg = str(e).strip().splitlines()[-1][:200] if str(e).strip() else "cv2.error"
             rows.append({"pair": i, "template": os.path.relpath(p.template, root.resolve()),
                          "scene": os.path.relpath(p.scene, root.resolve()), "estimated": False,
-                         "gates": f"opencv error: {msg}", "detected": False, "reason": f"opencv error: {msg}",
-                         "corner_error_px": corner, "transfer_error_px": transfer, "inliers": 0,
+                         "gates": f"opencv error: {msg}", "detected": False, METRIC.reason.name: f"opencv error: {msg}",
+                         "corner_error_px": corner, "transfer_error_px": transfer, METRIC.inliers.name: 0,
                          "scale": float("nan"), "latency_ms": float("nan"), "template_ms": float("nan")})
             continue
         if hres.estimated:  # the estimator is scored whatever the gates said
@@ -208,8 +209,9 @@ def evaluate_pairs(exp: Experiment, pairs: list[Pair], root: Path, overlay_dir: 
                 transfer = float(np.linalg.norm(apply_h(hres.H, p.points[:, :2]) - p.points[:, 2:], axis=1).mean())
         rows.append({"pair": i, "template": os.path.relpath(p.template, root.resolve()),
                      "scene": os.path.relpath(p.scene, root.resolve()), "estimated": hres.estimated,
-                     "gates": hres.reason if hres.estimated else "n/a", "detected": hres.ok, "reason": hres.reason,
-                     "corner_error_px": corner, "transfer_error_px": transfer, "inliers": hres.inliers,
+                     "gates": hres.reason if hres.estimated else "n/a", "detected": hres.ok,
+                     METRIC.reason.name: hres.reason,
+                     "corner_error_px": corner, "transfer_error_px": transfer, METRIC.inliers.name: hres.inliers,
                      "scale": scale, "latency_ms": sum(t.values()), "template_ms": template_ms})
         if overlay_dir is not None:
             from sdlrun.vision.overlay import pair_overlay

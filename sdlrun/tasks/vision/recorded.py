@@ -16,6 +16,7 @@ import pandas as pd
 
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.vision import detector_settings
+from sdlrun.metrics import METRIC
 from sdlrun.rundir.directory import RunDir, write_atomic, write_csv_atomic
 from sdlrun.sim.cover import cover_template
 from sdlrun.tasks.vision.rendered import score_detection, stage_timings, summarise
@@ -54,7 +55,7 @@ def evaluate_recorded(exp: Experiment, frames: RecordedSet, overlay_dir: Path | 
         if overlay_dir is not None and (k < v.overlays or failed):
             gt = cover_quad_px(fr.K, T, o.size_m[1], o.size_m[2]) if T is not None and fr.present else None
             r = rows[-1]
-            tag = f"frame {fr.frame}: " + (f"{r['pos_error_cm']:.2f} cm, {r['rot_error_deg']:.1f} deg"
+            tag = f"frame {fr.frame}: " + (f"{r['pos_error_cm']:.2f} cm, {r[METRIC.rot_error_deg.name]:.1f} deg"
                                            if det.found and T is not None else det.reason)
             write_atomic(overlay_dir / f"frame_{fr.frame:04d}.png",
                          overlay_png(fr.rgb, fr.K, det.quad_px, det.T_cam_obj, label=tag, gt_quad_px=gt))

@@ -23,6 +23,7 @@ from sdlrun.errors import InputProblems
 from sdlrun.experiment.schema import Experiment
 from sdlrun.experiment.settings.sim import camera_spec
 from sdlrun.experiment.settings.vision import detector_settings
+from sdlrun.metrics import METRIC
 from sdlrun.rundir.directory import RunDir, write_atomic, write_csv_atomic
 from sdlrun.sim.cover import cover_template
 from sdlrun.sim.engines import open_vision_scene, renderer_engine, renderer_label, rendering_problem
@@ -94,8 +95,9 @@ def score_detection(det: Detection, frame: int, present: bool, truth: np.ndarray
     correct = bool(det.found and present and pos_err <= v.correct_position_cm and rot_err <= v.correct_rotation_deg)
     t = det.timings_ms
     return {"frame": frame, "object_present": present, "detected": det.found, "correct": correct,
-            "pos_error_cm": pos_err, "rot_error_deg": rot_err, "latency_ms": t.get("total", float("nan")),
-            "inliers": det.inliers, "reason": det.reason, "judged": bool(not present or truth is not None)}
+            "pos_error_cm": pos_err, METRIC.rot_error_deg.name: rot_err, "latency_ms": t.get("total", float("nan")),
+            METRIC.inliers.name: det.inliers, METRIC.reason.name: det.reason,
+            "judged": bool(not present or truth is not None)}
 
 
 def stage_timings(det: Detection) -> dict:
@@ -133,7 +135,8 @@ def evaluate_frames(exp: Experiment, frames: int, overlay_dir: Path | None = Non
         if overlay_dir is not None and (sf.frame < v.overlays or problem):
             problems += problem and sf.frame >= v.overlays
             tag = f"frame {sf.frame}{' (occluded)' if sf.occluded else ''}: " + (
-                f"{row['pos_error_cm']:.2f} cm, {row['rot_error_deg']:.1f} deg" if det.found and sf.present else
+                f"{row['pos_error_cm']:.2f} cm, {row[METRIC.rot_error_deg.name]:.1f} deg"
+                if det.found and sf.present else
                 (("FALSE DETECTION on a negative" if det.found else "negative: nothing found") if not sf.present
                  else f"missed: {det.reason}"))
             gt = cover_quad_px(fr.K, sf.T_cam_cover, o.size_m[1], o.size_m[2]) if sf.present else None
