@@ -45,7 +45,7 @@ def test_paper_gains_match_closed_form(paper):
     m, dev, model = deviation_metrics(res.log, exp.controller.admittance.gains())
     peak = np.abs(model[:, 1]).max()
     assert peak == pytest.approx(0.1192, abs=0.001)  # ramped 12 N, 2 s
-    assert m["model_rmse_pct_of_peak"] <= 5.0
+    assert m.model.model_rmse_pct_of_peak <= 5.0
     assert np.abs(dev[:, 1]).max() == pytest.approx(peak, rel=0.05)
     t = res.log.t_s
     release = 2.5
@@ -76,7 +76,7 @@ def test_underdamped_overshoot_and_period():
     g = exp.controller.admittance.gains()
     assert g.damping_ratio[0] == pytest.approx(0.2)
     m, dev, model = deviation_metrics(res.log, g)
-    assert m["model_rmse_pct_of_peak"] <= 5.0
+    assert m.model.model_rmse_pct_of_peak <= 5.0
     t, x, xm = res.log.t_s, dev[:, 0], model[:, 0]
     static = 10.0 / 200.0
     during = (t > 0.5) & (t < 2.0)

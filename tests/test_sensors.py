@@ -125,7 +125,7 @@ def test_noisiest_sensor_still_matches_the_closed_form_within_5pct():
             HoldPose(p0, R0), force_profile(exp), exp.sim.max_duration_s)
     assert res.outcome == "ok"
     m, dev, model = deviation_metrics(res.log, exp.controller.admittance.gains())
-    assert m["model_rmse_pct_of_peak"] <= 5.0
+    assert m.model.model_rmse_pct_of_peak <= 5.0
     assert 0.1 < np.std(res.log.f_meas[res.log.t_s < 0.4, 0]) < 1.75  # noisy, and low-passed
 
 

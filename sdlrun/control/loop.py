@@ -110,6 +110,41 @@ class ExecutionResult:
 WALL_CHECK_STEPS = 250
 
 
+class _SegmentChecks:
+    """What ends a segment after a period's command, in this order: a non-finite τ (``error``), the
+    measured force past ``stop_N`` and the torque limit saturated for longer than
+    ``limit_violation_s`` (``protective_stop``, naming what the arm touches), the stability guard
+    (``unstable``), the trial's wall-clock guard (``error``, looked at every WALL_CHECK_STEPS)."""
+
+    __slots__ = ("ex", "stop_N", "stop2", "where", "guard", "over_limit", "max_over")
+
+    def __init__(self, ex: AdmittanceExecutor, stop_N: float, phase: Phase, guard: OscillationGuard | None):
+        self.ex, self.stop_N, self.stop2, self.guard = ex, stop_N, stop_N**2, guard
+        self.where = phase.name.lower()  # the segment's phase, in the reasons
+        self.over_limit, self.max_over = 0, int(round(ex.s.limit_violation_s * ex.s.rate_hz))
+
+    def after(self, k: int, t_abs: float, tau: np.ndarray, f_meas: np.ndarray, sat: bool
+              ) -> tuple[SegmentOutcome, str, int] | None:
+        """(outcome, reason, periods done) when period k ends the segment, else None."""
+        if not math.isfinite(tau.sum()):  # NaN in q or q̇ reaches τ through M(q) and h
+            return SegmentOutcome.ERROR, f"non-finite state or torque at t = {t_abs:.3f} s", k
+        where = self.where
+        if f_meas @ f_meas > self.stop2:
+            return (SegmentOutcome.PROTECTIVE_STOP, f"measured force {np.linalg.norm(f_meas):.1f} N > "
+                    f"{self.stop_N:g} N at t = {t_abs:.3f} s ({where}){self.ex._touching()}", k + 1)
+        self.over_limit = self.over_limit + 1 if sat else 0
+        if self.over_limit > self.max_over:
+            return (SegmentOutcome.PROTECTIVE_STOP, f"torque limit saturated for more than "
+                    f"{self.ex.s.limit_violation_s:g} s at t = {t_abs:.3f} s ({where}){self.ex._touching()}", k + 1)
+        if self.guard is not None:
+            why = self.guard.update(t_abs, f_meas)
+            if why:
+                return SegmentOutcome.UNSTABLE, f"{why} ({where})", k + 1
+        if k % WALL_CHECK_STEPS == 0 and self.ex._past_deadline():
+            return SegmentOutcome.ERROR, self.ex._timeout_reason(t_abs), k + 1
+        return None
+
+
 class AdmittanceExecutor:
     """Runs the loop above on any engine's world (:class:`~sdlrun.sim.protocol.WorldLike`) with an
     :class:`ArmModel` of the same URDF.
@@ -206,56 +241,33 @@ class AdmittanceExecutor:
     def _track(self, reference: Reference, forces: ForceSource | None, n: int, admittance: bool,
                monitor: Monitor | None, phase: Phase, stop_N: float | None) -> ExecutionResult:
         """n logged control periods of one segment (steps 1-5 of the module docstring, then the checks)."""
-        s, T = self.s, self.T
         log = ControlLog.zeros(n, phase)
         zero3 = self._zero3
-        over_limit, max_over = 0, int(round(s.limit_violation_s * s.rate_hz))
-        stop_N = s.protective_stop_N if stop_N is None else stop_N
-        stop2 = stop_N**2
+        checks = _SegmentChecks(self, self.s.protective_stop_N if stop_N is None else stop_N, phase,
+                                self.guard if admittance else None)
         frozen = self.adm.dx_m.copy()
-        guard = self.guard if admittance else None
         wall = getattr(reference, "wall", None)
         if self.guard is not None and not admittance:
             self.guard.reset()  # a frozen segment's contact forces never count as an oscillation
         k0 = self._k
         outcome, reason, k_done = SegmentOutcome.OK, "completed", n
         for k in range(n):
-            t_abs = (k0 + k) * T
+            t_abs = (k0 + k) * self.T
             r, kin, a_c, f_S = self._sense()
             f_meas = self.sensor.update(f_S, kin.R_base_sensor, a_c)
             f_ext = zero3 if forces is None else forces.at(t_abs, kin.p_base_tcp, kin.J_tcp[:3] @ r.qd)
             if admittance:  # the reference's virtual wall pushes on the admittance (sdlrun.core.dynamics.virtual_wall)
-                st = self.adm.step(f_meas if wall is None else f_meas + wall.force(k * T, self.adm.state))
+                st = self.adm.step(f_meas if wall is None else f_meas + wall.force(k * self.T, self.adm.state))
                 dx, dxd = st[:3], st[3:]
             else:
                 dx, dxd = frozen, zero3
-            sample = reference.sample(k * T)
+            sample = reference.sample(k * self.T)
             tau, sat, x_cmd = self._command(kin, r.qd, sample, dx, dxd)
             log.record(k, t_s=t_abs, x=kin.p_base_tcp, x_d=sample[0], x_cmd=x_cmd, f_ext=f_ext, f_meas=f_meas,
                        q=r.q, qd=r.qd, tau=tau, dx_adm=dx)
-            if not math.isfinite(tau.sum()):  # NaN in q or q̇ reaches τ through M(q) and h
-                outcome, reason, k_done = SegmentOutcome.ERROR, f"non-finite state or torque at t = {t_abs:.3f} s", k
-                break
-            if f_meas @ f_meas > stop2:
-                outcome = SegmentOutcome.PROTECTIVE_STOP
-                reason = (f"measured force {np.linalg.norm(f_meas):.1f} N > {stop_N:g} N at t = {t_abs:.3f} s "
-                          f"({phase.name.lower()}){self._touching()}")
-                k_done = k + 1
-                break
-            over_limit = over_limit + 1 if sat else 0
-            if over_limit > max_over:
-                outcome = SegmentOutcome.PROTECTIVE_STOP
-                reason = (f"torque limit saturated for more than {s.limit_violation_s:g} s at t = {t_abs:.3f} s "
-                          f"({phase.name.lower()}){self._touching()}")
-                k_done = k + 1
-                break
-            if guard is not None:
-                why = guard.update(t_abs, f_meas)
-                if why:
-                    outcome, reason, k_done = SegmentOutcome.UNSTABLE, f"{why} ({phase.name.lower()})", k + 1
-                    break
-            if k % WALL_CHECK_STEPS == 0 and self._past_deadline():
-                outcome, reason, k_done = SegmentOutcome.ERROR, self._timeout_reason(t_abs), k + 1
+            stop = checks.after(k, t_abs, tau, f_meas, sat)
+            if stop is not None:
+                outcome, reason, k_done = stop
                 break
             push = f_ext is not zero3 and f_ext.any()
             self._actuate(tau, kin.R_base_tcp.T @ f_ext if push else None)  # applied in the TCP link frame

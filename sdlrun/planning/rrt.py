@@ -137,8 +137,6 @@ def _path_array(path) -> np.ndarray:
 def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: np.ndarray, upper: np.ndarray,
          settings: PlannerSettings, seed: int) -> PlanResult:
     """Plan in this process. Deterministic only if OMPL's RNG has not been used here yet."""
-    from ompl import base as ob
-    from ompl import geometric as og
     from ompl import util as ou
 
     name = PlannerAlgorithm(settings.algorithm)  # an unknown name raises ValueError
@@ -150,6 +148,25 @@ def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: 
         return bad
     ou.setLogLevel(ou.LOG_WARN)
     ou.RNG.setSeed(int(seed) % (2**31 - 1) + 1)
+    si, pdef = _problem(scene, q_start, q_goal, lower, upper, settings)
+    planner = _planner(si, pdef, name, settings)
+    res = PlanResult(PlanStatus.NOT_RUN, "", name)
+    checks0 = scene.checks
+    t0 = time.perf_counter()
+    _solve(planner, pdef, res, settings, t0)
+    _take_solution(si, pdef, res, settings, t0)
+    res.planning_time_s = time.perf_counter() - t0
+    _statistics(si, planner, res, scene.checks - checks0)
+    if len(res.waypoints):
+        _recheck(scene, res, settings)
+    return res
+
+
+def _problem(scene: CollisionScene, q_start, q_goal, lower, upper, settings: PlannerSettings):
+    """OMPL's space information (joint bounds, the scene's validity checker at the settings'
+    resolution) and the problem definition (start, goal, path-length objective)."""
+    from ompl import base as ob
+
     space = ob.RealVectorStateSpace(6)
     bounds = ob.RealVectorBounds(6)
     for i in range(6):
@@ -163,9 +180,14 @@ def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: 
     si.setup()
     pdef = ob.ProblemDefinition(si)
     pdef.setStartAndGoalStates(_state(space, q_start), _state(space, q_goal))
-    objective = ob.PathLengthOptimizationObjective(si)
-    pdef.setOptimizationObjective(objective)
-    star = name in ANYTIME
+    pdef.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+    return si, pdef
+
+
+def _planner(si, pdef, name: PlannerAlgorithm, settings: PlannerSettings):
+    """The OMPL planner of ``name``, its range and goal bias set where it has them, set up."""
+    from ompl import geometric as og
+
     planner = getattr(og, OMPL_PLANNERS[name])(si)
     if hasattr(planner, "setRange"):  # the tree planners; BIT* samples in batches, it has no step
         planner.setRange(settings.range_rad)
@@ -173,11 +195,16 @@ def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: 
         planner.setGoalBias(settings.goal_bias)
     planner.setProblemDefinition(pdef)
     planner.setup()
-    res = PlanResult(PlanStatus.NOT_RUN, "", name)
-    limit, budget, refine = settings.time_limit_s, settings.max_iterations, settings.refine_iterations
-    checks0 = scene.checks
-    t0 = time.perf_counter()
+    return planner
 
+
+def _solve(planner, pdef, res: PlanResult, settings: PlannerSettings, t0: float) -> None:
+    """Run the planner until its iteration budget (or ``refine_iterations`` past an anytime
+    planner's first solution), or the time cap; counts iterations and the first solution in ``res``."""
+    from ompl import base as ob
+
+    star = res.planner in ANYTIME
+    limit, budget, refine = settings.time_limit_s, settings.max_iterations, settings.refine_iterations
     has_cost = hasattr(planner, "bestCost")
 
     def first_cost() -> float:
@@ -202,38 +229,54 @@ def plan(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: 
         return res.iterations >= budget or (first > 0 and res.iterations - first >= refine)
 
     planner.solve(ob.PlannerTerminationCondition(terminate))
+
+
+def _take_solution(si, pdef, res: PlanResult, settings: PlannerSettings, t0: float) -> None:
+    """The solution path into ``res`` (simplified within what is left of the time cap), or why none."""
+    from ompl import base as ob
+    from ompl import geometric as og
+
     if not pdef.hasExactSolution():
         res.status = PlanStatus.TIME_LIMIT if res.hit_time_limit else PlanStatus.NO_SOLUTION
         res.reason = (f"no solution within {settings.time_limit_s:g} s" if res.hit_time_limit else
-                      f"no solution within {budget} iterations")
-    else:
-        path = pdef.getSolutionPath()
-        if not star:
-            res.iterations_to_first_solution = res.iterations
-            res.time_to_first_solution_s = time.perf_counter() - t0
-            res.length_first_rad = float(path.length())
-        res.length_raw_rad = float(path.length())
-        if settings.simplify:  # bounded by what is left of the cap: the cap covers the whole plan
-            og.PathSimplifier(si).simplify(
-                path, ob.PlannerTerminationCondition(lambda: time.perf_counter() - t0 > limit), False)
-        res.waypoints = _path_array(path)
-    res.planning_time_s = time.perf_counter() - t0
+                      f"no solution within {settings.max_iterations} iterations")
+        return
+    path = pdef.getSolutionPath()
+    if res.planner not in ANYTIME:
+        res.iterations_to_first_solution = res.iterations
+        res.time_to_first_solution_s = time.perf_counter() - t0
+        res.length_first_rad = float(path.length())
+    res.length_raw_rad = float(path.length())
+    if settings.simplify:  # bounded by what is left of the cap: the cap covers the whole plan
+        limit = settings.time_limit_s
+        og.PathSimplifier(si).simplify(
+            path, ob.PlannerTerminationCondition(lambda: time.perf_counter() - t0 > limit), False)
+    res.waypoints = _path_array(path)
+
+
+def _statistics(si, planner, res: PlanResult, checks: int) -> None:
+    """Graph size and collision-check figures of a finished search into ``res``."""
+    from ompl import base as ob
+
     data = ob.PlannerData(si)
     planner.getPlannerData(data)
     res.states = int(data.numVertices())
-    res.collision_checks = scene.checks - checks0
+    res.collision_checks = checks
     res.checks_per_s = res.collision_checks / res.planning_time_s if res.planning_time_s > 0 else float("nan")
-    if len(res.waypoints):
-        res.length_rad = float(np.sum(np.linalg.norm(np.diff(res.waypoints, axis=0), axis=1)))
-        with scene.exact():
-            bad = scene.first_invalid(res.waypoints, settings.recheck_resolution_rad)
-        if bad is None:
-            res.status, res.reason = PlanStatus.SOLVED, "solved"
-            res.clearance_m = scene.clearance_m(res.waypoints, CLEARANCE_RESOLUTION_RAD)
-        else:
-            res.status = PlanStatus.RECHECK_FAILED
-            res.reason = f"path failed the {settings.recheck_resolution_rad:g} rad re-check"
-    return res
+
+
+def _recheck(scene: CollisionScene, res: PlanResult, settings: PlannerSettings) -> None:
+    """The returned path's length, its re-check at the obstacles' true size and fine resolution
+    (SOLVED, with its clearance, or RECHECK_FAILED)."""
+    res.length_rad = float(np.sum(np.linalg.norm(np.diff(res.waypoints, axis=0), axis=1)))
+    with scene.exact():
+        bad = scene.first_invalid(res.waypoints, settings.recheck_resolution_rad)
+    if bad is None:
+        res.status, res.reason = PlanStatus.SOLVED, "solved"
+        res.clearance_m = scene.clearance_m(res.waypoints, CLEARANCE_RESOLUTION_RAD)
+    else:
+        res.status = PlanStatus.RECHECK_FAILED
+        res.reason = f"path failed the {settings.recheck_resolution_rad:g} rad re-check"
 
 
 def _endpoint_problem(scene: CollisionScene, q_start, q_goal, lower, upper, name: str) -> PlanResult | None:

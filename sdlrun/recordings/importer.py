@@ -125,7 +125,7 @@ def import_recordings(config, overrides: Sequence[str], recordings: Sequence[Pat
     for i, log in enumerate(logs):
         tdir = trial_dir(run.path, i)
         fresh_trial_dir(tdir)
-        metrics = write_hold_outputs(exp, log, tdir, plots)
+        metrics = write_hold_outputs(exp, log, tdir, plots).row()
         outcome, reason = recorded_outcome(log, exp)
         results.append(write_result(TrialResult(i, trial_seed(exp.seed, i), outcome, reason, metrics,
                                                 {"source": provenance[i]["file"]}), tdir))

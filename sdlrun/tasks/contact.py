@@ -13,6 +13,7 @@ loop (:mod:`sdlrun.core.stability.contact_stability`) beside the simulated one (
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +23,7 @@ from sdlrun.control.log import ControlLog, Phase
 from sdlrun.control.loop import AdmittanceExecutor, SegmentOutcome
 from sdlrun.core.analysis.oscillation import BounceGuard
 from sdlrun.core.dynamics.contact import (
+    ContactMetrics,
     closed_form_contact_force_N,
     contact_geometry,
     contact_metrics,
@@ -57,6 +59,35 @@ def arm_mass_along_kg(arm: ArmModel, q: np.ndarray, n_B: np.ndarray) -> float:
 
 #: bounces during the press that make a contact limit cycle (BounceGuard)
 MAX_BOUNCES = 3
+
+
+@dataclass
+class ContactRecord:
+    """The metrics row of a contact trial, in ``metrics.csv`` order: the contact metrics, their
+    closed form, the simulated verdict (settled; stable: settled and no ``unstable`` outcome) beside
+    the analytic one of the sampled loop, the masses the loop model used, the per-trial pulse draws,
+    the control periods run. Each field is a metric of :mod:`sdlrun.metrics.definitions`."""
+
+    contact: ContactMetrics
+    contact_force_closed_form_N: float
+    contact_settled: bool
+    contact_stable: bool
+    predicted_stable: bool
+    stability_margin: float
+    stability_spectral_radius: float
+    critical_stiffness_N_m: float
+    arm_mass_normal_kg: float
+    sensor_mass_kg: float
+    pulse_draws: dict = field(default_factory=dict)  # force<i>_magnitude_N, ... (randomised pulses)
+    steps: int = 0
+
+    def row(self) -> dict:
+        out = self.contact.row()
+        out.update({f.name: getattr(self, f.name) for f in fields(self)
+                    if f.name not in ("contact", "pulse_draws", "steps")})
+        out.update(self.pulse_draws)
+        out[METRIC.steps.name] = self.steps
+        return out
 
 
 class _ContactMonitor:
@@ -95,54 +126,64 @@ def run_contact_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, p
         t_build = time.perf_counter() - t0
         res = executor.settle(start)
         logs, engine, outcome, reason = [], [], Outcome.OK, "completed"
-        guard_on = exp.controller.stability_guard.enabled
-        bounce = BounceGuard(exp.controller.stability_guard.amplitude_N, exp.metrics.force_threshold_N,
-                             MAX_BOUNCES) if guard_on else None
         if res.outcome is not SegmentOutcome.OK:
             outcome, reason = _FAILED[res.outcome], res.reason
         else:
-            for ref, dur, phase, tie in ((approach, c.approach_s, Phase.APPROACH, None),
-                                         (press, c.press_s, Phase.PRESS, ForcePhase.PRESS),
-                                         (retract, c.retract_s, Phase.RETRACT, ForcePhase.RETRACT)):
-                if tie is not None:
-                    forces.start_phase(tie, executor.t_s)
-                guard = bounce if phase is Phase.PRESS else None
-                monitor = _ContactMonitor(world, geo.normal_B, guard)
-                res = executor.run_segment(ref, forces, dur, monitor=monitor, phase=phase, stop_N=c.stop_N)
-                logs.append(res.log)
-                engine.append(np.asarray(monitor.values[:len(res.log)]))
-                if monitor.unstable:
-                    outcome, reason = Outcome.UNSTABLE, f"{res.reason} ({phase.name.lower()})"
-                    break
-                if res.outcome is not SegmentOutcome.OK:
-                    outcome, reason = _FAILED[res.outcome], res.reason
-                    break
+            segments = ((approach, c.approach_s, Phase.APPROACH, None),
+                        (press, c.press_s, Phase.PRESS, ForcePhase.PRESS),
+                        (retract, c.retract_s, Phase.RETRACT, ForcePhase.RETRACT))
+            res, outcome, reason, logs, engine = _press(exp, executor, world, geo, forces, segments)
         q_contact = res.log.q[-1] if len(res.log) else q0
         m_a = arm_mass_along_kg(arm, q_contact, geo.normal_B)
     t_exec = time.perf_counter() - t0 - t_build
     log = ControlLog.concat(logs) if logs else ControlLog.zeros(0)
     f_engine = np.concatenate(engine) if engine else np.zeros(0)
     write_log(trial_dir / "timeseries.csv", log, exp.output.timeseries_format)
-    metrics = _metrics(exp, log, f_engine, geo, m_a, arm.distal_mass_kg, outcome, forces)
-    metrics.update(pulse_draws(exp, forces))
-    metrics[METRIC.steps.name] = len(log)
+    record = _record(exp, log, f_engine, geo, (m_a, arm.distal_mass_kg), outcome, forces)
+    record.pulse_draws, record.steps = pulse_draws(exp, forces), len(log)
     if plots and len(log) > 1:
         from sdlrun.figures.trial_plots import contact_plot, force_plot
 
         force_plot(log.t_s, log.f_ext, log.f_meas, trial_dir / "force.png", log.phase)
-        contact_plot(log.t_s, log.f_meas @ geo.normal_B, f_engine, metrics["contact_force_closed_form_N"],
+        contact_plot(log.t_s, log.f_meas @ geo.normal_B, f_engine, record.contact_force_closed_form_N,
                      (geo.surface_point_B_m - log.x) @ geo.normal_B + c.probe_radius_m, trial_dir / "contact.png",
                      log.phase)
     sim_s = len(log) / settings.rate_hz
     timing = {"build_s": t_build, "execute_s": t_exec, "real_time_factor": sim_s / t_exec if t_exec > 0 else None}
-    return TrialResult(trial, seed, outcome, reason, metrics, timing)
+    return TrialResult(trial, seed, outcome, reason, record.row(), timing)
 
 
-def _metrics(exp: Experiment, log: ControlLog, f_engine: np.ndarray, geo, m_a: float, m_s: float,
-             outcome: Outcome, forces) -> dict:
-    """The metrics row: the steady window ends at the press's end or at the first push felt after the
-    press started, whichever comes first."""
+def _press(exp: Experiment, executor: AdmittanceExecutor, world: WorldLike, geo, forces, segments):
+    """Run the approach, press and retract segments (reference, duration, phase, the force phase its
+    pulses are tied to) until one ends otherwise than OK: (the last segment's result, outcome,
+    reason, each segment's log, each segment's engine normal force (N)). The bounce guard watches
+    the press when the stability guard is on."""
+    logs, engine = [], []
+    guard_cfg = exp.controller.stability_guard
+    bounce = BounceGuard(guard_cfg.amplitude_N, exp.metrics.force_threshold_N, MAX_BOUNCES) \
+        if guard_cfg.enabled else None
+    res = None
+    for ref, dur, phase, tie in segments:
+        if tie is not None:
+            forces.start_phase(tie, executor.t_s)
+        monitor = _ContactMonitor(world, geo.normal_B, bounce if phase is Phase.PRESS else None)
+        res = executor.run_segment(ref, forces, dur, monitor=monitor, phase=phase, stop_N=exp.contact.stop_N)
+        logs.append(res.log)
+        engine.append(np.asarray(monitor.values[:len(res.log)]))
+        if monitor.unstable:
+            return res, Outcome.UNSTABLE, f"{res.reason} ({phase.name.lower()})", logs, engine
+        if res.outcome is not SegmentOutcome.OK:
+            return res, _FAILED[res.outcome], res.reason, logs, engine
+    return res, Outcome.OK, "completed", logs, engine
+
+
+def _record(exp: Experiment, log: ControlLog, f_engine: np.ndarray, geo, masses_kg: tuple[float, float],
+            outcome: Outcome, forces) -> ContactRecord:
+    """The trial's record; ``masses_kg`` = (the arm's mass along the normal, the mass beyond the
+    sensor). The steady window ends at the press's end or at the first push felt after the press
+    started, whichever comes first."""
     c, m = exp.contact, exp.metrics
+    m_a, m_s = masses_kg
     loop = contact_loop(exp, normal_axis(c.surface), m_a, m_s)
     verdict = analyse(loop)
     closed = closed_form_contact_force_N(loop.K_d, c.stiffness_N_m, c.depth_m)
@@ -156,16 +197,5 @@ def _metrics(exp: Experiment, log: ControlLog, f_engine: np.ndarray, geo, m_a: f
     noise = float(np.abs(np.asarray(ft_sensor_spec(exp).noise_std_N, float) @ geo.normal_B))
     band = settled_band_N(closed, noise)
     settled = bool(cm.contact_force_spread_N <= band)  # nan (no window) is not settled
-    return {
-        **cm.row(),
-        "contact_force_closed_form_N": closed,
-        "contact_settled": settled,
-        "contact_stable": outcome is not Outcome.UNSTABLE and settled,
-        METRIC.predicted_stable.name: verdict.stable,
-        "stability_margin": verdict.margin,
-        "stability_spectral_radius": verdict.spectral_radius,
-        METRIC.critical_stiffness_N_m.name: verdict.critical_stiffness_N_m,
-        "arm_mass_normal_kg": m_a,
-        "sensor_mass_kg": m_s,
-    }
-
+    return ContactRecord(cm, closed, settled, outcome is not Outcome.UNSTABLE and settled, verdict.stable,
+                         verdict.margin, verdict.spectral_radius, verdict.critical_stiffness_N_m, m_a, m_s)

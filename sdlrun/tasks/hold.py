@@ -8,6 +8,7 @@ deviation x − x_d with the configured mass-spring-damper driven by the *logged
 from __future__ import annotations
 
 import time
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +16,7 @@ import numpy as np
 from sdlrun.choices import Outcome
 from sdlrun.control.log import ControlLog
 from sdlrun.control.loop import AdmittanceExecutor
-from sdlrun.core.analysis.metrics import deviation_extent
+from sdlrun.core.analysis.metrics import DeviationExtent, InteractionMetrics, deviation_extent
 from sdlrun.core.dynamics.model import predict_deviation
 from sdlrun.core.motion.trajectory import MinJerkLine
 from sdlrun.experiment.schema import Experiment
@@ -30,37 +31,63 @@ from sdlrun.tasks.common import write_log
 from sdlrun.tasks.scoring import log_interaction_metrics
 
 
-def deviation_metrics(log: ControlLog, gains) -> tuple[dict, np.ndarray, np.ndarray]:
-    """(metrics, deviation x − x_d (n, 3) m, closed-form model deviation (n, 3) m) of a logged run,
-    the model driven by the logged applied force."""
+@dataclass
+class ModelComparison:
+    """The tool's deviation x − x_d beside the closed-form model driven by the logged applied force:
+    the model's peak ‖Δx‖, and the RMS of their difference (cm, and % of the model's peak; nan
+    without a model peak)."""
+
+    model_peak_deviation_cm: float
+    model_rmse_cm: float
+    model_rmse_pct_of_peak: float
+
+
+@dataclass
+class HoldRecord:
+    """The metrics row of a hold trial, in ``metrics.csv`` order: the deviation's extent, the
+    comparison with the closed form, the interaction metrics of Table II, the control periods run.
+    Each field is a metric of :mod:`sdlrun.metrics.definitions` under its name."""
+
+    extent: DeviationExtent
+    model: ModelComparison
+    interaction: InteractionMetrics | None = None
+    steps: int = 0
+
+    def row(self) -> dict:
+        out = {**self.extent.row(), **asdict(self.model)}
+        if self.interaction is not None:
+            out.update(self.interaction.row())
+        out[METRIC.steps.name] = self.steps
+        return out
+
+
+def deviation_metrics(log: ControlLog, gains) -> tuple[HoldRecord, np.ndarray, np.ndarray]:
+    """(the record's deviation fields, deviation x − x_d (n, 3) m, closed-form model deviation (n, 3) m)
+    of a logged run, the model driven by the logged applied force."""
     t = log.t_s
     dev = log.deviation
     model = predict_deviation(gains.M, gains.B, gains.K, t, log.f_ext)
     peak_model = float(np.linalg.norm(model, axis=1).max()) if len(t) else 0.0
     rmse = float(np.sqrt(np.mean(np.sum((dev - model) ** 2, axis=1)))) if len(t) else float("nan")
-    m = {
-        **deviation_extent(dev).row(),
-        "model_peak_deviation_cm": 100 * peak_model,
-        "model_rmse_cm": 100 * rmse,
-        "model_rmse_pct_of_peak": 100 * rmse / peak_model if peak_model > 0 else float("nan"),
-    }
-    return m, dev, model
+    comparison = ModelComparison(100 * peak_model, 100 * rmse,
+                                 100 * rmse / peak_model if peak_model > 0 else float("nan"))
+    return HoldRecord(deviation_extent(dev), comparison), dev, model
 
 
-def write_hold_outputs(exp: Experiment, log: ControlLog, trial_dir: Path, plots: bool) -> dict:
-    """Write a hold log's ``timeseries`` and plots into ``trial_dir``; its metrics row (the deviation
+def write_hold_outputs(exp: Experiment, log: ControlLog, trial_dir: Path, plots: bool) -> HoldRecord:
+    """Write a hold log's ``timeseries`` and plots into ``trial_dir``; its record (the deviation
     against the closed form, Table II). Shared by simulated and imported (recorded) holds."""
     gains = control_settings(exp).gains
     write_log(trial_dir / "timeseries.csv", log, exp.output.timeseries_format)
-    metrics, dev, model = deviation_metrics(log, gains)
-    metrics.update(log_interaction_metrics(log, gains, metric_settings(exp)).row())
-    metrics[METRIC.steps.name] = len(log)
+    record, dev, model = deviation_metrics(log, gains)
+    record.interaction = log_interaction_metrics(log, gains, metric_settings(exp))
+    record.steps = len(log)
     if plots and len(log) > 1:
         from sdlrun.figures.trial_plots import displacement_plot, force_plot
 
         force_plot(log.t_s, log.f_ext, log.f_meas, trial_dir / "force.png", log.phase)
         displacement_plot(log.t_s, dev, model, trial_dir / "displacement.png", log.phase)
-    return metrics
+    return record
 
 
 def run_hold_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plots: bool = True) -> TrialResult:
@@ -76,8 +103,8 @@ def run_hold_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plot
         t_build = time.perf_counter() - t0
         res = executor.run(reference, force_profile(exp, seed), exp.sim.max_duration_s)
     t_exec = time.perf_counter() - t0 - t_build
-    metrics = write_hold_outputs(exp, res.log, trial_dir, plots)
-    metrics[METRIC.steps.name] = res.steps
+    record = write_hold_outputs(exp, res.log, trial_dir, plots)
+    record.steps = res.steps
     sim_s = res.steps / settings.rate_hz
     timing = {"build_s": t_build, "execute_s": t_exec, "real_time_factor": sim_s / t_exec if t_exec > 0 else None}
-    return TrialResult(trial, seed, Outcome(str(res.outcome)), res.reason, metrics, timing)
+    return TrialResult(trial, seed, Outcome(str(res.outcome)), res.reason, record.row(), timing)

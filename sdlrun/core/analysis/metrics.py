@@ -296,6 +296,29 @@ def _rms(r: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.sum(r * r, axis=1)))) if len(r) else NAN
 
 
+@dataclass
+class _Execution:
+    """One logged execution cut to its live span, its deviation and the Savitzky–Golay estimates
+    (base frame, SI units): what each part of :func:`interaction_metrics` reads."""
+
+    t: np.ndarray  # (n,) s
+    x: np.ndarray  # (n, 3) m
+    xd: np.ndarray  # (n, 3) m
+    Fa: np.ndarray  # (n, 3) N, applied
+    Fm: np.ndarray  # (n, 3) N, measured
+    dev: np.ndarray  # (n, 3) m, x − x_d
+    dx_s: np.ndarray  # (n, 3) smoothed deviation
+    dv: np.ndarray  # (n, 3) its velocity
+    da: np.ndarray  # (n, 3) its acceleration
+    dj: np.ndarray  # (n, 3) its jerk
+    Fm_s: np.ndarray  # (n, 3) smoothed measured force at the samples
+    ok: np.ndarray  # (n,) bool: the derivatives are defined (no segment start or jump inside the fit)
+    starts: np.ndarray  # segment starts
+    dt: float  # median sample period (s)
+    onset: float  # s
+    release: float  # s
+
+
 def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: MetricSettings,
                         mask=None, breaks=None, xcmd_m=None) -> InteractionMetrics:
     """The Table II per-trial metrics of one logged execution (:class:`InteractionMetrics`;
@@ -322,64 +345,95 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     out.damping_ratio_design = damping_ratio_from_gains(*(float(u0**2 @ g) for g in (M, B, K)))
     if win is None:
         return out
-    onset, release = win
+    e = _execution(t, x, xd, Fa, Fm, None if breaks is None else np.asarray(breaks, bool)[span], win, s)
+    rest, W = _settling(out, e, s, slow_time_constant_s(*(float(u0**2 @ g) for g in (M, B, K))))
+    Wok = W & e.ok
+    u = force_axis(Fa[W])
+    out.force_tracking_rmse_N = force_tracking_rmse_N(e.Fm_s[Wok], e.dx_s[Wok], e.dv[Wok], e.da[Wok], M, B, K)
+    if xcmd_m is not None:
+        out.tool_tracking_error_mm = 1000 * _rms((x - np.asarray(xcmd_m, float)[span])[W])
+    _identification(out, e, W, u, s)
+    _energy_speed_jerk(out, e, (M, B, K), W, rest, u, s)
+    return out
+
+
+def _execution(t, x, xd, Fa, Fm, breaks, win: tuple[float, float], s: MetricSettings) -> _Execution:
+    """The deviation and its Savitzky–Golay estimates, piecewise between segment starts and jumps."""
     dt = float(np.median(np.diff(t)))
     dev = x - xd
-    starts = piece_starts(xd, None if breaks is None else np.asarray(breaks, bool)[span])
+    starts = piece_starts(xd, breaks)
     (dx_s, dv, da, dj), ok = piecewise_derivatives(dev, dt, s.savgol_window_s, s.savgol_polyorder, (0, 1, 2, 3),
                                                    starts)
-    Fm_at = force_at_samples(Fm)
-    (Fm_s,), _ = piecewise_derivatives(Fm_at, dt, s.savgol_window_s, s.savgol_polyorder, (0,), starts)
-    dnorm = np.linalg.norm(dev, axis=1)
-    out.recovery_time_s = settling_time_after(t, dnorm, release, s.recovery_band, s.band_floor_m)
+    (Fm_s,), _ = piecewise_derivatives(force_at_samples(Fm), dt, s.savgol_window_s, s.savgol_polyorder, (0,),
+                                       starts)
+    return _Execution(t, x, xd, Fa, Fm, dev, dx_s, dv, da, dj, Fm_s, ok, starts, dt, *win)
+
+
+def _settling(out: InteractionMetrics, e: _Execution, s: MetricSettings, tau_c: float
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """Recovery and settling times and the settling band into ``out``; (the at-rest samples, the
+    scoring window W from the onset to the settling, or to the log's end when it never settles).
+    ``tau_c`` is the target's slow time constant (s): σ from stretches of a few correlation times is
+    biased low and corrected with it."""
+    t, ok, release = e.t, e.ok, e.release
+    out.recovery_time_s = settling_time_after(t, np.linalg.norm(e.dev, axis=1), release, s.recovery_band,
+                                              s.band_floor_m)
     # at rest: before the push, less a filter window (whose fits already see the push's start), and the
     # final stretch when it lies after the release (pooled: each about its own mean)
-    rest = ok & (t < onset - s.savgol_window_s)
+    rest = ok & (t < e.onset - s.savgol_window_s)
     # the final stretch: final_window_s, at most the last third of what follows the release (a log that
     # ends soon after the push keeps a stretch that has settled)
     tail_s = min(s.final_window_s, (t[-1] - release) / 3.0)
     tail = ok & (t >= t[-1] - tail_s) & (t > release)
-    # σ from stretches of a few correlation times is biased low: corrected with the target's slow pole
-    tau_c = slow_time_constant_s(*(float(u0**2 @ g) for g in (M, B, K)))
-    sigma = pooled_spread_m([dx_s[rest], dx_s[tail]], dt, tau_c)
-    peak = float(np.nanmax(np.linalg.norm(dx_s[ok], axis=1))) if ok.any() else 0.0
+    sigma = pooled_spread_m([e.dx_s[rest], e.dx_s[tail]], e.dt, tau_c)
+    peak = float(np.nanmax(np.linalg.norm(e.dx_s[ok], axis=1))) if ok.any() else 0.0
     band = max(s.settling_band * peak, s.noise_band_sigmas * sigma, s.band_floor_m)
     out.settling_band_mm = 1000 * band
-    settle = settling_from_final(t, dx_s, ok, release, band, tail_s)
+    settle = settling_from_final(t, e.dx_s, ok, release, band, tail_s)
     out.settling_time_s = settle
     end = release + settle if math.isfinite(settle) else t[-1]
-    W = (t >= onset) & (t <= end + 1e-12)
-    Wok = W & ok
-    u = force_axis(Fa[W])
-    out.force_tracking_rmse_N = force_tracking_rmse_N(Fm_s[Wok], dx_s[Wok], dv[Wok], da[Wok], M, B, K)
-    if xcmd_m is not None:
-        out.tool_tracking_error_mm = 1000 * _rms((x - np.asarray(xcmd_m, float)[span])[W])
-    # identification over the window, on the stretch between reference jumps that holds the onset
-    # (no derivative: core.identify)
-    bounds = np.r_[0, piece_starts(xd), t.size]  # the model holds across a segment change, not across a jump
-    j = int(np.searchsorted(bounds, int(np.argmax(t >= onset)), side="right")) - 1
+    return rest, (t >= e.onset) & (t <= end + 1e-12)
+
+
+def _identification(out: InteractionMetrics, e: _Execution, W: np.ndarray, u: np.ndarray, s: MetricSettings
+                    ) -> None:
+    """M̂, B̂, K̂ over the window, on the stretch between reference jumps that holds the onset (no
+    derivative: :mod:`sdlrun.core.analysis.identify`), and the damping ratio (log decrement where it
+    is defined, else from the fit) into ``out``."""
+    t = e.t
+    bounds = np.r_[0, piece_starts(e.xd), t.size]  # the model holds across a segment change, not across a jump
+    j = int(np.searchsorted(bounds, int(np.argmax(t >= e.onset)), side="right")) - 1
     k = np.arange(t.size)
     P = W & (k >= bounds[j]) & (k < bounds[j + 1])
-    Mi, Bi, Ki = identify_integral(t[P], (Fm @ u)[P], (dev @ u)[P])
+    Mi, Bi, Ki = identify_integral(t[P], (e.Fm @ u)[P], (e.dev @ u)[P])
     out.identified_M_kg, out.identified_B_Ns_m, out.identified_K_N_m = Mi, Bi, Ki
     z_fit = damping_ratio_from_gains(Mi, Bi, Ki)
-    vu = dv @ u
-    z_log = log_decrement_zeta(t[Wok], (dx_s @ u)[Wok], vu[Wok], release, s.band_floor_m)
+    Wok = W & e.ok
+    z_log = log_decrement_zeta(t[Wok], (e.dx_s @ u)[Wok], (e.dv @ u)[Wok], e.release, s.band_floor_m)
     out.damping_ratio_fit = z_fit
     out.damping_ratio, out.damping_ratio_method = (z_log, "log_decrement") if math.isfinite(z_log) \
         else (z_fit, "fit")
-    out.deviation_overshoot_pct = deviation_overshoot_pct((dev @ u)[W], t[W], release)
-    out.energy_dissipated_J = energy_dissipated_J(t[W], np.where(ok[:, None], dv, 0.0)[W], B)
-    (v_x,), _ = piecewise_derivatives(x, dt, s.savgol_window_s, s.savgol_polyorder, (1,), starts)
-    out.force_work_J = force_work_J(t[W], Fa[W], np.where(ok[:, None], v_x, 0.0)[W])
-    v_model = predict_response(M, B, K, t, Fm)[1]  # the target driven by what the controller felt
+    out.deviation_overshoot_pct = deviation_overshoot_pct((e.dev @ u)[W], t[W], e.release)
+
+
+def _energy_speed_jerk(out: InteractionMetrics, e: _Execution, gains_MBK, W: np.ndarray, rest: np.ndarray,
+                       u: np.ndarray, s: MetricSettings) -> None:
+    """Dissipated energy, the push's work, peak speed against the model's (driven by the measured
+    force), and peak jerk with its noise floor before the push, into ``out``."""
+    M, B, K = gains_MBK
+    t, ok = e.t, e.ok
+    Wok = W & ok
+    out.energy_dissipated_J = energy_dissipated_J(t[W], np.where(ok[:, None], e.dv, 0.0)[W], B)
+    (v_x,), _ = piecewise_derivatives(e.x, e.dt, s.savgol_window_s, s.savgol_polyorder, (1,), e.starts)
+    out.force_work_J = force_work_J(t[W], e.Fa[W], np.where(ok[:, None], v_x, 0.0)[W])
+    v_model = predict_response(M, B, K, t, e.Fm)[1]  # the target driven by what the controller felt
+    vu = e.dv @ u
     out.peak_speed_m_s = float(np.max(np.abs(vu[Wok]))) if Wok.any() else NAN
     out.model_peak_speed_m_s = float(np.max(np.abs((v_model @ u)[W])))
     out.velocity_overshoot_pct = velocity_overshoot_pct(out.peak_speed_m_s, out.model_peak_speed_m_s)
-    jn = np.linalg.norm(dj, axis=1)
+    jn = np.linalg.norm(e.dj, axis=1)
     out.peak_jerk_m_s3 = float(np.max(jn[Wok])) if Wok.any() else NAN
     out.jerk_noise_floor_m_s3 = float(np.max(jn[rest])) if rest.sum() > 10 else NAN  # before the push
-    return out
 
 
 def model_prediction(gains, t_s, F_N, settings: MetricSettings) -> ClosedForm | None:
