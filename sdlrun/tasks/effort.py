@@ -34,7 +34,8 @@ listed in the manifest. ``effort.time_limit_s`` is only a safety cap.
 
 from __future__ import annotations
 
-from dataclasses import replace
+import math
+from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 
 import numpy as np
@@ -63,10 +64,43 @@ GIVE_UP_S = 0.5
 #: the controllers compared, in the order they run: the configured admittance, the compliant
 #: baselines (free drive, a high-damping admittance) and the stiff position servo (a bound)
 MODES = ("admittance", *(b.value for b in EffortBaseline))
-EFFORT_COLUMNS = ("mode", "hand", "hand_stiffness_N_m", "hand_damping_Ns_m", METRIC.outcome.name, "reached",
-                  "extrapolated",
-                  "distance_m", "duration_s", "work_J", "effort_N", "mean_force_N", "peak_force_N", "stiffness_N_m",
-                  "hand_oscillates", "hand_oscillation")
+
+
+@dataclass
+class PullEffort:
+    """The effort of one pull, E = W(d)/d (see the module docstring): reached the distance d, or
+    extrapolated from the fitted stiffness k (W = k d²/2) when it did not; J, N, N/m."""
+
+    reached: bool = False
+    extrapolated: bool = False
+    work_J: float = math.nan
+    effort_N: float = math.nan
+    stiffness_N_m: float = math.nan
+
+
+@dataclass
+class EffortPull:
+    """One row of ``effort.csv``: a mode's pull with one hand (fields in column order)."""
+
+    mode: str
+    hand: int
+    hand_stiffness_N_m: float
+    hand_damping_Ns_m: float
+    outcome: str
+    reached: bool
+    extrapolated: bool
+    distance_m: float  # the farthest the tool went along u (m)
+    duration_s: float
+    work_J: float
+    effort_N: float
+    mean_force_N: float  # along u
+    peak_force_N: float  # ‖F‖
+    stiffness_N_m: float
+    hand_oscillates: bool
+    hand_oscillation: str  # why, or ''
+
+
+EFFORT_COLUMNS = tuple(f.name for f in fields(EffortPull))
 
 
 class OperatorHand:
@@ -94,10 +128,10 @@ class OperatorHand:
         return "the hand gave up (saturated)" if self.saturated >= self.give_up else None
 
 
-def effort_from_log(x_u_m: np.ndarray, F_u_N: np.ndarray, d_m: float, F_max_N: float) -> dict:
+def effort_from_log(x_u_m: np.ndarray, F_u_N: np.ndarray, d_m: float, F_max_N: float) -> PullEffort:
     """E = W(d)/d from a pull's displacement and force along u (see the module docstring)."""
     x, F = np.asarray(x_u_m, float), np.asarray(F_u_N, float)
-    out = {"reached": False, "extrapolated": False, "work_J": np.nan, "effort_N": np.nan, "stiffness_N_m": np.nan}
+    out = PullEffort()
     if x.size < 2:
         return out
     free = F < 0.9 * F_max_N
@@ -105,18 +139,17 @@ def effort_from_log(x_u_m: np.ndarray, F_u_N: np.ndarray, d_m: float, F_max_N: f
     use = np.arange(x.size) < first_sat
     use &= F > 0.2 * F_max_N
     if use.sum() >= 3 and float(x[use] @ x[use]) > 0:
-        k = float(F[use] @ x[use] / (x[use] @ x[use]))
-        out["stiffness_N_m"] = k
+        out.stiffness_N_m = float(F[use] @ x[use] / (x[use] @ x[use]))
     hit = np.nonzero(x >= d_m)[0]
     if hit.size:
         j = int(hit[0])
         xs = np.append(x[:j], d_m)
         Fs = np.append(F[:j], F[j - 1] + (F[j] - F[j - 1]) * (d_m - x[j - 1]) / (x[j] - x[j - 1]) if j else F[0])
         w = float(np.trapezoid(Fs, xs))
-        out.update(reached=True, work_J=w, effort_N=w / d_m)
-    elif out["stiffness_N_m"] > 0:
-        w = 0.5 * out["stiffness_N_m"] * d_m**2
-        out.update(extrapolated=True, work_J=float(w), effort_N=float(w / d_m))
+        out.reached, out.work_J, out.effort_N = True, w, w / d_m
+    elif out.stiffness_N_m > 0:
+        w = 0.5 * out.stiffness_N_m * d_m**2
+        out.extrapolated, out.work_J, out.effort_N = True, float(w), float(w / d_m)
     return out
 
 
@@ -168,12 +201,12 @@ def hand_oscillation(t_s: np.ndarray, F_N: np.ndarray, u: np.ndarray, exp: Exper
     return ""
 
 
-def pull(exp: Experiment, mode: str, seed: int, hand: int = 0) -> tuple[dict, ControlLog]:
+def pull(exp: Experiment, mode: str, seed: int, hand: int = 0) -> tuple[EffortPull, ControlLog]:
     """One pull with the controller ``mode`` (one of :data:`MODES`) and hand ``hand`` (index into
     :func:`hands`): its effort.csv row and its log."""
     c = exp.effort
     k_h, b_h = hands(exp)[hand]
-    ident = {"mode": mode, "hand": hand, "hand_stiffness_N_m": k_h, "hand_damping_Ns_m": b_h}
+    ident = (mode, hand, k_h, b_h)
     u = np.asarray(c.direction, float)
     with open_world(world_spec(exp)) as world:
         arm = ArmModel(world.urdf)
@@ -182,10 +215,8 @@ def pull(exp: Experiment, mode: str, seed: int, hand: int = 0) -> tuple[dict, Co
         reference = HoldPose(p0, R0)
         pre = ex.settle(reference)
         if pre.outcome is not SegmentOutcome.OK:
-            row = dict.fromkeys(EFFORT_COLUMNS, float("nan"))
-            row.update(ident, outcome=pre.outcome, reached=False, extrapolated=False, hand_oscillates=False,
-                       hand_oscillation="")
-            return row, pre.log
+            nan = float("nan")
+            return EffortPull(*ident, pre.outcome, False, False, nan, nan, nan, nan, nan, nan, nan, False, ""), pre.log
         x0 = arm.fk(world.read_arm().q)[0]
         operator = OperatorHand(x0, u, c, ex.t_s, exp.controller.rate_hz, k_h, b_h)
         if mode == "stop_and_guide":  # held stiff until the switch, then guided by hand
@@ -201,12 +232,13 @@ def pull(exp: Experiment, mode: str, seed: int, hand: int = 0) -> tuple[dict, Co
             log = res.log
     x_u, F_u = (log.x - x0) @ u, log.f_ext @ u
     why = hand_oscillation(log.t_s, log.f_ext, u, exp)
-    row = {**ident, METRIC.outcome.name: res.outcome, "distance_m": float(x_u.max()) if len(log) else 0.0,
-           "duration_s": len(log) / exp.controller.rate_hz,
-           "mean_force_N": float(np.mean(F_u)) if len(log) else float("nan"),
-           "peak_force_N": float(np.linalg.norm(log.f_ext, axis=1).max()) if len(log) else 0.0,
-           **effort_from_log(x_u, F_u, c.pull_distance_m, c.force_limit_N),
-           "hand_oscillates": bool(why), "hand_oscillation": why}
+    e = effort_from_log(x_u, F_u, c.pull_distance_m, c.force_limit_N)
+    row = EffortPull(*ident, res.outcome, e.reached, e.extrapolated,
+                     distance_m=float(x_u.max()) if len(log) else 0.0, duration_s=len(log) / exp.controller.rate_hz,
+                     work_J=e.work_J, effort_N=e.effort_N,
+                     mean_force_N=float(np.mean(F_u)) if len(log) else float("nan"),
+                     peak_force_N=float(np.linalg.norm(log.f_ext, axis=1).max()) if len(log) else 0.0,
+                     stiffness_N_m=e.stiffness_N_m, hand_oscillates=bool(why), hand_oscillation=why)
     return row, log
 
 
@@ -225,17 +257,17 @@ def run_effort_study(exp: Experiment, out_dir: Path) -> dict:
                 main[mode] = row
             write_log(out_dir / "effort" / (f"{mode}_timeseries.csv" if h == 0 else f"{mode}_hand{h}_timeseries.csv"),
                       log)
-    write_csv_atomic(out_dir / "effort.csv", pd.DataFrame(rows, columns=list(EFFORT_COLUMNS)))
-    e = {m: main[m]["effort_N"] for m in MODES}
+    write_csv_atomic(out_dir / "effort.csv", pd.DataFrame([asdict(r) for r in rows], columns=list(EFFORT_COLUMNS)))
+    e = {m: main[m].effort_N for m in MODES}
     base = str(exp.effort.baseline)
     out = {f"effort_{m}_N": e[m] for m in MODES}
     out["effort_baseline"] = base
     out[METRIC.effort_reduction_pct.name] = reduction_pct(e["admittance"], e[base])
     for m in MODES[1:]:
         out[f"effort_reduction_vs_{m}_pct"] = reduction_pct(e["admittance"], e[m])
-    out["stiff_stiffness_N_m"] = main["stiff"]["stiffness_N_m"]
-    out["stiff_extrapolated"] = bool(main["stiff"]["extrapolated"])
-    out["oscillating_pulls"] = [f"{r['mode']} with hand {r['hand']} ({r['hand_stiffness_N_m']:g} N/m): "
-                                f"{r['hand_oscillation']}" for r in rows if r["hand_oscillates"]]
+    out["stiff_stiffness_N_m"] = main["stiff"].stiffness_N_m
+    out["stiff_extrapolated"] = bool(main["stiff"].extrapolated)
+    out["oscillating_pulls"] = [f"{r.mode} with hand {r.hand} ({r.hand_stiffness_N_m:g} N/m): {r.hand_oscillation}"
+                                for r in rows if r.hand_oscillates]
     return out
 
