@@ -68,7 +68,8 @@ def main() -> None:
     for i, seed, urdf, boxes, q0, q1, lo, hi in problems(exp, args.scenes):
         with BulletCollisionScene(urdf, boxes, exp.planner.collision_margin_m, exp.gripper.stroke_m) as scene:
             for name, s in variants.items():
-                r = plan_with_restarts(scene, q0, q1, lo, hi, s, seed, exp.planner.attempts)
+                r = plan_with_restarts(scene, q0, q1, lower=lo, upper=hi, settings=s, seed=seed,
+                                       attempts=exp.planner.attempts)
                 r.scene = i
                 stats[name].append(r)
     for name, rs in stats.items():

@@ -35,7 +35,7 @@ def main() -> None:
                 exp = load_experiment(ROOT / "configs" / "hold_step.yaml", [
                     f"sensor.profile={profile}", f"controller.latency_s={latency}", f"trials.count={args.trials}",
                     "output.plots=false", "effort.enabled=false", *args.set])
-                m = run_experiment(exp, Path(tmp) / f"{profile}_{latency}").metrics
+                m = run_experiment(exp, out_dir=Path(tmp) / f"{profile}_{latency}").metrics
                 row = {"sensor": str(profile), "actuation_latency_s": latency}
                 for c in COLS:
                     v = pd.to_numeric(m[c], errors="coerce").dropna()

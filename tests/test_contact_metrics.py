@@ -37,7 +37,8 @@ def _signal(noise_N: float, seed: int = 0):
 
 def test_contact_metrics_on_a_decaying_impact_with_noise():
     t, f = _signal(0.01)
-    m = contact_metrics(t, f, f, 0.0, (2.5, 3.0), 5.0, 0.5, 0.02, 3.0, 0.05)
+    m = contact_metrics(t, f, f, approach_start_s=0.0, window=(2.5, 3.0), closed_form_N=5.0, threshold_N=0.5,
+                        band_share=0.02, noise_sigmas=3.0, band_floor_N=0.05)
     assert m.contact_force_N == pytest.approx(5.0, abs=0.005)
     assert m.contact_force_error_pct == pytest.approx(0.0, abs=0.1)
     assert m.peak_impact_force_N == pytest.approx(15.0, abs=0.05)
@@ -51,7 +52,8 @@ def test_contact_metrics_on_a_decaying_impact_with_noise():
 
 def test_contact_metrics_when_the_probe_never_touches():
     t = np.arange(0, 2.0, T)
-    m = contact_metrics(t, np.zeros_like(t), np.zeros_like(t), 0.0, (1.5, 2.0), 5.0, 0.5, 0.02, 3.0, 0.05)
+    m = contact_metrics(t, np.zeros_like(t), np.zeros_like(t), approach_start_s=0.0, window=(1.5, 2.0),
+                        closed_form_N=5.0, threshold_N=0.5, band_share=0.02, noise_sigmas=3.0, band_floor_N=0.05)
     assert m.contact_force_N == 0.0 and m.contact_force_error_pct == pytest.approx(-100.0)
     assert np.isnan(m.peak_impact_force_N) and np.isnan(m.time_to_steady_contact_s)
 

@@ -120,10 +120,11 @@ IK = ik_settings(defaults())
 
 def test_ik_passes_over_solutions_in_collision(arm):
     p, R = arm.fk(Q)
-    free = solve_ik(arm, p, R, Q, IK, np.random.default_rng(0))
+    free = solve_ik(arm, p, R, Q, settings=IK, rng=np.random.default_rng(0))
     assert free.success and np.linalg.norm(free.q - Q) < 1e-6
     # the nearest branch "collides": another branch that reaches the same pose is returned
-    other = solve_ik(arm, p, R, Q, IK, np.random.default_rng(0), collision_free=lambda q: np.linalg.norm(q - Q) > 0.1)
+    other = solve_ik(arm, p, R, Q, settings=IK, rng=np.random.default_rng(0),
+                     collision_free=lambda q: np.linalg.norm(q - Q) > 0.1)
     assert other.success and np.linalg.norm(other.q - Q) > 0.1
     p2, R2 = arm.fk(other.q)
     assert np.linalg.norm(p2 - p) < 1e-4 and np.allclose(R2, R, atol=1e-3)
@@ -131,7 +132,8 @@ def test_ik_passes_over_solutions_in_collision(arm):
 
 def test_ik_with_every_solution_in_collision_says_so(arm):
     p, R = arm.fk(Q)
-    r = solve_ik(arm, p, R, Q, replace(IK, restarts=2), np.random.default_rng(0), collision_free=lambda q: False)
+    r = solve_ik(arm, p, R, Q, settings=replace(IK, restarts=2), rng=np.random.default_rng(0),
+                 collision_free=lambda q: False)
     assert not r.success and r.q is None
     n = int(r.reason.split()[1])
     assert r.reason == f"all {n} IK solutions in collision" and n >= 8

@@ -95,9 +95,9 @@ def test_ik_picks_the_branch_nearest_the_current_configuration(world_arm):
     _, arm = world_arm
     q0 = np.array([0.3, -1.7, 1.8, -1.7, -1.5, 0.4])
     p, R = arm.fk(q0 + 0.02, "tcp")
-    r = solve_ik(arm, p, R, q0, ik_settings(defaults()), np.random.default_rng(0), "tcp")
+    r = solve_ik(arm, p, R, q0, settings=ik_settings(defaults()), rng=np.random.default_rng(0), frame="tcp")
     assert r.success and r.method == "closed_form" and r.iterations == 0
     assert np.allclose(r.q, q0 + 0.02, atol=1e-8)  # the same branch, not another of the eight
-    far = solve_ik(arm, np.array([3.0, 0.0, 0.2]), np.eye(3), q0, ik_settings(defaults()),
-                   np.random.default_rng(0), "tcp")
+    far = solve_ik(arm, np.array([3.0, 0.0, 0.2]), np.eye(3), q0, settings=ik_settings(defaults()),
+                   rng=np.random.default_rng(0), frame="tcp")
     assert not far.success and far.reason.startswith("no IK solution")

@@ -38,7 +38,7 @@ def test_ik_reaches_reachable_poses_within_1mm_and_half_degree(arm):
     for _ in range(8):
         q_true = Q_HOME + rng.uniform(-0.7, 0.7, 6)
         p, R = arm.fk(q_true)
-        r = solve_ik(arm, p, R, Q_HOME, IK, rng)
+        r = solve_ik(arm, p, R, Q_HOME, settings=IK, rng=rng)
         assert r.success, r.reason
         p2, R2 = arm.fk(r.q)
         assert np.linalg.norm(p2 - p) < 1e-3
@@ -48,12 +48,13 @@ def test_ik_reaches_reachable_poses_within_1mm_and_half_degree(arm):
 
 def test_ik_picks_the_solution_nearest_the_current_configuration(arm):
     p, R = arm.fk(Q_HOME)
-    r = solve_ik(arm, p, R, Q_HOME + 0.05, IK, np.random.default_rng(0))
+    r = solve_ik(arm, p, R, Q_HOME + 0.05, settings=IK, rng=np.random.default_rng(0))
     assert r.success and np.linalg.norm(r.q - Q_HOME) < 1e-2
 
 
 def test_ik_unreachable_pose_is_a_result_not_an_exception(arm):
-    r = solve_ik(arm, np.array([2.0, 0.0, 0.3]), np.eye(3), Q_HOME, replace(IK, restarts=2), np.random.default_rng(0))
+    r = solve_ik(arm, np.array([2.0, 0.0, 0.3]), np.eye(3), Q_HOME, settings=replace(IK, restarts=2),
+                 rng=np.random.default_rng(0))
     assert not r.success and r.q is None and "no IK solution" in r.reason
     assert r.position_error_m > 0.5 and r.seeds_tried == 3
 
@@ -137,8 +138,8 @@ def test_goal_inside_an_obstacle_fails_fast(wall_scene):
             q_in = q
             break
     assert q_in is not None
-    r = plan_with_restarts(wall_scene, Q_A, q_in, np.full(6, -2 * np.pi), np.full(6, 2 * np.pi),
-                           replace(PLANNER, time_limit_s=1.0), seed=1, attempts=3)
+    r = plan_with_restarts(wall_scene, Q_A, q_in, lower=np.full(6, -2 * np.pi), upper=np.full(6, 2 * np.pi),
+                           settings=replace(PLANNER, time_limit_s=1.0), seed=1, attempts=3)
     assert not r.solved and r.reason.startswith("goal configuration in collision")
     assert r.status is PlanStatus.GOAL_INVALID and r.attempts == 1  # no fresh seed can fix the goal
     assert r.iterations == 0 and not r.hit_time_limit  # fails fast: refused before any search

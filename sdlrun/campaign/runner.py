@@ -10,10 +10,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
+from sdlrun.campaign.execution import Execution
 from sdlrun.campaign.executors import run_trials
 from sdlrun.campaign.planner_log import write_planner_log, write_planner_table
 from sdlrun.campaign.progress import Progress
-from sdlrun.choices import EffortBaseline, Executor, Outcome
+from sdlrun.choices import EffortBaseline, Outcome
 from sdlrun.experiment.schema import Experiment
 from sdlrun.metrics import METRIC
 from sdlrun.rundir.directory import RunDir, default_run_dir
@@ -56,17 +57,17 @@ def finish_run(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None)
     return RunSummary(run.path, metrics)
 
 
-def run_experiment(exp: Experiment, out_dir: Path | None = None, echo: Callable[[str], None] | None = None,
-                   progress: Progress | None = None, executor: Executor = Executor.LOCAL, workers: int = 1,
-                   address: str | None = None, resume: bool = False, force: bool = False) -> RunSummary:
-    """Run (or, with ``resume``, complete) the trials of ``exp`` into a run directory.
+def run_experiment(exp: Experiment, *, out_dir: Path | None = None, echo: Callable[[str], None] | None = None,
+                   progress: Progress | None = None, execution: Execution = Execution()) -> RunSummary:
+    """Run (or, with ``execution.resume``, complete) the trials of ``exp`` into a run directory.
 
     With ``resume`` the directory must exist; trials with a readable ``result.json`` are kept and the
     rest rerun (their partial files removed first). A config edited since the start is refused
     unless ``force`` (:class:`~sdlrun.rundir.directory.RunDir`).
     """
     path = Path(out_dir) if out_dir is not None else default_run_dir(exp)
-    run = RunDir(path, exp, resume=resume, force=force)
+    resume = execution.resume
+    run = RunDir(path, exp, resume=resume, force=execution.force)
     trials = list(range(exp.trials.count))
     done = [t for t in trials if resume and load_result(run.path, t) is not None]
     todo = [t for t in trials if t not in done]
@@ -77,7 +78,7 @@ def run_experiment(exp: Experiment, out_dir: Path | None = None, echo: Callable[
         progress.start(len(trials), len(done))
     exp_json = exp.model_dump_json()
     try:
-        for r in run_trials(exp_json, run.path, todo, executor, workers, address):
+        for r in run_trials(exp_json, run.path, todo, execution.executor, execution.workers, execution.address):
             if progress is not None:
                 progress.advance(r)
     finally:

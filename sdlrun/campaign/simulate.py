@@ -126,14 +126,17 @@ def run(p: Plan, progress: Progress | None = None, echo: Callable[[str], None] |
         ) -> tuple[RunSummary | SweepSummary, str | None]:
     """Run a checked plan; (its summary, the MLflow run id or None)."""
     o = p.options
-    opts = {"executor": Executor(o.executor), "workers": o.workers, "address": o.address,
-            "resume": o.resume is not None, "force": o.force}
+    from sdlrun.campaign.execution import Execution
+
+    execution = Execution(executor=Executor(o.executor), workers=o.workers, address=o.address,
+                          resume=o.resume is not None, force=o.force)
     if p.points:
-        summary = run_sweep(p.exp, p.points, p.out, progress, echo, cli_sweep=list(p.sweep), **opts)
+        summary = run_sweep(p.exp, p.points, out=p.out, progress=progress, echo=echo, execution=execution,
+                            cli_sweep=list(p.sweep))
     else:
         from sdlrun.campaign.runner import run_experiment
 
-        summary = run_experiment(p.exp, out_dir=p.out, echo=echo, progress=progress, **opts)
+        summary = run_experiment(p.exp, out_dir=p.out, echo=echo, progress=progress, execution=execution)
     return summary, (_track(p, summary) if p.mlflow_uri else None)
 
 

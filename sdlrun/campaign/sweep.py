@@ -13,13 +13,14 @@ import hashlib
 import itertools
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from sdlrun.choices import Executor, SweepMode
+from sdlrun.campaign.execution import Execution
+from sdlrun.choices import SweepMode
 from sdlrun.errors import InputProblems, shown
 from sdlrun.experiment.loader import ConfigError, load_experiment
 from sdlrun.experiment.schema import Experiment
@@ -161,13 +162,13 @@ class SweepSummary:
                           indent=2)
 
 
-def run_sweep(exp: Experiment, points: list[SweepPoint], out: Path | None, progress, echo,
-              executor: Executor = Executor.LOCAL, workers: int = 1, address: str | None = None,
-              resume: bool = False, force: bool = False, cli_sweep: list[str] | None = None) -> SweepSummary:
+def run_sweep(exp: Experiment, points: list[SweepPoint], *, out: Path | None, progress=None, echo=None,
+              execution: Execution = Execution(), cli_sweep: list[str] | None = None) -> SweepSummary:
     """Run every point as a sub-run ``points/pNNN``. The ``--sweep`` strings (``cli_sweep``) are kept
     in the parent's manifest, so ``--resume`` of the parent resumes the same sweep."""
     from sdlrun.campaign.runner import run_experiment
 
+    resume, force = execution.resume, execution.force
     run = RunDir(Path(out) if out is not None else default_run_dir(exp), exp, resume=resume, force=force)
     spec = {"points": len(points), "parameters": list(points[0].params), "cli_sweep": list(cli_sweep or [])}
     spec["sha256"] = hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()
@@ -186,8 +187,8 @@ def run_sweep(exp: Experiment, points: list[SweepPoint], out: Path | None, progr
         if echo:
             echo(f"sweep point {p.index + 1}/{len(points)}: " + ", ".join(f"{k}={v}" for k, v in p.params.items()))
         sub = run.path / "points" / p.dirname
-        s = run_experiment(p.exp, sub, echo, progress, executor, workers, address,
-                           resume=resume and (sub / "manifest.json").is_file(), force=force)
+        s = run_experiment(p.exp, out_dir=sub, echo=echo, progress=progress,
+                           execution=replace(execution, resume=resume and (sub / "manifest.json").is_file()))
         failed += s.failed_runs
         m = s.metrics
         row = {"point": p.index, **{k: v for k, v in p.params.items()}, "run_dir": f"points/{p.dirname}",

@@ -79,7 +79,7 @@ def _solve_from(arm: ArmModel, frame: str, p_d: np.ndarray, R_d: np.ndarray, q0:
     return q, ep, er, s.max_iterations
 
 
-def solve_ik(arm: ArmModel, p_d: np.ndarray, R_d: np.ndarray, q_current: np.ndarray, settings: IKSettings,
+def solve_ik(arm: ArmModel, p_d: np.ndarray, R_d: np.ndarray, q_current: np.ndarray, *, settings: IKSettings,
              rng: np.random.Generator, frame: str = "tcp", lower: np.ndarray | None = None,
              upper: np.ndarray | None = None, collision_free: Callable[[np.ndarray], bool] | None = None) -> IKResult:
     """Pose (p_d (3,) m, R_d (3, 3)) of ``frame`` in the base frame → joint angles nearest ``q_current``.

@@ -352,7 +352,7 @@ def plan_isolated(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray
     return PlanResult(PlanStatus.PLANNER_ERROR, f"planner process died (exit code {proc.exitcode})", settings.algorithm)
 
 
-def plan_with_restarts(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, lower: np.ndarray,
+def plan_with_restarts(scene: CollisionScene, q_start: np.ndarray, q_goal: np.ndarray, *, lower: np.ndarray,
                        upper: np.ndarray, settings: PlannerSettings, seed: int, attempts: int = 1) -> PlanResult:
     """The straight segment when it is free (``straight_line_first``), else up to ``attempts``
     isolated searches, each with ``time_limit_s / attempts``; the k-th (k ≥ 1) is

@@ -82,7 +82,7 @@ def compliance_bounds(scene: CollisionScene, arm: ArmModel, q_path: np.ndarray, 
     return out
 
 
-def wall_along(scene: CollisionScene, arm: ArmModel, q_ref: np.ndarray, rate_hz: float, dt_s: float,
+def wall_along(scene: CollisionScene, arm: ArmModel, q_ref: np.ndarray, *, rate_hz: float, dt_s: float,
                range_m: float, step_m: float, stiffness_N_m: float, damping_Ns_m: float,
                singular_floor: float = 0.0) -> DirectionalWall:
     """The wall of a reference sampled at ``rate_hz`` (``q_ref`` (n, 6)), its bounds every ``dt_s``

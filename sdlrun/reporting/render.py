@@ -186,7 +186,7 @@ def _has_vision(sims: list[SimRun], visions: list[VisionRun]) -> bool:
 
 def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[Row]]],
                     t2s: list[tuple[str, list[Row]]],
-                    failures: pd.DataFrame | None = None, out: Path | None = None,
+                    *, failures: pd.DataFrame | None = None, out: Path | None = None,
                     pair_sections: list[str] | None = None, pair_runs=()) -> str:
     sweep_note = (f"Sweeps: {len(sweeps)} ({', '.join(f'{s.exp.name}: {len(s.points)} points' for s in sweeps)})"
                   if sweeps else "Sweeps: no sweep runs among the inputs (metric-vs-parameter plots need sweep runs).")
@@ -258,8 +258,9 @@ def write_report(sims: list[SimRun], visions: list[VisionRun], out: Path, ref: d
     interacting = [r for r in sims if id(r) not in points and task_spec(r.exp.task).interaction_metrics]
     t2s = [(name, table2(group, ref)) for name, group in _groups(interacting)]
     failures = failure_table(sims, top=10**9)
-    md = report_markdown(sims, visions, ref, sweeps, figs, t1s, t2s, failures, out, pairs_lines(pair_runs),
-                         pair_runs)
+    md = report_markdown(sims, visions, ref, sweeps, figs, t1s, t2s, failures=failures, out=out,
+                         pair_sections=pairs_lines(pair_runs),
+                         pair_runs=pair_runs)
     tex = report_tex(t1s, t2s, [sweep_table(sw, ref) for sw in sweeps], _has_vision(sims, visions))
     html = report_html(md, figs)
     rows = [(label, r) for label, t1 in t1s for r in t1] + [(name, r) for name, t2 in t2s for r in t2]

@@ -192,8 +192,9 @@ def _record(exp: Experiment, log: ControlLog, f_engine: np.ndarray, geo, masses_
     end = min([press_start + c.press_s] + [t for t in onsets if t is not None and t > press_start])
     window = (end - c.steady_window_s, end)
     f_n = log.f_meas @ geo.normal_B if len(log) else np.zeros(0)
-    cm = contact_metrics(log.t_s, f_n, f_engine, 0.0, window, closed, m.force_threshold_N, m.settling_band,
-                         m.noise_band_sigmas, 0.05)
+    cm = contact_metrics(log.t_s, f_n, f_engine, approach_start_s=0.0, window=window, closed_form_N=closed,
+                         threshold_N=m.force_threshold_N, band_share=m.settling_band,
+                         noise_sigmas=m.noise_band_sigmas, band_floor_N=0.05)
     noise = float(np.abs(np.asarray(ft_sensor_spec(exp).noise_std_N, float) @ geo.normal_B))
     band = settled_band_N(closed, noise)
     settled = bool(cm.contact_force_spread_N <= band)  # nan (no window) is not settled

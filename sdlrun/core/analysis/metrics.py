@@ -320,7 +320,7 @@ class _Execution:
 
 
 def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: MetricSettings,
-                        mask=None, breaks=None, xcmd_m=None) -> InteractionMetrics:
+                        *, mask=None, breaks=None, xcmd_m=None) -> InteractionMetrics:
     """The Table II per-trial metrics of one logged execution (:class:`InteractionMetrics`;
     definitions in docs/metrics.md).
 

@@ -81,7 +81,7 @@ class ContactMetrics:
         return asdict(self)
 
 
-def contact_metrics(t_s: np.ndarray, f_normal_N: np.ndarray, f_engine_N: np.ndarray, approach_start_s: float,
+def contact_metrics(t_s: np.ndarray, f_normal_N: np.ndarray, f_engine_N: np.ndarray, *, approach_start_s: float,
                     window: tuple[float, float], closed_form_N: float, threshold_N: float, band_share: float,
                     noise_sigmas: float, band_floor_N: float) -> ContactMetrics:
     """Metrics of one trial. ``f_normal_N`` (n,): the measured force along the outward normal (the

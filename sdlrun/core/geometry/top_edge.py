@@ -86,7 +86,7 @@ def _line_edge(js: np.ndarray, c: np.ndarray, valid: np.ndarray, P_cover: np.nda
 
 
 def top_edge_offset(depth_m: np.ndarray, K: np.ndarray, T_cam_cover: np.ndarray, size_m: tuple[float, float, float],
-                    tol_m: float = 0.003, columns: int = 9, min_columns: int = 5, max_spread_m: float = 0.004,
+                    *, tol_m: float = 0.003, columns: int = 9, min_columns: int = 5, max_spread_m: float = 0.004,
                     max_gap_m: float = 0.008, run: int = 3) -> float | None:
     """Offset (m) of the real top edge along the cover's up axis j from the detected one at h/2, or
     None when the image does not show it clearly (module docstring).

@@ -67,7 +67,7 @@ def write_camera_frames(root: Path, looks, T_base_cover_true) -> None:
                                                                      for j in range(4))), np.asarray(rows, float))
 
 
-def write_grasp_outputs(trial_dir: Path, record: GraspRecord, files: GraspFiles, gains, timeseries_format,
+def write_grasp_outputs(trial_dir: Path, record: GraspRecord, files: GraspFiles, *, gains, timeseries_format,
                         plots: bool, metric_settings: MetricSettings, targets=None,
                         camera_frames: bool = False) -> dict:
     """Write the trial's files; return its metrics row (``trial``/``seed``/``outcome`` added by the caller):

@@ -50,8 +50,9 @@ class PlanStage:
     def _plan(self, scene: CollisionScene, q_from: np.ndarray, q_to: np.ndarray) -> JointPathReference:
         t0 = time.perf_counter()
         seed = self.seed + PLAN_SEED_STRIDE * len(self.files.plans)
-        res = plan_with_restarts(scene, q_from, q_to, self.lo, self.hi, planner_settings(self.exp), seed,
-                                 self.exp.planner.attempts)
+        res = plan_with_restarts(scene, q_from, q_to, lower=self.lo, upper=self.hi,
+                                 settings=planner_settings(self.exp), seed=seed,
+                                 attempts=self.exp.planner.attempts)
         self.timing["plan_wall_s"] = self.timing.get("plan_wall_s", 0.0) + time.perf_counter() - t0
         self._compare(scene, q_from, q_to, seed, len(self.files.plans))
         self.files.plans.append(res)
@@ -65,8 +66,10 @@ class PlanStage:
         vw = self.exp.controller.virtual_wall
         if vw.enabled:
             t0 = time.perf_counter()
-            ref.wall = wall_along(scene, self.arm, ref.q, self.settings.rate_hz, vw.sample_s, vw.range_m, vw.step_m,
-                                  vw.stiffness_N_m, vw.damping_Ns_m, vw.singular_floor)
+            ref.wall = wall_along(scene, self.arm, ref.q, rate_hz=self.settings.rate_hz, dt_s=vw.sample_s,
+                                  range_m=vw.range_m, step_m=vw.step_m,
+                                  stiffness_N_m=vw.stiffness_N_m, damping_Ns_m=vw.damping_Ns_m,
+                                  singular_floor=vw.singular_floor)
             self.walls.append(ref.wall)
             self.timing["wall_build_s"] = self.timing.get("wall_build_s", 0.0) + time.perf_counter() - t0
         self.files.timings.append({"method": str(timed.method), "note": timed.note,

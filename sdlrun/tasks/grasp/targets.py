@@ -78,7 +78,7 @@ def _margin(q: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> float:
     return float(np.min(np.minimum(q - lo, hi - q)))
 
 
-def choose_grasp(T_B_book: np.ndarray, size_m, g, q_now: np.ndarray, up_B: np.ndarray, top_offset_m: float,
+def choose_grasp(T_B_book: np.ndarray, size_m, *, g, q_now: np.ndarray, up_B: np.ndarray, top_offset_m: float,
                  ik, scene: CollisionScene, lo: np.ndarray, hi: np.ndarray) -> GraspTargets:
     """The ranked choice above. ``ik(T, q_near, what) -> q or raises`` (the trial's IK, which records
     timings). Raises :class:`NoGrasp`."""

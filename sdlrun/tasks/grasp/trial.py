@@ -137,7 +137,7 @@ class GraspTrial(PlanStage):
         """Joint angles nearest ``q_near`` putting ``frame`` at T (among collision-free ones, when
         ``collision_free`` is given)."""
         t0 = time.perf_counter()
-        r = solve_ik(self.arm, T[:3, 3], T[:3, :3], q_near, ik_settings(self.exp), self.rng, frame,
+        r = solve_ik(self.arm, T[:3, 3], T[:3, :3], q_near, settings=ik_settings(self.exp), rng=self.rng, frame=frame,
                      collision_free=collision_free)
         self.timing["ik_s"] = self.timing.get("ik_s", 0.0) + time.perf_counter() - t0
         if not r.success:
@@ -234,8 +234,9 @@ class GraspTrial(PlanStage):
                 raise NoGrasp(e.outcome, e.reason) from None
 
         try:
-            t = choose_grasp(obs.T_B_book, exp.object.size_m, exp.grasp, self.joints(), _UP, dz, ik,
-                             planning_scene, self.lo, self.hi)
+            t = choose_grasp(obs.T_B_book, exp.object.size_m, g=exp.grasp, q_now=self.joints(), up_B=_UP,
+                             top_offset_m=dz, ik=ik,
+                             scene=planning_scene, lo=self.lo, hi=self.hi)
         except NoGrasp as e:
             raise TrialFailed(e.outcome, e.reason) from None
         self.record.grasp_candidates, self.record.grasp_ik_margin_rad = t.candidates, t.margin_rad
@@ -378,8 +379,10 @@ def run_grasp_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, plo
         tr.record.virtual_wall_s = sum(w.limited_steps for w in tr.walls) / tr.settings.rate_hz
     tr.record.grasp_success = outcome is Outcome.SUCCESS
     t_write = time.perf_counter()
-    metrics = write_grasp_outputs(trial_dir, tr.record, tr.files, tr.settings.gains, exp.output.timeseries_format,
-                                  plots, metric_settings(exp), targets, exp.output.camera_frames)
+    metrics = write_grasp_outputs(trial_dir, tr.record, tr.files, gains=tr.settings.gains,
+                                  timeseries_format=exp.output.timeseries_format,
+                                  plots=plots, metric_settings=metric_settings(exp), targets=targets,
+                                  camera_frames=exp.output.camera_frames)
     if tr.files.plans:  # every plan's record (wall clock and counts): planner.log, timing.csv
         tr.timing[PLANS_KEY] = [{"plan": i, **p.row()} for i, p in enumerate(tr.files.plans)]
     tr.timing["write_s"] = time.perf_counter() - t_write
