@@ -307,7 +307,8 @@ class AdmittanceExecutor:
     def _command(self, kin, qd: np.ndarray, sample, dx: np.ndarray, dxd: np.ndarray):
         """Steps 3-5 for one period (:func:`sdlrun.control.period.control_period`, the compiled kernel
         behind named inputs): (τ (6,) N m after clipping, saturated?, x_cmd (3,) m)."""
-        c = control_period(kin, qd, ReferenceSample(*sample), dx, dxd, self._pid_state, self._period, self._pid)
+        c = control_period(kin, qd, ReferenceSample(*sample), dx, dxd, pid=self._pid_state, packed=self._period,
+                           use_pid=self._pid)
         if not self._pid:
             self.world.command_velocities(c.qd_ref_rad_s, self.s.torque_limits_Nm)
         return c.tau_Nm, c.saturated, c.x_cmd_m

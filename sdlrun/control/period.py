@@ -77,7 +77,7 @@ class PeriodCommand(NamedTuple):
 
 
 def control_period(kin, qd_rad_s: np.ndarray, ref: ReferenceSample, dx_m: np.ndarray, dxd_m_s: np.ndarray,
-                   pid: PidState, packed: tuple[np.ndarray, np.ndarray, np.ndarray], use_pid: bool) -> PeriodCommand:
+                   *, pid: PidState, packed: tuple[np.ndarray, np.ndarray, np.ndarray], use_pid: bool) -> PeriodCommand:
     """One period from the arm's kinematic state ``kin`` (:class:`sdlrun.robot.model.KinState`:
     J_tcp, p_base_tcp, R_base_tcp, M, nle), the measured θ̇, the reference sample and the
     admittance state (Δx, Δẋ); ``packed`` from :meth:`PeriodGains.packed`."""

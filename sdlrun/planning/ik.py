@@ -55,7 +55,7 @@ class IKSettings:
     max_step_rad: float
 
 
-def _solve_from(arm: ArmModel, frame: str, p_d: np.ndarray, R_d: np.ndarray, q0: np.ndarray, s: IKSettings,
+def _solve_from(arm: ArmModel, frame: str, p_d: np.ndarray, R_d: np.ndarray, q0: np.ndarray, *, s: IKSettings,
                 lower: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, float, float, int]:
     q = np.clip(q0.astype(float), lower, upper)
     lam2 = s.damping**2
@@ -90,7 +90,8 @@ def solve_ik(arm: ArmModel, p_d: np.ndarray, R_d: np.ndarray, q_current: np.ndar
     hi = arm.upper if upper is None else np.minimum(arm.upper, upper)
     q_current = np.asarray(q_current, float)
     p_d, R_d = np.asarray(p_d, float), np.asarray(R_d, float)
-    closed, rejected = _closed_form(arm, frame, p_d, R_d, q_current, settings, lo, hi, collision_free)
+    closed, rejected = _closed_form(arm, frame, p_d, R_d, q_current, s=settings, lo=lo, hi=hi,
+                                    collision_free=collision_free)
     if closed is not None:
         return closed
     seeds = [q_current] + [rng.uniform(lo, hi) for _ in range(settings.restarts)]
@@ -99,8 +100,8 @@ def solve_ik(arm: ArmModel, p_d: np.ndarray, R_d: np.ndarray, q_current: np.ndar
     iters = 0
     n_ok = 0
     for seed in seeds:
-        q, ep, er, it = _solve_from(arm, frame, np.asarray(p_d, float), np.asarray(R_d, float), seed, settings,
-                                    lo, hi)
+        q, ep, er, it = _solve_from(arm, frame, np.asarray(p_d, float), np.asarray(R_d, float), seed, s=settings,
+                                    lower=lo, upper=hi)
         iters += it
         if ep <= settings.tolerance_m and er <= settings.tolerance_rad:
             if collision_free is not None and not collision_free(q):
@@ -124,7 +125,7 @@ def solve_ik(arm: ArmModel, p_d: np.ndarray, R_d: np.ndarray, q_current: np.ndar
 
 
 def _closed_form(arm: ArmModel, frame: str, p_d: np.ndarray, R_d: np.ndarray, q_current: np.ndarray,
-                 s: IKSettings, lo: np.ndarray, hi: np.ndarray, collision_free: Callable[[np.ndarray], bool] | None
+                 *, s: IKSettings, lo: np.ndarray, hi: np.ndarray, collision_free: Callable[[np.ndarray], bool] | None
                  ) -> tuple[IKResult | None, int]:
     """Stage 1 (module docstring): (result, branches in collision); the result is None when no
     admitted branch is within the limits and the tolerance."""
@@ -138,7 +139,7 @@ def _closed_form(arm: ArmModel, frame: str, p_d: np.ndarray, R_d: np.ndarray, q_
         ep, er = float(np.linalg.norm(p_d - p)), float(np.linalg.norm(rotation_log(R_d @ R.T)))
         it = 0
         if ep > s.tolerance_m or er > s.tolerance_rad:  # polish (a few DLS steps)
-            q, ep, er, it = _solve_from(arm, frame, p_d, R_d, q, s, lo, hi)
+            q, ep, er, it = _solve_from(arm, frame, p_d, R_d, q, s=s, lower=lo, upper=hi)
         if ep <= s.tolerance_m and er <= s.tolerance_rad:
             if collision_free is not None and not collision_free(q):
                 rejected += 1

@@ -48,7 +48,7 @@ def _png(fig, tight: bool = True) -> dict[str, bytes]:
     return out
 
 
-def _band(ax, t, curves, label, color, lw: float = 1.5, ls="-", alpha: float = 1.0):
+def _band(ax, t, curves, *, label, color, lw: float = 1.5, ls="-", alpha: float = 1.0):
     c = np.stack(curves)
     mean, std = c.mean(axis=0), c.std(axis=0)
     ax.plot(t, mean, color=color, lw=lw, ls=ls, alpha=alpha, label=f"{label} (mean, n={len(curves)})")
@@ -93,8 +93,9 @@ def interaction_figure(run: SimRun) -> dict[str, bytes] | None:
     applied = [along(a, u, a.f_ext) for a, u in zip(logs, axes, strict=True)]
     measured = [along(a, u, a.f_meas) for a, u in zip(logs, axes, strict=True)]
     # applied a wide light line, measured thin and dashed on top: where they agree, both still show
-    _band(a1, t, applied, "push: the measured force low-passed" if rec else "applied", "tab:blue", lw=5.0, alpha=0.4)
-    _band(a1, t, measured, "measured (recorded, tared)" if rec else "measured (F/T)", "#8a4200", lw=1.0,
+    _band(a1, t, applied, label="push: the measured force low-passed" if rec else "applied", color="tab:blue",
+          lw=5.0, alpha=0.4)
+    _band(a1, t, measured, label="measured (recorded, tared)" if rec else "measured (F/T)", color="#8a4200", lw=1.0,
           ls=(0, (4, 1.5)))
     free = np.isin(phase0.astype(int), [int(p) for p in INTERACTION_PHASES])
     robust_ylim(a1, [np.ravel(applied)] + ([np.ravel(np.array(measured)[:, free])] if free.any() else []),
@@ -106,7 +107,7 @@ def interaction_figure(run: SimRun) -> dict[str, bytes] | None:
         title = f"{name}\n(a) force, (b) displacement; {axis_text}; phases of trial 0 shaded"
     a1.set_title(title, pad=14, fontsize=9)
     dev = [along(a, u, a.deviation) * 100 for a, u in zip(logs, axes, strict=True)]
-    _band(a2, t, dev, "x − x_d", "tab:green")
+    _band(a2, t, dev, label="x − x_d", color="tab:green")
     ideal = np.mean([model(a, u) for a, u in zip(logs, axes, strict=True)], axis=0)
     a2.plot(t, ideal * 100, "k--", lw=1, label="ideal model (logged pushes, mean)")
     a2.set_ylabel("deviation along u (cm)")

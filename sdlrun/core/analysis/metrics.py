@@ -345,7 +345,7 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     out.damping_ratio_design = damping_ratio_from_gains(*(float(u0**2 @ g) for g in (M, B, K)))
     if win is None:
         return out
-    e = _execution(t, x, xd, Fa, Fm, None if breaks is None else np.asarray(breaks, bool)[span], win, s)
+    e = _execution(t, x, xd, Fa, Fm, breaks=None if breaks is None else np.asarray(breaks, bool)[span], win=win, s=s)
     rest, W = _settling(out, e, s, slow_time_constant_s(*(float(u0**2 @ g) for g in (M, B, K))))
     Wok = W & e.ok
     u = force_axis(Fa[W])
@@ -357,7 +357,7 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     return out
 
 
-def _execution(t, x, xd, Fa, Fm, breaks, win: tuple[float, float], s: MetricSettings) -> _Execution:
+def _execution(t, x, xd, Fa, Fm, *, breaks, win: tuple[float, float], s: MetricSettings) -> _Execution:
     """The deviation and its Savitzky–Golay estimates, piecewise between segment starts and jumps."""
     dt = float(np.median(np.diff(t)))
     dev = x - xd

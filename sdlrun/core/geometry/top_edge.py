@@ -57,7 +57,7 @@ def _first_run(state: np.ndarray, value: int, run: int) -> int | None:
 
 
 def _line_edge(js: np.ndarray, c: np.ndarray, valid: np.ndarray, P_cover: np.ndarray, oc: np.ndarray,
-               camera_above: bool, t: float, tol: float, run: int, max_gap: float) -> float | None:
+               *, camera_above: bool, t: float, tol: float, run: int, max_gap: float) -> float | None:
     """One line's edge height (m along j, cover frame), or None (module docstring). ``c`` (n, 3) the
     lifted pixels, ``P_cover`` (n, 3) the plane points, both in cover-frame axes; ``oc`` = Rᵀ o."""
     idx = np.nonzero(valid)[0]
@@ -114,7 +114,8 @@ def top_edge_offset(depth_m: np.ndarray, K: np.ndarray, T_cam_cover: np.ndarray,
         valid = np.isfinite(zm)
         X = np.where(valid, zm, 0.0)[:, None] * (np.column_stack([ui, vi, np.ones_like(ui)]) @ K_inv.T)
         c = (X - o) @ R  # cover frame: c = Rᵀ (X − o), row-wise
-        e = _line_edge(js, c, valid, P @ R - oc, oc, camera_above, t, tol_m, run, max_gap_m)
+        e = _line_edge(js, c, valid, P @ R - oc, oc, camera_above=camera_above, t=t, tol=tol_m, run=run,
+                       max_gap=max_gap_m)
         if e is not None:
             edges.append(e)
     if len(edges) < min_columns:
