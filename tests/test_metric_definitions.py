@@ -12,8 +12,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from sdlrun.core.analysis.estimators import pooled_spread_m, rest_spread_m, settling_from_final
 from sdlrun.core.analysis.identify import identify_integral
-from sdlrun.core.analysis.metrics import interaction_metrics, pooled_spread_m, rest_spread_m, settling_from_final
+from sdlrun.core.analysis.metrics import interaction_metrics
 from sdlrun.core.analysis.segments import piece_starts, piecewise_derivatives
 from sdlrun.core.dynamics.admittance import AdmittanceGains
 from sdlrun.core.dynamics.model import predict_response
@@ -148,7 +149,7 @@ def test_jerk_noise_floor_is_zero_at_a_clean_rest_and_velocity_overshoot_is_sign
 
 
 def test_window_mean_factor_corrects_the_spread_of_correlated_motion():
-    from sdlrun.core.analysis.metrics import slow_time_constant_s, window_mean_factor
+    from sdlrun.core.analysis.estimators import slow_time_constant_s, window_mean_factor
 
     assert window_mean_factor(1.0, 0.0) == 1.0 and window_mean_factor(1.0, math.inf) == 1.0
     assert window_mean_factor(100.0, 0.36) == pytest.approx(1 - 2 * 0.36 / 100, rel=1e-3)  # long window: 1 − 2τ/L

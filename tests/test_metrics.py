@@ -9,16 +9,15 @@ import control
 import numpy as np
 import pytest
 
-from sdlrun.core.analysis.metrics import (
+from sdlrun.core.analysis.estimators import (
     deviation_overshoot_pct,
     energy_dissipated_J,
     force_tracking_rmse_N,
     identify_second_order,
-    interaction_metrics,
     log_decrement_zeta,
-    model_prediction,
     velocity_overshoot_pct,
 )
+from sdlrun.core.analysis.metrics import interaction_metrics, model_prediction
 from sdlrun.core.analysis.signals import savgol_derivatives
 from sdlrun.core.dynamics.admittance import AdmittanceGains
 from sdlrun.core.dynamics.model import response_to_force, step_response

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sdlrun.control.log import ControlLog, Phase
-from sdlrun.core.analysis.metrics import pulse_window
+from sdlrun.core.analysis.estimators import pulse_window
 from sdlrun.recordings.streams import RecordingError, Series, Streams, check_stamps
 from sdlrun.recordings.tf_tree import TransformError
 

@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from sdlrun.control.log import INTERACTION_PHASES
-from sdlrun.core.analysis.metrics import force_axis
+from sdlrun.core.analysis.estimators import force_axis
 from sdlrun.core.dynamics.model import predict_deviation
 from sdlrun.experiment.settings.dynamics import admittance_gains
 from sdlrun.figures.style import BOX_COLOURS, PUSHED_COLOUR, box_kind, draw_box, equal_3d, robust_ylim, shade_phases
@@ -58,7 +58,7 @@ def _band(ax, t, curves, *, label, color, lw: float = 1.5, ls="-", alpha: float 
 
 def interaction_figure(run: SimRun) -> dict[str, bytes] | None:
     """(a) applied and measured force along each trial's push axis u (the direction of its
-    logged applied impulse, :func:`~sdlrun.core.analysis.metrics.force_axis`), (b) deviation x − x_d along it,
+    logged applied impulse, :func:`~sdlrun.core.analysis.estimators.force_axis`), (b) deviation x − x_d along it,
     with the ideal model (eq10 with the run's gains) driven by that trial's logged push; each as
     mean ± std over the pushed trials on a common clock. Pushes whose direction is drawn per trial
     are thus compared along their own directions, not averaged away."""
