@@ -23,7 +23,7 @@ import numpy as np
 from sdlrun.experiment.loader import load_experiment
 from sdlrun.experiment.settings.planning import planner_settings
 from sdlrun.experiment.settings.sim import world_spec
-from sdlrun.planning.rrt import plan_with_restarts
+from sdlrun.planning.restarts import plan_with_restarts
 from sdlrun.sim.bullet.planning_scene import BulletCollisionScene
 from sdlrun.sim.bullet.world import World
 from sdlrun.tasks.common import trial_seed

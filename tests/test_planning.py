@@ -14,7 +14,8 @@ from sdlrun.experiment.settings import defaults
 from sdlrun.experiment.settings.planning import ik_settings, planner_settings
 from sdlrun.experiment.settings.sim import gripper_spec
 from sdlrun.planning.ik import solve_ik
-from sdlrun.planning.rrt import PlanStatus, plan_isolated, plan_with_restarts
+from sdlrun.planning.restarts import plan_isolated, plan_with_restarts
+from sdlrun.planning.rrt import PlanStatus
 from sdlrun.planning.scene import Box
 from sdlrun.robot.description import build_robot_urdf
 from sdlrun.robot.model import ArmModel

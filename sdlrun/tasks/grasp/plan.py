@@ -20,7 +20,7 @@ import numpy as np
 from sdlrun.choices import Outcome
 from sdlrun.control.reference import JointPathReference
 from sdlrun.experiment.settings.planning import planner_settings
-from sdlrun.planning.rrt import plan_isolated, plan_with_restarts
+from sdlrun.planning.restarts import plan_isolated, plan_with_restarts
 from sdlrun.planning.scene import CollisionScene
 from sdlrun.planning.singularity import plan_floor
 from sdlrun.planning.timing import parameterise, peak_jerk_rad_s3
