@@ -171,7 +171,8 @@ def report(*, run_dirs: Sequence[str | Path], out: str | Path | None = None,
     written."""
     from sdlrun.reporting.render import write_report
     from sdlrun.reporting.tables import default_reference_path, load_reference
-    from sdlrun.rundir.readers import ReportInputError, load_runs
+    from sdlrun.rundir.checks import ReportInputError
+    from sdlrun.rundir.readers import load_runs
 
     paths = [Path(p) for p in run_dirs]
     if not paths:

@@ -151,7 +151,8 @@ def test_an_overlay_that_links_out_of_the_run_is_refused_not_copied(runner, good
 
 
 def test_scene_boxes_are_checked_box_by_box(tmp_path):
-    from sdlrun.rundir.readers import ReportInputError, _scene_boxes
+    from sdlrun.rundir.checks import ReportInputError
+    from sdlrun.rundir.trial_files import scene_boxes_of as _scene_boxes
 
     f = tmp_path / "scene.json"
     good_box = {"name": "book", "half_m": [0.1, 0.1, 0.1], "T_base": np.eye(4).tolist()}

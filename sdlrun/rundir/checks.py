@@ -23,18 +23,26 @@ import numpy as np
 import pandas as pd
 
 from sdlrun.choices import Outcome
+from sdlrun.errors import InputProblems
 from sdlrun.metrics import is_known, lookup
 from sdlrun.metrics.registry import Kind
 from sdlrun.rundir.directory import field_type_problem
 from sdlrun.rundir.safe_files import UnsafeFileError, read_regular
 from sdlrun.rundir.units import unit_of
 
-__all__ = ["CHECKED_SUFFIXES", "check_written", "read_manifest_checked", "read_table", "text_columns"]
+__all__ = ["CHECKED_SUFFIXES", "ReportInputError", "check_written", "read_manifest_checked", "read_table",
+           "text_columns"]
 
 #: the files whose recorded sizes a report checks (tables, logs and records; not figures)
 CHECKED_SUFFIXES = {".csv", ".json", ".parquet", ".log", ".yaml"}
 
 _BOOLS = {"True", "False", "true", "false", "1", "0", ""}
+
+
+class ReportInputError(InputProblems):
+    """Run directories that cannot be reported; ``problems`` holds one line each."""
+
+
 _OUTCOMES = {o.value for o in Outcome}
 #: columns of the other tables (pairs.csv, frames.csv) that hold text although their names end like a unit
 TEXT_COLUMNS = {"template", "scene"}

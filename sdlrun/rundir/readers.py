@@ -6,39 +6,27 @@ raises :class:`ReportInputError` with one line per problem, naming the file.
 
 from __future__ import annotations
 
-import json
 import os
 import re
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
-from sdlrun.control.log import COLUMNS, ControlLog, LogFormatError
-from sdlrun.errors import InputProblems
+from sdlrun.control.log import ControlLog, LogFormatError
 from sdlrun.experiment.loader import ConfigError, load_experiment
 from sdlrun.experiment.schema import Experiment
 from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import parse_bools, typed
-from sdlrun.rundir.checks import check_written, read_manifest_checked, read_table
+from sdlrun.rundir.checks import ReportInputError, check_written, read_manifest_checked, read_table
 from sdlrun.rundir.directory import FILES_KEY
-from sdlrun.rundir.safe_files import UnsafeFileError, read_regular
+from sdlrun.rundir.safe_files import UnsafeFileError
 from sdlrun.rundir.timeseries import check_parquet_log, find_log, read_log
+from sdlrun.rundir.trial_files import check_trial_files, scene_boxes_of, stray_trials, timeseries_problem
 from sdlrun.rundir.trials import trial_dir
 
-__all__ = ["PairsRun", "ReportInputError", "SimRun", "SweepRun", "VisionRun", "load_runs"]
-
-
-class ReportInputError(InputProblems):
-    """Run directories that cannot be reported; ``problems`` holds one line each."""
-
-
-def _finite_mean(values) -> float:
-    v = np.asarray(values, float)
-    v = v[np.isfinite(v)]
-    return float(v.mean()) if v.size else float("nan")
+__all__ = ["PairsRun", "SimRun", "SweepRun", "VisionRun", "load_runs"]
 
 
 @dataclass
@@ -79,7 +67,7 @@ class SimRun:
         for t in self.metrics[METRIC.trial.name]:
             f = trial_dir(self.path, int(t)) / "scene.json"
             if os.path.lexists(f):
-                return _scene_boxes(f)
+                return scene_boxes_of(f)
         return []
 
 
@@ -161,83 +149,6 @@ _PLANNERS = {METRIC.trial.name: "int", "problem": "int", METRIC.planner.name: "s
 _SWEEP_RUN_DIR = re.compile(r"^points/p\d{3,}$")
 
 
-def _scene_boxes(f: Path) -> list[dict]:
-    """The boxes of a scene.json, each a name (text), half extents (3 finite numbers, m) and a pose
-    (4 x 4 finite, T_base_box)."""
-    try:
-        d = json.loads(read_regular(f, max_bytes=10_000_000).decode("utf-8"))
-    except UnsafeFileError as e:
-        raise ReportInputError(e.problems) from None
-    except (OSError, ValueError) as e:
-        raise ReportInputError([f"{f}: not a readable scene.json ({type(e).__name__})"]) from None
-    boxes = d.get("boxes") if isinstance(d, dict) else None
-    if not isinstance(boxes, list):
-        raise ReportInputError([f"{f}: boxes: expected a list of boxes"])
-    for i, b in enumerate(boxes):
-        why = None
-        if not isinstance(b, dict):
-            why = "not a mapping"
-        elif not isinstance(b.get("name"), str):
-            why = "name: missing or not text"
-        else:
-            for key, shape in (("half_m", (3,)), ("T_base", (4, 4))):
-                try:
-                    a = np.asarray(b.get(key), float)
-                except (TypeError, ValueError):
-                    a = np.zeros(0)
-                if a.shape != shape or not np.all(np.isfinite(a)):
-                    why = f"{key}: expected {' x '.join(map(str, shape))} finite numbers"
-                    break
-        if why:
-            raise ReportInputError([f"{f}: boxes[{i}]: {why}"])
-    return boxes
-
-
-def _timeseries_problem(f: Path) -> str | None:
-    """A trial log that cannot be a complete timeseries.csv (checked without parsing it all)."""
-    try:
-        with f.open("rb") as fh:
-            head = fh.readline()
-            fh.seek(0, 2)
-            size = fh.tell()
-            fh.seek(max(0, size - 1))
-            last = fh.read(1)
-    except OSError as e:
-        return f"{f}: unreadable ({e.strerror})"
-    if head.rstrip(b"\r\n").decode("utf-8", "replace") != ",".join(COLUMNS):
-        return f"{f}: not a timeseries.csv (its header is not the control log's columns)"
-    if last != b"\n":
-        return f"{f}: ends mid-row (truncated)"
-    return None
-
-
-def _stray_trials(path: Path, n: int) -> list[Path]:
-    """Trial directories (``trials/NNNN``) beyond the run's ``n`` trials."""
-    root = path / "trials"
-    if not root.is_dir() or root.is_symlink():
-        return []
-    return sorted(p for p in root.iterdir() if re.fullmatch(r"\d{4,}", p.name) and int(p.name) >= n)
-
-
-def _check_trial_files(d: Path, problems: list[str]) -> None:
-    """The trial's result.json is readable and the files it lists are as the trial wrote them (else
-    problem lines)."""
-    f = d / "result.json"
-    try:
-        result = json.loads(read_regular(f, max_bytes=10_000_000).decode("utf-8"))
-    except FileNotFoundError:
-        problems.append(f"{f}: missing (the trial did not finish)")
-    except UnsafeFileError as e:
-        problems.extend(e.problems)
-    except (OSError, ValueError) as e:
-        problems.append(f"{f}: not a readable result.json ({type(e).__name__})")
-    else:
-        if isinstance(result, dict):
-            check_written(d, result.get(FILES_KEY), problems)
-        else:
-            problems.append(f"{f}: expected a JSON object")
-
-
 def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRun | None:
     metrics = read_table(path / "metrics.csv", problems, {METRIC.trial.name: "int",
                          METRIC.outcome.name: "outcome_value"})
@@ -252,7 +163,7 @@ def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRu
         problems.append(f"{path / 'metrics.csv'}: {len(ids)} trials, the manifest says {n}")
         return None
     before = len(problems)
-    strays = _stray_trials(path, len(ids))
+    strays = stray_trials(path, len(ids))
     if strays:
         problems.append(f"{strays[0]}: not one of metrics.csv's trials 0..{len(ids) - 1} (a trial of another run?)")
     for t in ids:
@@ -265,7 +176,7 @@ def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRu
         else:
             n_before = len(problems)
             if (d / "timeseries.csv").is_file():
-                why = _timeseries_problem(d / "timeseries.csv")
+                why = timeseries_problem(d / "timeseries.csv")
                 if why:
                     problems.append(why)
             elif (d / "timeseries.parquet").is_file():
@@ -274,7 +185,7 @@ def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRu
                 except LogFormatError as e:
                     problems.append(str(e))
             if len(problems) == n_before:
-                _check_trial_files(d, problems)
+                check_trial_files(d, problems)
     if len(problems) > before:
         return None
     timing = read_table(path / "timing.csv", problems,
