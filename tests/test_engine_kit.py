@@ -55,3 +55,13 @@ def test_the_registry_knows_its_choices_without_loading_an_engine(rigid):
     assert engines.renderer_names() == ["tiny", "mujoco"]  # the rigid kit draws nothing
     assert engines.renderer_engine("tiny") == "pybullet"
     assert engines.entry("rigid").gui is False
+
+
+def test_an_engine_whose_kit_does_not_load_is_refused_before_anything_runs(rigid, tmp_path):
+    register(EngineEntry(name="ghost", kit="tests.no_such_kit", package="ghost-engine",
+                         install_hint="pip install ghost-engine"))
+    res, out = _simulate(tmp_path, "sim.engine=ghost")
+    assert res.exit_code == 2
+    assert res.output.strip().splitlines()[-1] == ("sim.engine: ghost: its kit does not load here (pip install "
+                                                   "ghost-engine): No module named 'tests.no_such_kit'")
+    assert not out.exists()

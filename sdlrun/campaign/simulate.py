@@ -81,14 +81,17 @@ def _resumed(resume: Path, options: SimulateOptions, has_config: bool) -> tuple[
     return config, ()
 
 
-def _check_renderer(exps: list[Experiment]) -> None:
-    """A grasp trial renders its eye-in-hand frame with its engine: where a renderer cannot start it
-    may abort the process (MuJoCo without an OpenGL platform), so each engine that will render is
-    probed (by its kit, in a child) before anything runs."""
-    from sdlrun.sim.engines import rendering_problem
+def _check_engines(exps: list[Experiment]) -> None:
+    """Each engine the run uses loads here, and where its trials render (a grasp trial's eye-in-hand
+    frame) its renderer starts: a renderer that cannot may abort the process (MuJoCo without an
+    OpenGL platform), so the kit probes it in a child, before anything runs."""
+    from sdlrun.sim.engines import engine_problem
 
-    for engine in dict.fromkeys(str(e.sim.engine) for e in exps if task_spec(e.task).grasps):
-        why = rendering_problem(engine)
+    renders: dict[str, bool] = {}
+    for e in exps:
+        renders[str(e.sim.engine)] = renders.get(str(e.sim.engine), False) or task_spec(e.task).grasps
+    for engine, r in renders.items():
+        why = engine_problem(engine, renders=r)
         if why:
             raise InputProblems([f"sim.engine: {engine}: {why}"])
 
@@ -106,7 +109,7 @@ def plan(config: str | Path | Experiment | dict | None, options: SimulateOptions
         else []
     if not points and exp.sweep is not None:
         raise ConfigError(["sweep: a sweep needs its config as a YAML path (each point is loaded from it)"])
-    _check_renderer([exp, *(p.exp for p in points)])
+    _check_engines([exp, *(p.exp for p in points)])
     if Executor(options.executor) is Executor.RAY:
         from sdlrun.campaign.executors import check_ray
 

@@ -19,7 +19,7 @@ from sdlrun.sim.spec import CameraSpec, WorldSpec
 
 __all__ = ["DEFAULT_ENGINE", "DEFAULT_RENDERER", "EngineEntry", "EngineKit", "EngineUnavailable", "engine_names",
            "engine_version", "entry", "kit", "open_collision_scene", "open_vision_scene", "open_world",
-           "register", "renderer_engine", "renderer_label", "renderer_names", "rendering_problem"]
+           "register", "renderer_engine", "renderer_label", "renderer_names", "engine_problem"]
 
 
 class EngineUnavailable(RuntimeError):
@@ -113,8 +113,8 @@ def kit(engine: str) -> EngineKit:
         try:
             module = import_module(e.kit)
         except ImportError as err:
-            hint = f": {e.install_hint}" if e.install_hint else ""
-            raise EngineUnavailable(f"sim.engine: {e.name} needs {e.package}{hint} ({err})") from None
+            hint = f" ({e.install_hint})" if e.install_hint else ""
+            raise EngineUnavailable(f"its kit does not load here{hint}: {err}") from None
         _KITS[e.name] = module.KIT
     return _KITS[e.name]
 
@@ -133,10 +133,14 @@ def open_vision_scene(renderer: str, *, size_m, yaw_rad: float, target_cover, di
     return make(size_m, yaw_rad, target_cover, distractor_cover, camera)
 
 
-def rendering_problem(engine: str) -> str | None:
-    """Why the engine cannot render on this machine (one line), or None."""
-    probe = kit(engine).rendering_problem
-    return None if probe is None else probe()
+def engine_problem(engine: str, *, renders: bool = False) -> str | None:
+    """Why a run in ``engine`` cannot start on this machine (one line): its kit does not load (its
+    package is missing), or, when the run ``renders``, the kit's render probe fails; None when it can."""
+    try:
+        k = kit(engine)
+    except EngineUnavailable as e:
+        return str(e)
+    return k.rendering_problem() if renders and k.rendering_problem is not None else None
 
 
 def open_collision_scene(engine: str, *, urdf: Path, boxes: list, margin_m: float = 0.01,

@@ -26,7 +26,7 @@ from sdlrun.experiment.settings.vision import detector_settings
 from sdlrun.metrics import METRIC
 from sdlrun.rundir.directory import RunDir, write_atomic, write_csv_atomic
 from sdlrun.sim.cover import cover_template
-from sdlrun.sim.engines import open_vision_scene, renderer_engine, renderer_label, rendering_problem
+from sdlrun.sim.engines import engine_problem, open_vision_scene, renderer_engine, renderer_label
 from sdlrun.sim.spec import Frame, Light, look_at
 from sdlrun.tasks.common import trial_seed
 from sdlrun.tasks.scoring import frames_summary
@@ -155,7 +155,7 @@ def run_vision_eval(exp: Experiment, out: Path, frames: int, save_frames: Path |
     """Rendered frames → frames.csv, summary.csv, overlays; with ``save_frames`` the frames too, in
     the recorded-frames format (``--recorded`` reads them back)."""
     # before anything is written: where a renderer cannot start, it may abort the process (MuJoCo without EGL)
-    why = rendering_problem(renderer_engine(exp.camera.renderer))
+    why = engine_problem(renderer_engine(exp.camera.renderer), renders=True)
     if why:
         raise InputProblems([f"camera.renderer: {exp.camera.renderer}: {why}"])
     if save_frames is not None:
