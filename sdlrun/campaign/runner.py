@@ -24,7 +24,7 @@ from sdlrun.rundir.trials import TrialResult, load_result
 from sdlrun.tasks.common import trial_seed
 from sdlrun.tasks.registry import task_spec
 
-__all__ = ["RunSummary", "finish_run", "run_experiment"]
+__all__ = ["finish_run", "run_experiment"]
 
 
 def finish_run(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None) -> RunSummary:
