@@ -6,7 +6,7 @@
 # Serial, workers and Ray give the same bytes (docs/campaigns.md), so bench_hard runs on 2 workers.
 set -u
 out=$(realpath -m "$1"); tree=$(realpath "${2:-$(dirname "$0")/..}")
-py=$(realpath "$(dirname "$0")/../.venv/bin/python")
+py="$(cd "$(dirname "$0")/.." && pwd)/.venv/bin/python"  # the venv's own (a resolved symlink is the bare Python)
 mkdir -p "$out"; cd "$tree"
 run() { PYTHONPATH="$tree" "$py" -m sdlrun.cli simulate "$@" --quiet > /dev/null 2>&1 || echo "failed: $*" >&2; }
 for eng in pybullet mujoco; do
