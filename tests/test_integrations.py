@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -115,18 +117,54 @@ def test_mlflow_without_the_package_is_refused_before_the_run(runner, tmp_path, 
     assert not (tmp_path / "r").exists()
 
 
-def test_an_unusable_mlflow_store_is_refused_before_the_run(runner, tmp_path, monkeypatch):
+@pytest.mark.parametrize("store", ["sqlite_no_dir", "sqlite_a_dir", "file_a_file"])
+def test_an_unwritable_local_store_is_refused_at_once_in_one_line(runner, tmp_path, store):
     pytest.importorskip("mlflow")
-    monkeypatch.delenv("MLFLOW_ALLOW_FILE_STORE", raising=False)
-    res = runner.invoke(app, ["simulate", HOLD, "--out", str(tmp_path / "r"), *FAST, "--mlflow",
-                              (tmp_path / "mlruns").as_uri()])
-    assert res.exit_code == 2 and "the tracking store cannot be used" in res.output
+    (tmp_path / "a_dir.db").mkdir()
+    (tmp_path / "a_file").write_text("x")
+    uri, why = {"sqlite_no_dir": (f"sqlite:///{tmp_path / 'nodir' / 'x.db'}", "no such directory"),
+                "sqlite_a_dir": (f"sqlite:///{tmp_path / 'a_dir.db'}", "is not a file"),
+                "file_a_file": ((tmp_path / "a_file").as_uri(), "is not a directory")}[store]
+    res = runner.invoke(app, ["simulate", HOLD, "--out", str(tmp_path / "r"), *FAST, "--mlflow", uri])
+    assert res.exit_code == 2
+    line = res.output.strip().splitlines()[-1]
+    assert f"store cannot be written: {tmp_path}" in line and line.endswith(why), line
     assert not (tmp_path / "r").exists()
 
 
-def test_a_store_that_never_answers_is_refused_within_the_bound(monkeypatch, tmp_path):
-    """A database store retries on its own (sqlite:////proc/x.db hung > 90 s): the whole check is bounded
-    (the bound shortened here; the probe is released when the test ends, no wall time is asserted)."""
+def test_mlflow_as_people_type_it_a_bare_directory_is_a_file_store(runner, tmp_path, monkeypatch):
+    """``--mlflow mlruns``: a file store under the working directory, MLflow's opt-in set by sdlrun."""
+    pytest.importorskip("mlflow")
+    from mlflow.tracking import MlflowClient
+
+    monkeypatch.delenv("MLFLOW_ALLOW_FILE_STORE", raising=False)
+    monkeypatch.chdir(tmp_path)
+    try:
+        res = runner.invoke(app, ["simulate", HOLD, "--trials", "1", "--out", str(tmp_path / "r"), *FAST,
+                                  "--mlflow", "mlruns"])
+        assert os.environ.get("MLFLOW_ALLOW_FILE_STORE") == "true"  # set by sdlrun for the file store given
+    finally:
+        os.environ.pop("MLFLOW_ALLOW_FILE_STORE", None)  # this process's later tests start without it
+    assert res.exit_code == 0, res.output
+    assert f"at {(tmp_path / 'mlruns').as_uri()}" in res.output
+    exp = MlflowClient(tracking_uri=(tmp_path / "mlruns").as_uri()).get_experiment_by_name("smoke_hold_step")
+    assert exp is not None
+
+
+def test_a_file_store_the_user_opted_out_of_is_refused_in_one_whole_line(runner, tmp_path, monkeypatch):
+    pytest.importorskip("mlflow")
+    monkeypatch.setenv("MLFLOW_ALLOW_FILE_STORE", "false")  # the user's own choice is kept
+    res = runner.invoke(app, ["simulate", HOLD, "--out", str(tmp_path / "r"), *FAST, "--mlflow",
+                              (tmp_path / "mlruns").as_uri()])
+    assert res.exit_code == 2
+    line = res.output.strip().splitlines()[-1]
+    assert "the tracking store cannot be used: " in line and "..." not in line.split("cannot be used: ")[1]
+    assert not (tmp_path / "r").exists()
+
+
+def test_a_server_that_never_answers_is_a_time_out_that_says_how_to_wait_longer(monkeypatch):
+    """Only a network endpoint has a bound (shortened here through its variable; the probe is released
+    when the test ends, no wall time is asserted)."""
     import threading
 
     pytest.importorskip("mlflow")
@@ -135,10 +173,27 @@ def test_a_store_that_never_answers_is_refused_within_the_bound(monkeypatch, tmp
     from sdlrun.campaign import tracking
 
     release = threading.Event()
-    monkeypatch.setattr(tracking, "STORE_CHECK_S", 0.2)
+    monkeypatch.setenv(tracking.SERVER_TIMEOUT_ENV, "0.2")
     monkeypatch.setattr(MlflowClient, "search_experiments", lambda self, *a, **k: release.wait(60))
     try:
-        with pytest.raises(tracking.MlflowUnavailable, match=r"did not answer within 0\.2 s"):
-            tracking.check_mlflow(f"sqlite:///{tmp_path / 'never.db'}")
+        with pytest.raises(tracking.MlflowUnavailable) as err:
+            tracking.check_mlflow("http://127.0.0.1:9")
+        assert str(err.value) == ("--mlflow http://127.0.0.1:9: a time-out: the tracking server did not answer "
+                                  "within 0.2 s (set SDLRUN_MLFLOW_TIMEOUT_S to wait longer)")
     finally:
         release.set()
+
+
+def test_a_slow_local_store_is_waited_for_whatever_the_server_bound(monkeypatch, tmp_path):
+    """A local store has no time bound: a store slower than the (shortened) server bound still answers."""
+    import threading
+
+    pytest.importorskip("mlflow")
+    from mlflow.tracking import MlflowClient
+
+    from sdlrun.campaign import tracking
+
+    monkeypatch.setenv(tracking.SERVER_TIMEOUT_ENV, "0.01")
+    monkeypatch.setattr(MlflowClient, "search_experiments", lambda self, *a, **k: threading.Event().wait(0.3))
+    uri = f"sqlite:///{tmp_path / 'slow.db'}"
+    assert tracking.check_mlflow(uri) == uri

@@ -119,7 +119,7 @@ def plan(config: str | Path | Experiment | dict | None, options: SimulateOptions
         from sdlrun.campaign.tracking import MlflowUnavailable, check_mlflow
 
         try:
-            check_mlflow(uri)
+            uri = check_mlflow(uri)
         except MlflowUnavailable as e:
             raise InputProblems([str(e)]) from None
     return Plan(exp, points, out, options, sweep, uri)

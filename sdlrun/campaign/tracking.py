@@ -29,7 +29,7 @@ from sdlrun.errors import shown
 from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import numeric
 
-__all__ = ["MlflowUnavailable", "artifact_location", "check_mlflow", "flatten", "log_run", "log_sweep"]
+__all__ = ["MlflowUnavailable", "artifact_location", "check_mlflow", "flatten", "log_run", "log_sweep", "store_uri"]
 
 MAX_PARAM_CHARS = 6000
 #: artifacts taken from a run directory: its tables and provenance, and the trials' figures
@@ -49,49 +49,146 @@ def quiet_mlflow() -> None:
         logging.getLogger(name).setLevel(logging.WARNING)
 
 
-#: the longest the store check may take, whatever the store (s)
-STORE_CHECK_S = 10.0
+#: a tracking *server* (http, https, a database server) gets this long to answer the store check (s),
+#: unless SERVER_TIMEOUT_ENV says otherwise: a network bound a busy machine does not hit. A local
+#: store (sqlite file, file store) is opened without a time bound: it cannot hang on a network.
+SERVER_TIMEOUT_S = 120.0
+SERVER_TIMEOUT_ENV = "SDLRUN_MLFLOW_TIMEOUT_S"
+#: MLflow 3 refuses a file store unless this is true; sdlrun sets it for a file store it is given
+FILE_STORE_OPT_IN = "MLFLOW_ALLOW_FILE_STORE"
 
 
-def check_mlflow(uri: str | None = None) -> None:
-    """mlflow importable and, with ``uri``, its tracking store reachable (before anything runs)."""
+def store_uri(uri: str) -> tuple[str, str]:
+    """(the tracking URI as MLflow is given it, the store's kind: ``sqlite``, ``file`` or ``server``).
+    A bare path (``mlruns``, ``./runs``) is a file store: its absolute ``file://`` URI."""
+    if uri.startswith("sqlite:///"):
+        return uri, "sqlite"
+    if uri.startswith("file:"):
+        return uri, "file"
+    if "://" not in uri and not uri.startswith(("databricks", "uc:")):
+        return Path(uri).expanduser().resolve().as_uri(), "file"
+    return uri, "server"
+
+
+def _local_problem(kind: str, uri: str) -> str | None:
+    """Why a local store cannot be written (one line), found on the file system at once, or None: a
+    sqlite file is opened for appending (created and removed again when it is not there yet), a file
+    store's directory (or the nearest parent that exists) must be a writable directory. A database
+    store that cannot write would otherwise retry on its own for minutes."""
+    import tempfile
+    from urllib.parse import unquote, urlparse
+
+    path = Path(uri[len("sqlite:///"):]) if kind == "sqlite" else Path(unquote(urlparse(uri).path))
+    try:
+        if kind == "sqlite":
+            if not path.parent.is_dir():
+                return f"{path.parent}: no such directory"
+            if path.exists():
+                if not path.is_file():
+                    return f"{path} is not a file"
+                with open(path, "ab"):
+                    pass
+            else:
+                with open(path, "xb"):
+                    pass
+                path.unlink()
+            return None
+        if path.exists() and not path.is_dir():
+            return f"{path} is not a directory"
+        base = path if path.exists() else next((q for q in path.parents if q.exists()), None)
+        if base is None or not base.is_dir():
+            return f"{path}: no directory to create it in"
+        try:
+            with tempfile.TemporaryFile(dir=base):
+                pass
+        except OSError as e:
+            return f"{base}: cannot create a file there ({e.strerror})"
+    except OSError as e:
+        return f"{e.filename or path}: {e.strerror}"
+    return None
+
+
+def check_mlflow(uri: str | None = None) -> str | None:
+    """mlflow importable and, with ``uri``, its tracking store usable (before anything runs); the URI
+    to log to (:func:`store_uri`). A file store gets MLflow's opt-in (FILE_STORE_OPT_IN) unless the
+    environment sets it already."""
     try:
         from mlflow.tracking import MlflowClient
     except ImportError:
         raise MlflowUnavailable("--mlflow needs mlflow: pip install 'sdlrun[mlflow]'") from None
     quiet_mlflow()
-    if uri is not None:
-        import logging
-        import threading
+    if uri is None:
+        return None
+    import os
 
-        from sdlrun.campaign.environ import temporary_env
+    given = shown(uri)
+    target, kind = store_uri(uri)
+    if kind != "server":
+        why = _local_problem(kind, target)
+        if why:
+            raise MlflowUnavailable(f"--mlflow {given}: the {kind} store cannot be written: {why}")
+        if kind == "file":
+            os.environ.setdefault(FILE_STORE_OPT_IN, "true")
+    failure = _probe(MlflowClient, target, None if kind != "server" else _server_timeout_s())
+    if failure is _TIMED_OUT:
+        limit = _server_timeout_s()
+        raise MlflowUnavailable(f"--mlflow {given}: a time-out: the tracking server did not answer within "
+                                f"{limit:g} s (set {SERVER_TIMEOUT_ENV} to wait longer)")
+    if failure is not None:
+        first = (str(failure).strip().splitlines() or [type(failure).__name__])[0]
+        raise MlflowUnavailable(f"--mlflow {given}: the tracking store cannot be used: {first}")
+    return target
 
-        # a remote store answers within 5 s, once (MLflow's defaults: 120 s, 7 retries)
-        limits = {"MLFLOW_HTTP_REQUEST_TIMEOUT": "5", "MLFLOW_HTTP_REQUEST_MAX_RETRIES": "0"}
-        given = shown(uri)
-        failure: list[BaseException] = []
 
-        def probe() -> None:
-            try:
-                with temporary_env(limits):
-                    MlflowClient(tracking_uri=uri).search_experiments(max_results=1)
-            except Exception as e:  # noqa: BLE001 - any store error is the user's URI or setup
-                failure.append(e)
+_TIMED_OUT = TimeoutError("store check timed out")
 
-        # a database store retries on its own (SQLAlchemy: minutes on an unwritable sqlite path), so the
-        # whole check is bounded: a daemon thread, abandoned (its logger left quiet) when it does not answer
-        log = logging.getLogger("mlflow")
-        level = log.level
-        log.setLevel(logging.ERROR)  # its retry warnings: the one line below says what happened
-        worker = threading.Thread(target=probe, name="sdlrun-mlflow-check", daemon=True)
-        worker.start()
-        worker.join(STORE_CHECK_S)
-        if worker.is_alive():
-            raise MlflowUnavailable(f"--mlflow {given}: the tracking store did not answer within {STORE_CHECK_S:g} s")
-        log.setLevel(level)
-        if failure:
-            first = (str(failure[0]).strip().splitlines() or [type(failure[0]).__name__])[0][:300]
-            raise MlflowUnavailable(f"--mlflow {given}: the tracking store cannot be used within 5 s: {first}")
+
+def _server_timeout_s() -> float:
+    import os
+
+    try:
+        limit = float(os.environ.get(SERVER_TIMEOUT_ENV, SERVER_TIMEOUT_S))
+    except ValueError:
+        raise MlflowUnavailable(f"{SERVER_TIMEOUT_ENV}={shown(os.environ[SERVER_TIMEOUT_ENV])}: not a number of "
+                                "seconds") from None
+    return limit if limit > 0 else SERVER_TIMEOUT_S
+
+
+def _probe(client_class, uri: str, limit_s: float | None) -> BaseException | None:
+    """Ask the store for one experiment: the error it raised, _TIMED_OUT when a server did not answer
+    within ``limit_s`` (a daemon thread, abandoned then), None when it answered. A local store
+    (``limit_s`` None) is asked in this thread, without a bound."""
+    if limit_s is None:
+        try:
+            client_class(tracking_uri=uri).search_experiments(max_results=1)
+        except Exception as e:  # noqa: BLE001 - any store error is the user's URI or setup
+            return e
+        return None
+    import logging
+    import threading
+
+    from sdlrun.campaign.environ import temporary_env
+
+    limits = {"MLFLOW_HTTP_REQUEST_TIMEOUT": f"{limit_s:g}", "MLFLOW_HTTP_REQUEST_MAX_RETRIES": "0"}
+    failure: list[BaseException] = []
+
+    def probe() -> None:
+        try:
+            with temporary_env(limits):
+                client_class(tracking_uri=uri).search_experiments(max_results=1)
+        except Exception as e:  # noqa: BLE001
+            failure.append(e)
+
+    log = logging.getLogger("mlflow")
+    level = log.level
+    log.setLevel(logging.ERROR)  # its retry warnings: the one line of the caller says what happened
+    worker = threading.Thread(target=probe, name="sdlrun-mlflow-check", daemon=True)
+    worker.start()
+    worker.join(limit_s)
+    if worker.is_alive():
+        return _TIMED_OUT
+    log.setLevel(level)
+    return failure[0] if failure else None
 
 
 def flatten(data, prefix: str = "") -> dict[str, str]:
