@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Annotated
 
@@ -33,8 +34,40 @@ class _QuietHelpFlag:
         return opt
 
 
+#: a bare config override as Hydra users type it: ``controller.admittance.B_d=20``
+_BARE_OVERRIDE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)*=")
+
+
+def bare_overrides_as_set(args: list[str], value_options: set[str]) -> list[str]:
+    """``args`` with each bare ``KEY=VALUE`` argument (not an option's value, not an existing file,
+    not after ``--``) turned into ``--set KEY=VALUE``: an override typed as Hydra users do."""
+    out: list[str] = []
+    takes_value = ended = False
+    for a in args:
+        if ended or takes_value:
+            out.append(a)
+            takes_value = False
+        elif a == "--":
+            out.append(a)
+            ended = True
+        elif a.startswith("-"):
+            out.append(a)
+            takes_value = a in value_options  # --opt=value carries its value
+        elif _BARE_OVERRIDE.match(a) and not Path(a).exists():
+            out += ["--set", a]
+        else:
+            out.append(a)
+    return out
+
+
 class _Command(_QuietHelpFlag, TyperCommand):
-    pass
+    def parse_args(self, ctx, args):
+        """A command that takes ``--set`` also takes its overrides bare (``KEY=VALUE``)."""
+        names = {n for p in self.params if getattr(p, "opts", None) and not getattr(p, "is_flag", True)
+                 for n in (*p.opts, *p.secondary_opts)}
+        if "--set" in names:
+            args = bare_overrides_as_set(list(args), names)
+        return super().parse_args(ctx, args)
 
 
 class _Group(_QuietHelpFlag, TyperGroup):

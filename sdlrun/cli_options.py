@@ -24,9 +24,11 @@ def _path(name: str, metavar: str, text: str):
 
 SetOpt = Annotated[list[str] | None, typer.Option(
     "--set", metavar="KEY=VALUE",
-    help="Override a config value, e.g. --set controller.admittance.B_d=40 (repeatable).")]
+    help="Override a config value, e.g. --set controller.admittance.B_d=40 (repeatable; a bare "
+         "controller.admittance.B_d=40 argument is the same).")]
 VisionSetOpt = Annotated[list[str] | None, typer.Option(
-    "--set", metavar="KEY=VALUE", help="Override a config value, e.g. --set vision.detector=orb (repeatable).")]
+    "--set", metavar="KEY=VALUE", help="Override a config value, e.g. --set vision.detector=orb (repeatable; a "
+                                       "bare vision.detector=orb argument is the same).")]
 RunOut = _path("--out", "DIR", "Run directory (default results/<name>/<time>).")
 
 # --- validate, schema -------------------------------------------------------------------------
@@ -55,7 +57,8 @@ Mlflow = Annotated[str | None, typer.Option(
 Force = _flag("--force", "With --resume: resume even if config.resolved.yaml was edited since the start.")
 Sweep = Annotated[list[str] | None, typer.Option(
     "--sweep", metavar="KEY=V1,V2",
-    help="Sweep a config path, e.g. --sweep controller.admittance.B_d=20,50,80 (repeatable: grid)")]
+    help="Sweep a config path, e.g. --sweep controller.admittance.B_d=20,50,80, or a range START:STOP:STEP "
+         "(both ends included), e.g. --sweep controller.admittance.B_d=20:80:20 (repeatable: grid)")]
 
 # --- evaluate-vision --------------------------------------------------------------------------
 VisionConfigArg = Annotated[Path, typer.Argument(

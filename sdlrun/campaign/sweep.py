@@ -13,6 +13,7 @@ import hashlib
 import itertools
 import json
 import math
+import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -31,7 +32,7 @@ from sdlrun.rundir.stability import agreement, stability_row
 from sdlrun.tasks.registry import task_spec
 from sdlrun.yaml_input import YamlInputError, load_value
 
-__all__ = ["SweepError", "SweepPoint", "SweepSummary", "expand_sweep", "run_sweep"]
+__all__ = ["SweepError", "SweepPoint", "SweepSummary", "expand_sweep", "range_values", "run_sweep"]
 
 
 class SweepError(InputProblems):
@@ -61,13 +62,38 @@ def _not_sweepable(key: str) -> str | None:
     return None
 
 
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+#: a range of values, START:STOP:STEP (both ends included; STEP 1 when left out)
+RANGE = re.compile(rf"^\s*({_NUMBER})\s*:\s*({_NUMBER})\s*(?::\s*({_NUMBER})\s*)?$")
+
+
+def range_values(text: str) -> list[int | float] | None:
+    """The values of ``START:STOP[:STEP]`` — START, START + STEP, … up to STOP included (integers when
+    all three are) — or None when ``text`` is no range. ValueError for a step of 0, of the wrong sign,
+    or one that gives more than MAX_SWEEP_POINTS values."""
+    m = RANGE.match(text)
+    if m is None:
+        return None
+    a, b, step = m.group(1), m.group(2), m.group(3) or "1"
+    ints = all(re.fullmatch(r"[-+]?\d+", v) for v in (a, b, step))
+    start, stop, d = (int(v) if ints else float(v) for v in (a, b, step))
+    if d == 0 or (stop - start) * d < 0:
+        raise ValueError(f"the step {step} does not lead from {a} to {b}")
+    q = (stop - start) / d  # steps to STOP; a relative tolerance keeps a STOP on the grid in it
+    n = int(math.floor(q + 1e-9 * max(1.0, abs(q)))) + 1
+    if n > MAX_SWEEP_POINTS:
+        raise ValueError(f"{n} values, more than {MAX_SWEEP_POINTS}")
+    return [start + i * d if ints else round(start + i * d, 12) for i in range(n)]
+
+
 def _cli_axes(specs: list[str]) -> dict[str, list[Any]]:
     axes, problems = {}, []
     for given in specs:
         key, sep, values = given.partition("=")
         raw = shown(given)
         if not sep or not key.strip() or not values.strip():
-            problems.append(f"--sweep {raw}: expected PATH=V1,V2,..., e.g. controller.admittance.B_d=20,50,80")
+            problems.append(f"--sweep {raw}: expected PATH=V1,V2,... or PATH=START:STOP:STEP, e.g. "
+                            "controller.admittance.B_d=20,50,80 or controller.admittance.B_d=20:80:30")
             continue
         if key.strip() in axes:
             problems.append(f"--sweep {raw}: {key.strip()} is swept twice; give its values once (V1,V2,...)")
@@ -75,6 +101,14 @@ def _cli_axes(specs: list[str]) -> dict[str, list[Any]]:
         why = _not_sweepable(key)
         if why:
             problems.append(f"--sweep {raw}: {why}")
+            continue
+        try:
+            span = range_values(values)
+        except ValueError as e:
+            problems.append(f"--sweep {raw}: not a range of values: {e}")
+            continue
+        if span is not None:
+            axes[key.strip()] = span
             continue
         try:
             axes[key.strip()] = [load_value(v) for v in values.split(",")]
