@@ -56,8 +56,7 @@ class RigidWorld:
         self.q, self.qd = np.array(q, float), np.zeros(6)
         self._tau, self._f_tcp = np.zeros(6), None
         self._ft = np.zeros(6)
-        self._vc = self._com_velocity()
-        self._ft[:3] = self._reading(np.zeros(3), np.zeros(3))
+        self._vc = self._sense(np.zeros(3), np.zeros(3), 1.0)
 
     def read_arm(self) -> ArmReading:
         return ArmReading(self.q.copy(), self.qd.copy(), self._ft.copy())
@@ -90,20 +89,17 @@ class RigidWorld:
         qdd = pin.aba(self.arm.model, self.arm.data, self.q, self.qd, tau)
         self.qd = self.qd + h * qdd
         self.q = self.q + h * self.qd
-        vc = self._com_velocity()
-        a_c = (vc - self._vc) / h
-        self._vc = vc
-        self._ft[:3] = self._reading(a_c, f_B)
+        self._vc = self._sense(self._vc, f_B, h)
         self._tau, self._f_tcp = np.zeros(6), None  # cleared after every step, as in every engine
 
-    def _com_velocity(self) -> np.ndarray:
-        return self.arm.state(self.q, self.qd).Jv_com @ self.qd
-
-    def _reading(self, a_c_B: np.ndarray, f_ext_B: np.ndarray) -> np.ndarray:
-        """r = R_B_Sᵀ (m a_c − m g_B − F_ext): the wrist's force on the distal mass, sensor frame."""
-        R_B_S = self.arm.state(self.q, self.qd).R_base_sensor
+    def _sense(self, vc_before: np.ndarray, f_ext_B: np.ndarray, h: float) -> np.ndarray:
+        """The wrist reading after a step of h (s) into ``_ft``, from one kinematics pass:
+        r = R_B_Sᵀ (m a_c − m g_B − F_ext), a_c = (v_c − v_c,before) / h; returns v_c (m/s)."""
+        kin = self.arm.state(self.q, self.qd)
+        vc = kin.Jv_com @ self.qd
         m = self.arm.distal_mass_kg
-        return R_B_S.T @ (m * a_c_B - m * self._g_B - f_ext_B)
+        self._ft[:3] = kin.R_base_sensor.T @ (m * (vc - vc_before) / h - m * self._g_B - f_ext_B)
+        return vc
 
     # --- what this engine does not have -----------------------------------------------------------
     def _absent(self, what: str):

@@ -129,9 +129,9 @@ def check_mlflow(uri: str | None = None) -> str | None:
             raise MlflowUnavailable(f"--mlflow {given}: the {kind} store cannot be written: {why}")
         if kind == "file":
             os.environ.setdefault(FILE_STORE_OPT_IN, "true")
-    failure = _probe(MlflowClient, target, None if kind != "server" else _server_timeout_s())
+    limit = _server_timeout_s() if kind == "server" else None
+    failure = _probe(MlflowClient, target, limit)
     if failure is _TIMED_OUT:
-        limit = _server_timeout_s()
         raise MlflowUnavailable(f"--mlflow {given}: a time-out: the tracking server did not answer within "
                                 f"{limit:g} s (set {SERVER_TIMEOUT_ENV} to wait longer)")
     if failure is not None:

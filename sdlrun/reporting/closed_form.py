@@ -24,9 +24,14 @@ def closed_form(run: SimRun) -> dict:
     """The closed-form column: for each trial, the ideal target model (x_d fixed) driven by the
     force the trial logged as applied, over the same span and scored by the same estimator as
     the trial (:func:`~sdlrun.tasks.scoring.log_model_metrics`); the mean over trials. Without
-    logs, the configured absolute pulses over ``sim.max_duration_s``. {} without a pulse."""
-    if "closed_form" in run.derived:
-        return run.derived["closed_form"]
+    logs, the configured absolute pulses over ``sim.max_duration_s``. {} without a pulse. Computed
+    once per run and report (kept in ``run.derived``)."""
+    if "closed_form" not in run.derived:
+        run.derived["closed_form"] = _closed_form(run)
+    return run.derived["closed_form"]
+
+
+def _closed_form(run: SimRun) -> dict:
     exp = run.exp
     gains, settings = admittance_gains(exp), metric_settings(exp)
     per_trial = [asdict(m) for m in (log_model_metrics(log, gains, settings) for log in run.timeseries) if m]
@@ -38,6 +43,4 @@ def closed_form(run: SimRun) -> dict:
         m = model_prediction(gains, t, force_profile(exp).sample(t), settings)
         return asdict(m) if m is not None else {}
     keys = [k for k, v in per_trial[0].items() if isinstance(v, (int, float)) and not isinstance(v, bool)]
-    out = {k: _finite_mean([m.get(k, np.nan) for m in per_trial]) for k in keys}
-    run.derived["closed_form"] = out
-    return out
+    return {k: _finite_mean([m.get(k, np.nan) for m in per_trial]) for k in keys}

@@ -96,7 +96,7 @@ def default_run_dir(exp: Experiment, root: Path = Path("results")) -> Path:
 def _git_commit() -> str | None:
     try:
         here = Path(__file__).resolve().parents[2]
-        r = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5)
+        r = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True)  # local
         return r.stdout.strip() or None if r.returncode == 0 else None
     except (OSError, subprocess.SubprocessError):
         return None
