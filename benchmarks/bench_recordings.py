@@ -56,7 +56,7 @@ def main() -> None:
         med = statistics.median(v)
         print(f"{key:20s} median {med:6.2f} s ({med / base:4.2f}x the simulation; {n / med:8.0f} periods/s)  runs: "
               + ", ".join(f"{x:.2f}" for x in v))
-    for name in ("max_deviation_cm", "identified_M_kg", "identified_B_Ns_m", "identified_K_N_m", "settling_time_s"):
+    for name in ("max_deviation_cm", "apparent_M_kg", "apparent_B_Ns_m", "apparent_K_N_m", "settling_time_s"):
         print(f"round trip {name:18s} simulated {sim[name]:.5g}  imported {rec[name]:.5g}  "
               f"({100 * (rec[name] - sim[name]) / sim[name]:+.2f} %)")
 

@@ -98,7 +98,7 @@ def test_summary_csv_has_units_and_counts_in_their_own_columns(tmp_path):
 
 
 @pytest.mark.parametrize("name, unit", [("peak_jerk_m_s3", "m/s³"), ("force_tracking_rmse_N", "N"),
-                                        ("identified_K_N_m", "N/m"), ("identified_B_Ns_m", "N s/m"),
+                                        ("apparent_K_N_m", "N/m"), ("apparent_B_Ns_m", "N s/m"),
                                         ("settling_time_s", "s"), ("max_deviation_cm", "cm"),
                                         ("peak_speed_m_s", "m/s"), ("model_rmse_pct_of_peak", "% of peak"),
                                         ("steps", ""), ("damping_ratio", ""), ("tau1_Nm", "N m")])

@@ -47,11 +47,13 @@ def model_run(zeta: float, t_end: float = 9.0, M: float = 5.0, K: float = 100.0)
 @pytest.mark.parametrize("zeta", [0.3, 1.0, 4.0])
 def test_identification_recovers_a_known_model_at_any_damping(zeta):
     t, x, F, g = model_run(zeta)
-    M, B, K = identify_integral(t, F[:, 1], x[:, 1])
-    assert M == pytest.approx(5.0, rel=0.02) and B == pytest.approx(float(g.B[1]), rel=0.02)
-    assert K == pytest.approx(100.0, rel=0.02)
+    fit = identify_integral(t, F[:, 1], x[:, 1])
+    assert fit.M_kg == pytest.approx(5.0, rel=0.02) and fit.B_Ns_m == pytest.approx(float(g.B[1]), rel=0.02)
+    assert fit.K_N_m == pytest.approx(100.0, rel=0.02) and not fit.problems
     m = interaction_metrics(t, x, np.zeros_like(x), F, F, g, SETTINGS)  # the trial's path, same answer
-    assert m.identified_M_kg == pytest.approx(5.0, rel=0.02) and m.damping_ratio_fit == pytest.approx(zeta, rel=0.02)
+    assert m.apparent_M_kg == pytest.approx(5.0, rel=0.02) and m.damping_ratio_fit == pytest.approx(zeta, rel=0.02)
+    # the exact model has no lag: the apparent and controller-side fits agree (the latter paired a period on)
+    assert abs(m.apparent_lag_ms) < 1000 * T
 
 
 def test_identification_under_noise_stays_close_where_a_differentiator_fails():
@@ -59,15 +61,18 @@ def test_identification_under_noise_stays_close_where_a_differentiator_fails():
     t, x, F, g = model_run(4.0, t_end=6.0)
     xn = x[:, 1] + rng.normal(0.0, 2e-4, t.size)
     Fn = F[:, 1] + rng.normal(0.0, 0.3, t.size)
-    M, B, K = identify_integral(t, Fn, xn)
-    assert M == pytest.approx(5.0, rel=0.06) and B == pytest.approx(float(g.B[1]), rel=0.01)
-    assert K == pytest.approx(100.0, rel=0.01)
+    fit = identify_integral(t, Fn, xn)
+    assert fit.M_kg == pytest.approx(5.0, rel=0.06) and fit.B_Ns_m == pytest.approx(float(g.B[1]), rel=0.01)
+    assert fit.K_N_m == pytest.approx(100.0, rel=0.01)
 
 
 def test_identification_refuses_too_few_or_degenerate_samples():
-    assert all(math.isnan(v) for v in identify_integral(np.arange(5) * T, np.ones(5), np.ones(5)))
+    few = identify_integral(np.arange(5) * T, np.ones(5), np.ones(5))
+    assert all(math.isnan(v) for v in (few.M_kg, few.B_Ns_m, few.K_N_m))
+    assert few.problem("M") == "too few samples to fit"
     t = np.arange(100) * T
-    assert all(math.isnan(v) for v in identify_integral(t, np.zeros(100), np.zeros(100)))
+    still = identify_integral(t, np.zeros(100), np.zeros(100))
+    assert math.isnan(still.M_kg) and still.problem("K") == "degenerate regressors (no motion)"
 
 
 def test_settling_under_white_noise_within_two_samples_of_the_clean_truth():

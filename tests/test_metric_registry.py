@@ -105,8 +105,9 @@ def test_every_computing_function_exists():
 
 def test_typed_results_carry_exactly_registered_names_in_metrics_csv_order():
     for cls in (InteractionMetrics, DeviationExtent):
-        for name in cls().row():
-            assert lookup(name).kind in (Kind.FLOAT, Kind.TEXT)
+        for name, value in cls().row().items():
+            assert lookup(name).kind is (Kind.TEXT_LIST if isinstance(value, list) else
+                                         Kind.TEXT if isinstance(value, str) else Kind.FLOAT), name
     assert list(InteractionMetrics().row())[:4] == [METRIC.force_tracking_rmse_N.name, METRIC.recovery_time_s.name,
                                                     METRIC.settling_time_s.name, METRIC.damping_ratio.name]
     assert set(InteractionMetrics().row()) < set(ClosedForm().__dict__)

@@ -82,8 +82,8 @@ def test_rmse_zero_and_overshoot_zero_for_the_models_own_smooth_response():
     m = interaction_metrics(t, x, np.zeros_like(x), F, F, g, SETTINGS)
     assert m.force_tracking_rmse_N < 1e-3 * 12
     assert m.velocity_overshoot_pct == pytest.approx(0.0, abs=0.1)
-    assert m.identified_K_N_m == pytest.approx(100, rel=1e-3)
-    assert m.identified_M_kg == pytest.approx(5, rel=1e-2)
+    assert m.apparent_K_N_m == pytest.approx(100, rel=1e-3)
+    assert m.apparent_M_kg == pytest.approx(5, rel=1e-2)
     # a less damped realised system moves faster than the configured model: positive overshoot
     x2 = np.zeros_like(F)
     x2[:, 1], v2 = response_to_force(5, 25, 100, t, F[:, 1])

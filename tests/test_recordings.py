@@ -3,6 +3,7 @@ convention, scored by the code that scores a simulated hold; and bad recordings 
 
 from __future__ import annotations
 
+import math
 import os
 import re
 from pathlib import Path
@@ -39,7 +40,7 @@ def test_a_noisy_bag_with_rotated_frames_gives_the_truth(tmp_path, truth):
     import_recordings(CONFIG, [], [bag], ImportOptions(TOPICS), tmp_path / "run")
     m = _metrics(tmp_path / "run")
     assert m.outcome == "ok"
-    for name, true in zip(("identified_M_kg", "identified_B_Ns_m", "identified_K_N_m"), GAINS, strict=True):
+    for name, true in zip(("apparent_M_kg", "apparent_B_Ns_m", "apparent_K_N_m"), GAINS, strict=True):
         assert m[name] == pytest.approx(true, rel=0.05), name
     assert m.max_deviation_cm == pytest.approx(truth.peak_cm, rel=0.02)
     # the closed-form's own times (NOTES: 12 N for 2 s, back within 5 % in 1.26 s, 2 % in 1.59 s), noise and all
@@ -55,15 +56,17 @@ def test_a_reaction_sensor_is_flipped_by_the_flag(tmp_path, truth):
     bag = write_push_bag(tmp_path / "reaction.mcap", truth, reaction=True)
     import_recordings(CONFIG, [], [bag], ImportOptions(TOPICS, reaction=True), tmp_path / "flipped")
     import_recordings(CONFIG, [], [bag], ImportOptions(TOPICS), tmp_path / "as_is")
-    assert _metrics(tmp_path / "flipped").identified_K_N_m == pytest.approx(GAINS[2], rel=0.05)
-    assert _metrics(tmp_path / "as_is").identified_K_N_m < 0  # the force opposes the motion: K comes out negative
+    assert _metrics(tmp_path / "flipped").apparent_K_N_m == pytest.approx(GAINS[2], rel=0.05)
+    as_is = _metrics(tmp_path / "as_is")  # the force opposes the motion: a negative stiffness, not published
+    assert math.isnan(as_is.apparent_K_N_m) and math.isnan(as_is.apparent_M_kg)
+    assert any(n.startswith("apparent_K_N_m: non-physical fit: K̂ = -") for n in as_is.undefined_metrics.split("; "))
 
 
 def test_a_ur_rtde_csv_gives_the_truth(tmp_path, truth):
     csv = write_rtde_csv(tmp_path / "robot_data.csv", truth)
     import_recordings(CONFIG, [], [csv], ImportOptions(), tmp_path / "run")
     m = _metrics(tmp_path / "run")
-    for name, true in zip(("identified_M_kg", "identified_B_Ns_m", "identified_K_N_m"), GAINS, strict=True):
+    for name, true in zip(("apparent_M_kg", "apparent_B_Ns_m", "apparent_K_N_m"), GAINS, strict=True):
         assert m[name] == pytest.approx(true, rel=0.05), name
     assert m.max_deviation_cm == pytest.approx(truth.peak_cm, rel=0.02)
 
@@ -184,7 +187,7 @@ def test_sqlite_and_ros1_bags_read_alike(tmp_path, truth, kind, name):
     import_recordings(CONFIG, [], [bag], ImportOptions(Topics(wrench="/ft/wrench")), tmp_path / "run")
     m = _metrics(tmp_path / "run")
     assert m.max_deviation_cm == pytest.approx(truth.peak_cm, rel=1e-3)
-    assert m.identified_K_N_m == pytest.approx(GAINS[2], rel=0.01)
+    assert m.apparent_K_N_m == pytest.approx(GAINS[2], rel=0.01)
 
 
 def test_a_biased_sensor_is_tared_and_a_push_inside_the_tare_window_is_refused(tmp_path, runner):
@@ -194,7 +197,7 @@ def test_a_biased_sensor_is_tared_and_a_push_inside_the_tare_window_is_refused(t
     import_recordings(CONFIG, [], [sample], ImportOptions(), tmp_path / "tared")
     import_recordings(CONFIG, [], [sample], ImportOptions(tare_s=0.0), tmp_path / "raw")
     m, raw = _metrics(tmp_path / "tared"), _metrics(tmp_path / "raw")
-    for name, true in zip(("identified_M_kg", "identified_B_Ns_m", "identified_K_N_m"), GAINS, strict=True):
+    for name, true in zip(("apparent_M_kg", "apparent_B_Ns_m", "apparent_K_N_m"), GAINS, strict=True):
         assert m[name] == pytest.approx(true, rel=0.05), name
     assert m.recovery_time_s == pytest.approx(1.26, abs=0.1) and raw.recovery_time_s < 0.1
     late = write_rtde_csv(tmp_path / "early.csv", closed_form_push(start_s=0.1))
@@ -232,5 +235,5 @@ def test_a_pose_topic_and_a_reference_topic_replace_tf_and_the_rest_pose(tmp_pat
         log.t_s, truth.t_s - truth.t_s[0], x_d[:, 0])[:, None] * [1, 0, 0] + [0, *x_d[0, 1:]], atol=1e-9)
     m, rest = _metrics(tmp_path / "ref"), _metrics(tmp_path / "rest")
     assert m.max_deviation_cm == pytest.approx(truth.peak_cm, rel=1e-3)
-    assert m.identified_K_N_m == pytest.approx(GAINS[2], rel=0.01)
+    assert m.apparent_K_N_m == pytest.approx(GAINS[2], rel=0.01)
     assert rest.final_deviation_cm > 5  # the drift of x_d (8 cm over the recording) taken for deviation

@@ -41,7 +41,8 @@ def _channels(path: Path) -> dict[str, str]:
 
 def test_a_hold_run_round_trips_through_mcap(hold_run, tmp_path):
     """Exported, then imported back with the exported TCP frame: the same outcome, the same peak
-    deviation within 1 % (the acceptance), and the identified gains alike."""
+    deviation within 1 % (the acceptance), and the controller-side gains alike: the exported wrench is
+    the force the controller used, so the import's fits see what the run's controller-side fit saw."""
     mcap = tmp_path / "hold.mcap"
     res = export_mcap(run_dir=hold_run, mcap=mcap)
     assert res.counts["/tf"] == res.counts["/force_torque_sensor_broadcaster/wrench"] > 1000
@@ -50,7 +51,7 @@ def test_a_hold_run_round_trips_through_mcap(hold_run, tmp_path):
     a, b = pd.read_csv(hold_run / "metrics.csv").iloc[0], back.metrics.iloc[0]
     assert a.outcome == b.outcome == "ok"
     assert b.max_deviation_cm == pytest.approx(a.max_deviation_cm, rel=0.01)
-    for k in ("identified_M_kg", "identified_B_Ns_m", "identified_K_N_m"):
+    for k in ("controller_M_kg", "controller_B_Ns_m", "controller_K_N_m"):
         assert b[k] == pytest.approx(a[k], rel=0.02), k
 
 

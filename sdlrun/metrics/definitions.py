@@ -31,9 +31,25 @@ def _t2(name, unit, kind, better, doc, **kw) -> Metric:
                   missing=kw.pop("missing", _NO_PULSE), **kw)
 
 
-def _ix(name, unit, kind, better, doc, by=_INTER, missing=_NO_PULSE) -> Metric:
+def _ix(name, unit, kind, better, doc, by=_INTER, missing=_NO_PULSE, se="") -> Metric:
     """A companion of Table II computed by the same estimator (not a row of the paper's table)."""
-    return Metric(name, unit, Table.OTHER, kind, better, by, doc, missing=missing)
+    return Metric(name, unit, Table.OTHER, kind, better, by, doc, missing=missing, se=se)
+
+
+def _fit_metrics(what: str, *names: str) -> tuple[Metric, ...]:
+    """M̂, B̂, K̂ and their standard errors of one identification (sdlrun.core.analysis.identify):
+    ``names`` the six columns, value and SE for M, B, K in turn."""
+    fit = ("of the least-squares fit of the twice-integrated model ∫∫F = M̂ Δ_u + B̂ ∫Δ_u + K̂ ∫∫Δ_u + c₀ + c₁t "
+           f"over the window between reference jumps (no derivative), from {what}")
+    why = "no pulse, or undefined for this fit (no stiffness, non-physical, SE > 50 %: undefined_metrics says which)"
+    out = []
+    for (value, se), sym, unit in zip(zip(names[::2], names[1::2], strict=True), "MBK", ("kg", "N s/m", "N/m"),
+                                      strict=True):
+        out.append(_ix(value, unit, F, NO, f"{sym}̂ {fit}", by=_IDENT, missing=why, se=se))
+        out.append(_ix(se, unit, F, NO, f"standard error of {value} (a sandwich estimator for a force noise "
+                       "integrated twice and a displacement noise: sdlrun.core.analysis.identify)", by=_IDENT,
+                       missing="no pulse, or no fit"))
+    return tuple(out)
 
 
 def _o(name, unit, kind, better, by, doc, **kw) -> Metric:
@@ -64,17 +80,20 @@ TABLE_II = (
     _t2("recovery_time_s", "s", F, LO,
         "from release until ‖Δ‖ stays below max(recovery_band · peak‖Δ‖, band_floor_m) = max(5 %, 2 mm)",
         censored="not recovered", label="Recovery time",
-        missing="no pulse, or outside the recovery band at the end of the interaction window (censored)"),
+        missing="no pulse, no stiffness, an aborted trial (unstable, protective stop, error), or outside the "
+                "recovery band at the end of the interaction window (censored)"),
     _t2("settling_time_s", "s", F, LO,
         "from release until the filtered deviation stays within settling_band_mm of its final value (the "
         "median over the last metrics.final_window_s), the band max(2 % of the peak, noise_band_sigmas · σ "
         "at rest before the push, band_floor_m) (python-control's step_info convention)",
         censored="not settled", label="Settling time",
-        missing="no pulse, or still moving beyond the settling band at the end of the log (censored)"),
+        missing="no pulse, an aborted trial (unstable, protective stop, error), or still moving beyond the "
+                "settling band at the end of the log (censored)"),
     _t2("damping_ratio", "", F, NO,
         "identified ζ: the logarithmic decrement of the free response after release when it oscillates "
         "(consecutive extrema above the floor on opposite sides of the equilibrium), else B̂/(2√(K̂M̂)) of the "
-        "identified model (damping_ratio_fit)", label="Damping ratio"),
+        "apparent fit (damping_ratio_fit): what a person feels", label="Damping ratio",
+        missing="no pulse, no stiffness, or no physical fit (undefined_metrics says which)"),
     _t2("energy_dissipated_J", "J", F, NO,
         "∫ Σ_i B_d,i Δẋ_i² dt over the window (trapezoid): energy the target damper dissipates",
         label="Energy dissipation"),
@@ -98,17 +117,38 @@ TABLE_II = (
 # --- Table II's companions: the identification and the estimator's parts ---------------------
 INTERACTION = (
     _ix("damping_ratio_method", "", T, NO, "log_decrement, fit, or n/a (no pulse)"),
-    _ix("damping_ratio_fit", "", F, NO, "ζ = B̂ / (2√(K̂ M̂)) of the identified model (identified_M_kg, ...)"),
-    _ix("damping_ratio_design", "", F, NO, "B_d / (2√(K_d M_d)) along u: the configured value",
-        missing="never empty: the gains' value along the push axis (−y without a pulse)"),
-    _ix("identified_M_kg", "kg", F, NO, "M̂ of the least-squares fit of the twice-integrated model ∫∫F_m·u = "
-        "M̂ Δ_u + B̂ ∫Δ_u + K̂ ∫∫Δ_u + c₀ + c₁t over the window, between reference jumps (no derivative: "
-        "unbiased at ζ ≫ 1)", by=_IDENT),
-    _ix("identified_B_Ns_m", "N s/m", F, NO, "the fitted B̂ (as identified_M_kg)", by=_IDENT),
-    _ix("identified_K_N_m", "N/m", F, NO, "the fitted K̂ (as identified_M_kg)", by=_IDENT),
+    _ix("damping_ratio_fit", "", F, NO, "ζ = B̂ / (2√(K̂ M̂)) of the apparent fit (apparent_M_kg, ...)",
+        missing="no pulse, or the apparent fit has no stiffness or is not physical (undefined_metrics says why)"),
+    _ix("damping_ratio_design", "", F, NO, "B_d / (2√(K_d M_d)) along u (−y without a pulse): the configured value",
+        missing="no stiffness (K_d = 0 along the push)"),
+    _ix("at_noise_floor", "", Kind.TEXT_LIST, NO, "the metrics whose value is within 2× their noise floor measured "
+        "at rest before the push (peak_jerk_m_s3 against jerk_noise_floor_m_s3): mostly noise, not the response",
+        missing="no metric at its noise floor"),
+    _ix("undefined_metrics", "", Kind.TEXT_LIST, NO, "'metric: why' for each metric left empty for a reason of "
+        "this trial: no stiffness, a non-physical or unidentified fit, no plateau, not settled, an aborted "
+        "execution (the report's Table II counts them by reason)", missing="every metric has a value"),
+    *_fit_metrics("the applied force F_a·u (the push; on a robot the tared wrist wrench) to the tool's "
+                  "motion Δ_u, with the sensing offset the loop follows added (the sensor's residual bias and "
+                  "drift): what a person pushing the tool feels, sensing, filter and actuation lags included",
+                  "apparent_M_kg", "apparent_M_se_kg", "apparent_B_Ns_m", "apparent_B_se_Ns_m", "apparent_K_N_m",
+                  "apparent_K_se_N_m"),
+    _ix("apparent_lag_ms", "ms", F, NO, "τ of the delayed-loop model M_app = M_c + B_c τ + K_c τ²/2 from the "
+        "apparent and controller-side fits (sdlrun.core.analysis.apparent): how far the felt response lags "
+        "the push", by="sdlrun.core.analysis.apparent.apparent_lag_s",
+        missing="a mass or the controller-side damping was not identified (undefined_metrics says which)",
+        se="apparent_lag_se_ms"),
+    _ix("apparent_lag_se_ms", "ms", F, NO, "standard error of apparent_lag_ms to first order: √(SE(M_app)² + "
+        "SE(M_c)²) / B_c", by="sdlrun.core.analysis.apparent.apparent_lag_se_s",
+        missing="no pulse, or a mass's standard error is unknown"),
+    *_fit_metrics("the measured force F_m·u the controller used (paired with the loop's timing: "
+                  "F_m[k+1] held over [t_k, t_k+1]) to the tool's motion Δ_u: the law the loop realises "
+                  "from its own input",
+                  "controller_M_kg", "controller_M_se_kg", "controller_B_Ns_m", "controller_B_se_Ns_m",
+                  "controller_K_N_m", "controller_K_se_N_m"),
     _ix("deviation_overshoot_pct", "%", F, LO,
-        "100 (max Δ_u before release / Δ_u at release − 1), ≥ 0: the step overshoot when the pulse lasts "
-        "until the response settles"),
+        "100 (max Δ_u before release / Δ_u at release − 1), ≥ 0: the step overshoot, defined only when the "
+        "push holds a plateau (within 5 % of its peak) for 3 slow time constants of the target",
+        missing="no pulse, no stiffness, or no plateau (a half-sine push): undefined_metrics says which"),
     _ix("force_work_J", "J", F, NO, "∫ F_a · ẋ dt over the window: work the push does on the tool"),
     _ix("peak_speed_m_s", "m/s", F, NO, "max |Δẋ · u| over the window"),
     _ix("model_peak_speed_m_s", "m/s", F, NO,
@@ -239,7 +279,8 @@ CONTACT = (
     _o("time_to_contact_s", "s", F, NO, _CT, "from the approach's start to the first measured normal force above "
        "metrics.force_threshold_N", missing=_NO_TOUCH),
     _o("time_to_steady_contact_s", "s", F, LO, _CT, "from first contact until the measured normal force stays "
-       "within contact_band_N of contact_force_N up to the window's end", missing=_NO_TOUCH),
+       "within contact_band_N of contact_force_N up to the window's end",
+       missing=f"{_NO_TOUCH}, or an aborted trial (unstable, protective stop, error)"),
     _o("contact_band_N", "N", F, NO, _CT, "max(metrics.settling_band · contact_force_N, noise_band_sigmas · σ "
        "of the force over the window, 0.05 N)", missing=_NO_TOUCH),
     _o("contact_force_spread_N", "N", F, LO, _CT, "max |F − contact_force_N| over the steady window",
@@ -279,7 +320,8 @@ if len(_BY_NAME) != len(ALL):
 CONSOLE = tuple(_BY_NAME[n] for n in (
     "pose_error_cm", "rot_error_deg", "looks", "max_deviation_cm", "recovered_deviation_cm", "final_deviation_cm",
     "model_rmse_pct_of_peak", "force_tracking_rmse_N", "recovery_time_s", "settling_time_s", "damping_ratio",
-    "energy_dissipated_J", "path_length_rad", "contact_force_N", "contact_force_closed_form_N",
+    "energy_dissipated_J", "apparent_M_kg", "apparent_B_Ns_m", "apparent_K_N_m", "apparent_lag_ms",
+    "controller_M_kg", "peak_jerk_m_s3", "path_length_rad", "contact_force_N", "contact_force_closed_form_N",
     "contact_force_error_pct", "peak_impact_force_N", "time_to_steady_contact_s", "contact_stable",
     "predicted_stable"))
 #: the per-trial columns ``simulate --verbose`` prints

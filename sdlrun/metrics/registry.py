@@ -79,6 +79,7 @@ class Metric:
     censored: str = ""
     label: str = ""
     level: str = "trial"  # "trial": a metrics.csv column; "run": a figure of the report (effort.csv, frames)
+    se: str = ""  # the metric that holds this one's standard error (a fitted parameter), '' when none
 
     @property
     def title(self) -> str:

@@ -8,6 +8,7 @@ import numpy as np
 
 from sdlrun.core.analysis.metrics import model_prediction
 from sdlrun.experiment.settings.dynamics import admittance_gains, force_profile, metric_settings
+from sdlrun.metrics.aborted import ABORTED
 from sdlrun.rundir.readers import SimRun
 from sdlrun.tasks.scoring import log_model_metrics
 
@@ -23,9 +24,10 @@ def _finite_mean(values) -> float:
 def closed_form(run: SimRun) -> dict:
     """The closed-form column: for each trial, the ideal target model (x_d fixed) driven by the
     force the trial logged as applied, over the same span and scored by the same estimator as
-    the trial (:func:`~sdlrun.tasks.scoring.log_model_metrics`); the mean over trials. Without
-    logs, the configured absolute pulses over ``sim.max_duration_s``. {} without a pulse. Computed
-    once per run and report (kept in ``run.derived``)."""
+    the trial (:func:`~sdlrun.tasks.scoring.log_model_metrics`); the mean over the trials that ran to
+    their end (an aborted one's log stops short of the response). Without such logs, the
+    configured absolute pulses over ``sim.max_duration_s``. {} without a pulse. Computed once per run
+    and report (kept in ``run.derived``)."""
     if "closed_form" not in run.derived:
         run.derived["closed_form"] = _closed_form(run)
     return run.derived["closed_form"]
@@ -34,9 +36,11 @@ def closed_form(run: SimRun) -> dict:
 def _closed_form(run: SimRun) -> dict:
     exp = run.exp
     gains, settings = admittance_gains(exp), metric_settings(exp)
-    per_trial = [asdict(m) for m in (log_model_metrics(log, gains, settings) for log in run.timeseries) if m]
+    # an aborted trial's log stops short of the response: the model over it would time a truncated window
+    logs = [log for outcome, log in run.trial_logs if outcome not in ABORTED]
+    per_trial = [asdict(m) for m in (log_model_metrics(log, gains, settings) for log in logs) if m]
     if not per_trial:
-        if run.timeseries or any(p.phase is not None for p in exp.forces):
+        if logs or any(p.phase is not None for p in exp.forces):
             return {}
         T = 1.0 / exp.controller.rate_hz
         t = np.arange(0.0, exp.sim.max_duration_s + T / 2, T)

@@ -23,6 +23,7 @@ from sdlrun.reporting.grouping import (
     sensing_label,
     table1_splits,
 )
+from sdlrun.reporting.identification import identification_lines
 from sdlrun.reporting.latex import report_tex
 from sdlrun.reporting.markdown import md_table, side_by_side
 from sdlrun.reporting.outcomes import failure_table, outcome_counts
@@ -218,6 +219,7 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
                "docs/metrics.md.", ""]
     points = _points(sweeps)
     own = [r for r in sims if id(r) not in points]  # the runs outside sweeps (a sweep has its own tables)
+    md += identification_lines(_groups([r for r in own if task_spec(r.exp.task).interaction_metrics]))
     md += _sensing_table(t2s, own)
     md += engine_sections(t1s, t2s, own)
     md += planner_lines(own)

@@ -8,6 +8,7 @@ Definitions: docs/metrics.md.
 from __future__ import annotations
 
 import math
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,6 +20,7 @@ from sdlrun.core.numbers import fmt, fmt_pm
 from sdlrun.core.stats import describe, reduction_pct, wilson_interval
 from sdlrun.metrics import METRIC, lookup
 from sdlrun.metrics.definitions import TABLE_I, TABLE_II
+from sdlrun.metrics.reasons import at_noise_floor_count, undefined_reasons
 from sdlrun.metrics.table import numeric, parse_bools
 from sdlrun.reporting.closed_form import closed_form
 from sdlrun.rundir.readers import SimRun, VisionRun
@@ -240,10 +242,23 @@ def table2(sims: list[SimRun], ref: dict) -> list[Row]:
         row.fill(_column(pulsed, key), "metrics.csv (per trial)", reason)
         row.model, row.model_note = _model_value(models, key)
         missing = interacted - row.n
-        if row.n and missing > 0:
+        frames = [r.metrics for r in pulsed]
+        reasons = sum((undefined_reasons(f, key) for f in frames), Counter())
+        floor = sum(at_noise_floor_count(f, key) for f in frames)
+        if missing > 0 and reasons:  # the trials say why: "3 of 20 not defined: unstable trial"
+            why = ", ".join(f"{v} {k}" for k, v in reasons.items())
+            row.ours = (f"{fmt_pm(row.mean, row.std)} (n={row.n} of {interacted}; {missing} not defined: {why})"
+                        if row.n else f"not defined ({why})")
+            row.model_note = "; ".join(filter(None, [row.model_note, f"{missing} of {interacted} trials not "
+                                                     f"defined: {why}"]))
+        elif row.n and missing > 0:
             short = metric.censored or "without a value"
-            why = metric.missing.removeprefix("no pulse, or ").removesuffix(" (censored)") if metric.censored \
-                else "the metric was undefined"
+            why = metric.missing.rsplit(", or ", 1)[-1].removeprefix("no pulse, or ").removesuffix(" (censored)") \
+                if metric.censored else "the metric was undefined"
             row.ours = f"{fmt_pm(row.mean, row.std)} (n={row.n} of {interacted}; {missing} {short})"
             row.model_note = "; ".join(filter(None, [row.model_note, f"{missing} of {interacted} trials: {why}"]))
+        if floor:
+            row.ours += f" [{floor} of {row.n} at its noise floor]"
+            row.model_note = "; ".join(filter(None, [row.model_note, f"{floor} of {row.n} trials within 2× the noise "
+                                                     "floor measured at rest: mostly noise, not the response"]))
     return list(rows.values())

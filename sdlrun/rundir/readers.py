@@ -44,11 +44,11 @@ class SimRun:
     derived: dict = field(default_factory=dict, repr=False, compare=False)
 
     @cached_property
-    def timeseries(self) -> list[ControlLog]:
-        """Each trial's timeseries.csv as a :class:`ControlLog`, in trial order (missing or empty ones
-        skipped); read once per report."""
+    def trial_logs(self) -> list[tuple[str, ControlLog]]:
+        """(outcome, log) of each trial's timeseries.csv as a :class:`ControlLog`, in trial order
+        (missing or empty ones skipped); read once per report."""
         out = []
-        for t in self.metrics[METRIC.trial.name]:
+        for t, outcome in zip(self.metrics[METRIC.trial.name], self.metrics[METRIC.outcome.name], strict=True):
             f = find_log(trial_dir(self.path, int(t)))
             if f is not None:
                 try:
@@ -58,8 +58,13 @@ class SimRun:
                 except (ValueError, OSError) as e:  # rows of text, a damaged body
                     raise ReportInputError([f"{f}: not a readable control log ({str(e)[:120]})"]) from None
                 if len(log):
-                    out.append(log)
+                    out.append((str(outcome), log))
         return out
+
+    @property
+    def timeseries(self) -> list[ControlLog]:
+        """Each trial's log (:attr:`trial_logs`), in trial order."""
+        return [log for _, log in self.trial_logs]
 
     def scene_boxes(self) -> list[dict]:
         """The first trial's scene.json boxes ({name, half_m, T_base}), [] without one; a damaged one

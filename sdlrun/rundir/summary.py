@@ -23,6 +23,7 @@ from sdlrun.core.numbers import fmt, fmt_pm
 from sdlrun.core.stats import describe, wilson_interval
 from sdlrun.metrics import METRIC, lookup
 from sdlrun.metrics.definitions import CONSOLE, VERBOSE
+from sdlrun.metrics.reasons import at_noise_floor_count, undefined_reasons
 from sdlrun.metrics.table import numeric as _numeric
 
 __all__ = ["CONSOLE_METRICS", "SUMMARY_FILE_COLUMNS", "RunSummary", "run_summary_frame"]
@@ -82,6 +83,31 @@ class RunSummary:
                 out.append({"name": m.name, "unit": m.unit, **describe(s.tolist())})
         return out
 
+    def _value(self, r: dict) -> str:
+        """mean ± std over trials; a single trial's fitted value ± its standard error (SE)."""
+        if r["n"] > 1:
+            return fmt_pm(r["mean"], r["std"])
+        se = lookup(r["name"]).se
+        if se and se in self.metrics.columns:
+            s = _numeric(se, self.metrics[se])
+            vals = [] if s is None else [v for v in s.tolist() if math.isfinite(v)]
+            if vals:
+                return f"{fmt_pm(r['mean'], vals[0])} (SE)"
+        return fmt(r["mean"], 4)
+
+    def _count(self, r: dict, trials: int) -> str:
+        """n, why the other trials have no value (their reasons, else the definition's), and how many
+        sit at the metric's noise floor."""
+        count = f"n={r['n']}"
+        if r["n"] < trials:
+            reasons = undefined_reasons(self.metrics, r["name"])
+            why = "; ".join(f"{k} ×{v}" for k, v in reasons.items()) or lookup(r["name"]).missing
+            count += f" of {trials}; {trials - r['n']} empty: {why}"
+        floor = at_noise_floor_count(self.metrics, r["name"])
+        if floor:
+            count += f"; {floor} at its noise floor (mostly noise)"
+        return count
+
     def as_dict(self) -> dict:
         """The console summary as plain data (``--json``; NaN as null)."""
         def clean(v):
@@ -114,17 +140,14 @@ class RunSummary:
             w = max(len(r["name"]) for r in rows)
             for r in rows:  # the report's formatter: the std to two significant digits, the mean to its place
                 unit = f" {r['unit']}" if r["unit"] else ""
-                value = fmt_pm(r["mean"], r["std"]) if r["n"] > 1 else fmt(r["mean"], 4)
-                count = f"n={r['n']}"
-                if r["n"] < c["trials"]:  # say why the others have no value (the metric's definition)
-                    count += f" of {c['trials']}; {c['trials'] - r['n']} empty: {lookup(r['name']).missing}"
-                lines.append(f"  {r['name']:<{w}}  {value}{unit}  ({count})")
+                lines.append(f"  {r['name']:<{w}}  {self._value(r)}{unit}  ({self._count(r, c['trials'])})")
         if len(rows) and all(r["n"] > 1 and r["std"] == 0 for r in rows):
             lines.append(f"  note: the {c['trials']} trials gave identical figures: the config draws nothing per trial "
                          "(no randomised push, placement, light or noise), so they repeat one another and the "
                          "interval is not a spread of conditions")
         by_reason: dict[str, list[str]] = {}
-        for name in empty:  # no trial has a value: one line per reason (the metric's definition says what)
-            by_reason.setdefault(lookup(name).missing, []).append(name)
+        for name in empty:  # no trial has a value: one line per reason (the trials' own, else the definition's)
+            why = "; ".join(f"{k} ×{v}" for k, v in undefined_reasons(self.metrics, name).items())
+            by_reason.setdefault(why or lookup(name).missing, []).append(name)
         lines += [f"  no value: {', '.join(names)} — {why}" for why, names in by_reason.items()]
         return "\n".join(lines)

@@ -10,7 +10,7 @@ release of the last pulse plus the 2 % settling time (or the end of the log if i
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, field, fields
 
 import numpy as np
 
@@ -18,27 +18,28 @@ from sdlrun.core.analysis.estimators import (
     _contiguous_span,
     _rms,
     damping_ratio_from_gains,
-    deviation_overshoot_pct,
     energy_dissipated_J,
-    force_at_samples,
     force_axis,
     force_tracking_rmse_N,
     force_work_J,
-    log_decrement_zeta,
     pooled_spread_m,
     pulse_window,
     settling_from_final,
     slow_time_constant_s,
     velocity_overshoot_pct,
 )
-from sdlrun.core.analysis.identify import identify_integral
-from sdlrun.core.analysis.segments import piece_starts, piecewise_derivatives
+from sdlrun.core.analysis.execution import Execution, execution
+from sdlrun.core.analysis.interaction_fit import identification
+from sdlrun.core.analysis.segments import piecewise_derivatives
 from sdlrun.core.dynamics.model import predict_response, settling_time_after
 
 __all__ = ["ClosedForm", "DeviationExtent", "InteractionMetrics", "MetricSettings", "deviation_extent",
            "interaction_metrics", "model_prediction"]
 
 NAN = math.nan
+METRIC_PEAK_JERK = "peak_jerk_m_s3"
+#: a metric within this factor of its noise floor is flagged ``at_noise_floor``
+NOISE_FLOOR_FACTOR = 2.0
 
 
 @dataclass(frozen=True)
@@ -68,9 +69,20 @@ class InteractionMetrics:
     damping_ratio_method: str = "n/a"
     damping_ratio_fit: float = NAN
     damping_ratio_design: float = NAN
-    identified_M_kg: float = NAN
-    identified_B_Ns_m: float = NAN
-    identified_K_N_m: float = NAN
+    apparent_M_kg: float = NAN
+    apparent_M_se_kg: float = NAN
+    apparent_B_Ns_m: float = NAN
+    apparent_B_se_Ns_m: float = NAN
+    apparent_K_N_m: float = NAN
+    apparent_K_se_N_m: float = NAN
+    apparent_lag_ms: float = NAN
+    apparent_lag_se_ms: float = NAN
+    controller_M_kg: float = NAN
+    controller_M_se_kg: float = NAN
+    controller_B_Ns_m: float = NAN
+    controller_B_se_Ns_m: float = NAN
+    controller_K_N_m: float = NAN
+    controller_K_se_N_m: float = NAN
     deviation_overshoot_pct: float = NAN
     energy_dissipated_J: float = NAN
     force_work_J: float = NAN
@@ -81,6 +93,15 @@ class InteractionMetrics:
     jerk_noise_floor_m_s3: float = NAN
     tool_tracking_error_mm: float = NAN
     settling_band_mm: float = NAN
+    #: the metrics at their noise floor (value ≤ NOISE_FLOOR_FACTOR × the floor measured at rest)
+    at_noise_floor: list = field(default_factory=list)
+    #: "metric: why" for each metric left empty for a reason of this trial (no stiffness, non-physical fit, ...)
+    undefined_metrics: list = field(default_factory=list)
+
+    def undefine(self, name: str, why: str) -> None:
+        """Leave metric ``name`` empty, saying why (in ``undefined_metrics``)."""
+        setattr(self, name, NAN)
+        self.undefined_metrics.append(f"{name}: {why}")
 
     def row(self) -> dict:
         """The metrics as {name: value}, in field order."""
@@ -116,29 +137,6 @@ def deviation_extent(dev_m: np.ndarray, mask: np.ndarray | None = None) -> Devia
     return DeviationExtent(100 * float(sel.max()), 100 * float(sel[-1]))
 
 
-@dataclass
-class _Execution:
-    """One logged execution cut to its live span, its deviation and the Savitzky–Golay estimates
-    (base frame, SI units): what each part of :func:`interaction_metrics` reads."""
-
-    t: np.ndarray  # (n,) s
-    x: np.ndarray  # (n, 3) m
-    xd: np.ndarray  # (n, 3) m
-    Fa: np.ndarray  # (n, 3) N, applied
-    Fm: np.ndarray  # (n, 3) N, measured
-    dev: np.ndarray  # (n, 3) m, x − x_d
-    dx_s: np.ndarray  # (n, 3) smoothed deviation
-    dv: np.ndarray  # (n, 3) its velocity
-    da: np.ndarray  # (n, 3) its acceleration
-    dj: np.ndarray  # (n, 3) its jerk
-    Fm_s: np.ndarray  # (n, 3) smoothed measured force at the samples
-    ok: np.ndarray  # (n,) bool: the derivatives are defined (no segment start or jump inside the fit)
-    starts: np.ndarray  # segment starts
-    dt: float  # median sample period (s)
-    onset: float  # s
-    release: float  # s
-
-
 def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: MetricSettings,
                         *, mask=None, breaks=None, xcmd_m=None) -> InteractionMetrics:
     """The Table II per-trial metrics of one logged execution (:class:`InteractionMetrics`;
@@ -163,33 +161,30 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     if not u0.any():
         u0 = np.array([0.0, -1.0, 0.0])
     out.damping_ratio_design = damping_ratio_from_gains(*(float(u0**2 @ g) for g in (M, B, K)))
+    if not math.isfinite(out.damping_ratio_design):
+        out.undefine("damping_ratio_design", "no stiffness (K_d = 0 along the push): ζ needs a spring")
     if win is None:
         return out
-    e = _execution(t, x, xd, Fa, Fm, breaks=None if breaks is None else np.asarray(breaks, bool)[span], win=win, s=s)
-    rest, W = _settling(out, e, s, slow_time_constant_s(*(float(u0**2 @ g) for g in (M, B, K))))
+    e = execution(t, x, xd, Fa, Fm, breaks=None if breaks is None else np.asarray(breaks, bool)[span], win=win, s=s)
+    tau_c = slow_time_constant_s(*(float(u0**2 @ g) for g in (M, B, K)))
+    rest, W = _settling(out, e, s, tau_c)
+    if math.isinf(tau_c):
+        out.undefine("recovery_time_s", "no stiffness (K_d = 0 along the push): nothing returns the tool to x_d")
+    elif not math.isfinite(out.recovery_time_s):
+        out.undefine("recovery_time_s", "not recovered: outside the recovery band at the end of the window")
+    if not math.isfinite(out.settling_time_s):
+        out.undefine("settling_time_s", "not settled: still moving beyond the settling band at the end of the log")
     Wok = W & e.ok
     u = force_axis(Fa[W])
     out.force_tracking_rmse_N = force_tracking_rmse_N(e.Fm_s[Wok], e.dx_s[Wok], e.dv[Wok], e.da[Wok], M, B, K)
     if xcmd_m is not None:
         out.tool_tracking_error_mm = 1000 * _rms((x - np.asarray(xcmd_m, float)[span])[W])
-    _identification(out, e, W, u, s)
+    identification(out, e, window=W, axis=u, settings=s, tau_c_s=tau_c)
     _energy_speed_jerk(out, e, (M, B, K), W, rest, u, s)
     return out
 
 
-def _execution(t, x, xd, Fa, Fm, *, breaks, win: tuple[float, float], s: MetricSettings) -> _Execution:
-    """The deviation and its Savitzky–Golay estimates, piecewise between segment starts and jumps."""
-    dt = float(np.median(np.diff(t)))
-    dev = x - xd
-    starts = piece_starts(xd, breaks)
-    (dx_s, dv, da, dj), ok = piecewise_derivatives(dev, dt, s.savgol_window_s, s.savgol_polyorder, (0, 1, 2, 3),
-                                                   starts)
-    (Fm_s,), _ = piecewise_derivatives(force_at_samples(Fm), dt, s.savgol_window_s, s.savgol_polyorder, (0,),
-                                       starts)
-    return _Execution(t, x, xd, Fa, Fm, dev, dx_s, dv, da, dj, Fm_s, ok, starts, dt, *win)
-
-
-def _settling(out: InteractionMetrics, e: _Execution, s: MetricSettings, tau_c: float
+def _settling(out: InteractionMetrics, e: Execution, s: MetricSettings, tau_c: float
               ) -> tuple[np.ndarray, np.ndarray]:
     """Recovery and settling times and the settling band into ``out``; (the at-rest samples, the
     scoring window W from the onset to the settling, or to the log's end when it never settles).
@@ -215,28 +210,7 @@ def _settling(out: InteractionMetrics, e: _Execution, s: MetricSettings, tau_c: 
     return rest, (t >= e.onset) & (t <= end + 1e-12)
 
 
-def _identification(out: InteractionMetrics, e: _Execution, W: np.ndarray, u: np.ndarray, s: MetricSettings
-                    ) -> None:
-    """M̂, B̂, K̂ over the window, on the stretch between reference jumps that holds the onset (no
-    derivative: :mod:`sdlrun.core.analysis.identify`), and the damping ratio (log decrement where it
-    is defined, else from the fit) into ``out``."""
-    t = e.t
-    bounds = np.r_[0, piece_starts(e.xd), t.size]  # the model holds across a segment change, not across a jump
-    j = int(np.searchsorted(bounds, int(np.argmax(t >= e.onset)), side="right")) - 1
-    k = np.arange(t.size)
-    P = W & (k >= bounds[j]) & (k < bounds[j + 1])
-    Mi, Bi, Ki = identify_integral(t[P], (e.Fm @ u)[P], (e.dev @ u)[P])
-    out.identified_M_kg, out.identified_B_Ns_m, out.identified_K_N_m = Mi, Bi, Ki
-    z_fit = damping_ratio_from_gains(Mi, Bi, Ki)
-    Wok = W & e.ok
-    z_log = log_decrement_zeta(t[Wok], (e.dx_s @ u)[Wok], (e.dv @ u)[Wok], e.release, s.band_floor_m)
-    out.damping_ratio_fit = z_fit
-    out.damping_ratio, out.damping_ratio_method = (z_log, "log_decrement") if math.isfinite(z_log) \
-        else (z_fit, "fit")
-    out.deviation_overshoot_pct = deviation_overshoot_pct((e.dev @ u)[W], t[W], e.release)
-
-
-def _energy_speed_jerk(out: InteractionMetrics, e: _Execution, gains_MBK, W: np.ndarray, rest: np.ndarray,
+def _energy_speed_jerk(out: InteractionMetrics, e: Execution, gains_MBK, W: np.ndarray, rest: np.ndarray,
                        u: np.ndarray, s: MetricSettings) -> None:
     """Dissipated energy, the push's work, peak speed against the model's (driven by the measured
     force), and peak jerk with its noise floor before the push, into ``out``."""
@@ -254,6 +228,8 @@ def _energy_speed_jerk(out: InteractionMetrics, e: _Execution, gains_MBK, W: np.
     jn = np.linalg.norm(e.dj, axis=1)
     out.peak_jerk_m_s3 = float(np.max(jn[Wok])) if Wok.any() else NAN
     out.jerk_noise_floor_m_s3 = float(np.max(jn[rest])) if rest.sum() > 10 else NAN  # before the push
+    if out.peak_jerk_m_s3 <= NOISE_FLOOR_FACTOR * out.jerk_noise_floor_m_s3:  # False when either is nan
+        out.at_noise_floor.append(METRIC_PEAK_JERK)
 
 
 def model_prediction(gains, t_s, F_N, settings: MetricSettings) -> ClosedForm | None:

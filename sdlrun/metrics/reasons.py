@@ -1,0 +1,42 @@
+"""Why a metric has no value, or is flagged, in the trials of a ``metrics.csv``: counted from the
+rows' ``undefined_metrics`` ("metric: why") and ``at_noise_floor`` lists, for the console summary and
+the report's tables alike. pandas at the edge only."""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import pandas as pd
+
+from sdlrun.metrics import METRIC
+from sdlrun.metrics.table import parse_list
+
+__all__ = ["at_noise_floor_count", "undefined_reasons"]
+
+
+def _short(why: str) -> str:
+    """The reason without its trial-specific figures: the text before the first ':' (e.g. "no
+    stiffness", "non-physical fit", "unstable trial (...)")."""
+    return why.split(":", 1)[0].strip()
+
+
+def undefined_reasons(metrics: pd.DataFrame, name: str) -> Counter:
+    """{short reason: trials} over the rows whose ``undefined_metrics`` names metric ``name``."""
+    col = METRIC.undefined_metrics.name
+    out: Counter = Counter()
+    if col not in metrics.columns:
+        return out
+    prefix = f"{name}: "
+    for cell in metrics[col]:
+        for note in parse_list(cell):
+            if note.startswith(prefix):
+                out[_short(note[len(prefix):]).split(" (")[0]] += 1
+    return out
+
+
+def at_noise_floor_count(metrics: pd.DataFrame, name: str) -> int:
+    """Trials whose ``at_noise_floor`` flags metric ``name``."""
+    col = METRIC.at_noise_floor.name
+    if col not in metrics.columns:
+        return 0
+    return sum(name in parse_list(cell) for cell in metrics[col])
