@@ -38,4 +38,4 @@ sim:
   dt_s: 0.002
   max_duration_s: 20.0
 effort:
-  enabled: true   # effort_reduction_pct: operator pull with admittance vs stiff (docs/metrics.md)
+  enabled: true   # effort_reduction_pct: a minimum-jerk reach, admittance vs a high-damping admittance (docs/metrics.md)

@@ -54,10 +54,11 @@ class EffortBaseline(StrEnum):
     """What the effort study compares the admittance with, in the order the study pulls (and the
     headline's choices, ``effort.baseline``)."""
 
-    FREE_DRIVE = "free_drive"  #: hand guiding: the configured M_d, B_d with K_d = 0
-    HIGH_DAMPING = "high_damping"  #: the configured admittance with B_d × effort.high_damping_factor
+    FREE_DRIVE = "free_drive"  #: hand guiding (zero impedance but the inertia): the configured M_d, B_d with K_d = 0
+    PAPER_GAINS = "paper_gains"  #: the paper's stated gains (effort.paper_gains: M_d 5, B_d 50, K_d 100)
+    HIGH_DAMPING = "high_damping"  #: the configured M_d, K_d with B_d = effort.high_damping_B_Ns_m (a number)
     STOP_AND_GUIDE = "stop_and_guide"  #: the arm stops when touched, then switches to hand guiding
-    STIFF = "stiff"  #: the position-controlled arm (a bound: its static stiffness is that of an integrating servo)
+    STIFF = "stiff"  #: the position-controlled arm: a hand cannot move it (reported beside, never a baseline)
 
 
 class ControlMode(StrEnum):

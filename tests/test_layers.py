@@ -17,11 +17,11 @@ from pathlib import Path
 import pytest
 
 PKG = Path(__file__).resolve().parents[1] / "sdlrun"
-ROOT_ALLOWED = 8  # modules beside __init__/__main__
+ROOT_ALLOWED = 9  # modules beside __init__/__main__
 #: the root's small shared pieces, which every layer may import
 SHARED = ("sdlrun.choices", "sdlrun.errors", "sdlrun.atomic", "sdlrun.cache", "sdlrun.yaml_input")
 #: packages whose modules may import anything (the entry points)
-ENTRY = ("sdlrun.api", "sdlrun.cli", "sdlrun.cli_options")
+ENTRY = ("sdlrun.api", "sdlrun.cli", "sdlrun.cli_options", "sdlrun.cli_output")
 
 
 def _module_name(path: Path) -> str:

@@ -69,53 +69,37 @@ def test_report_writes_both_files_with_every_row_filled_or_na(report_dir):
     assert grasp.loc["effort_reduction_pct", "note"].startswith("n/a: no effort study")
 
 
-def _ideal_pull_effort(M, B, K, cfg, d):
-    """W(d)/d of the ideal target model pulled by the unsaturated spring-damper hand (fine Euler)."""
-    dt, x, v, t, w = 1e-5, 0.0, 0.0, 0.0, 0.0
-    kh, bh, vh = cfg.hand_stiffness_N_m, cfg.hand_damping_Ns_m, cfg.hand_speed_m_s
-    while x < d:
-        F = kh * (vh * t - x) - bh * (v - vh)
-        a = (F - B * v - K * x) / M
-        w += F * v * dt
-        v += a * dt
+def _ideal_reach_work(M, B, K, cfg):
+    """W = ∫F·v dt of the ideal target model moved by the unsaturated hand along its minimum-jerk
+    target over the reach and the hold (fine semi-implicit Euler, 1D along the reach)."""
+    from sdlrun.tasks.effort.hand import min_jerk
+
+    dt, x, v, w = 1e-5, 0.0, 0.0, 0.0
+    d, T_r, kh, bh = cfg.pull_distance_m, cfg.reach_duration_s, cfg.hand_stiffness_N_m, cfg.hand_damping_Ns_m
+    for k in range(int(round((T_r + cfg.hold_s) / dt))):
+        s, ds = min_jerk(k * dt / T_r)
+        F = kh * (d * s - x) - bh * (v - d * ds / T_r)
+        v += (F - B * v - K * x) / M * dt
         x += v * dt
-        t += dt
-    return w / d
+        w += F * v * dt
+    return w
 
 
-def test_effort_study_at_equal_displacement_matches_the_ideal_pulls(smoke_runs):
-
-    e = pd.read_csv(smoke_runs["hold"] / "effort.csv").set_index("mode")
-    assert list(e.index) == ["admittance", "free_drive", "high_damping", "stop_and_guide", "stiff"]
+def test_effort_study_matches_the_ideal_reaches(smoke_runs):
+    e = pd.read_csv(smoke_runs["hold"] / "effort.csv")
+    main = e[e["mode"] != "damping_curve"].set_index("mode")
+    assert list(main.index) == ["admittance", "free_drive", "paper_gains", "high_damping", "stop_and_guide", "stiff"]
     exp = load_experiment(smoke_runs["hold"] / "config.resolved.yaml")
     c, a = exp.effort, exp.controller.admittance
     for mode, B, K in (("admittance", a.B_d, a.K_d), ("free_drive", a.B_d, 0.0),
-                       ("high_damping", a.B_d * c.high_damping_factor, a.K_d)):
-        assert bool(e.loc[mode, "reached"]) and not bool(e.loc[mode, "extrapolated"])
-        assert not bool(e.loc[mode, "hand_oscillates"])
-        ideal = _ideal_pull_effort(a.M_d, B, K, c, c.pull_distance_m)
-        assert e.loc[mode, "effort_N"] == pytest.approx(ideal, rel=0.05), mode
-    assert e.loc["stiff", "distance_m"] < 0.001 and bool(e.loc["stiff", "extrapolated"])  # the PID holds the plan
-    assert e.loc["stiff", "peak_force_N"] == pytest.approx(30.0, rel=1e-6)  # the hand saturates, gives up
-    assert e.loc["stiff", "stiffness_N_m"] > 1e4
-    # extrapolated from the fitted stiffness: E = W(d)/d = k d / 2
-    assert e.loc["stiff", "effort_N"] == pytest.approx(e.loc["stiff", "stiffness_N_m"] * c.pull_distance_m / 2,
-                                                       rel=1e-6)
-    for mode in e.index:
+                       ("high_damping", c.high_damping_B_Ns_m, a.K_d)):
+        assert bool(main.loc[mode, "reached"]) and not bool(main.loc[mode, "hand_oscillates"])
+        assert main.loc[mode, "work_J"] == pytest.approx(_ideal_reach_work(a.M_d, B, K, c), rel=0.05), mode
+    assert abs(main.loc["stiff", "distance_m"]) < 0.001 and not bool(main.loc["stiff", "reached"])  # the PID holds
+    assert main.loc["stiff", "peak_force_N"] == pytest.approx(30.0, rel=1e-6)  # the hand saturates
+    for mode in main.index:
         log = pd.read_csv(smoke_runs["hold"] / "effort" / f"{mode}_timeseries.csv")
-        assert len(log) == round(e.loc[mode, "duration_s"] * 500)
-
-
-def test_effort_reduction_does_not_depend_on_the_time_cap(tmp_path):
-    from sdlrun.tasks.effort import run_effort_study
-
-    out = []
-    for cap in (3.0, 8.0):
-        exp = load_experiment(ROOT / "configs" / "smoke" / "hold_step.yaml",
-                              ["effort.enabled=true", f"effort.time_limit_s={cap}"])
-        out.append(run_effort_study(exp, tmp_path / str(cap)))
-    assert abs(out[0]["effort_reduction_pct"] - out[1]["effort_reduction_pct"]) < 2.0
-    assert abs(out[0]["effort_reduction_vs_free_drive_pct"] - out[1]["effort_reduction_vs_free_drive_pct"]) < 2.0
+        assert len(log) == round(main.loc[mode, "duration_s"] * 500)
 
 
 def test_metrics_csv_has_table2_columns_in_the_documented_set(smoke_runs):

@@ -12,4 +12,4 @@ sim:
 output:
   plots: all
 effort:
-  enabled: true   # effort_reduction_pct: operator pull with admittance vs stiff (docs/metrics.md)
+  enabled: true   # effort_reduction_pct: a minimum-jerk reach, admittance vs a high-damping admittance (docs/metrics.md)

@@ -14,9 +14,8 @@ from sdlrun.campaign.execution import Execution
 from sdlrun.campaign.executors import run_trials
 from sdlrun.campaign.planner_log import write_planner_log, write_planner_table
 from sdlrun.campaign.progress import Progress
-from sdlrun.choices import EffortBaseline, Outcome
+from sdlrun.choices import Outcome
 from sdlrun.experiment.schema import Experiment
-from sdlrun.metrics import METRIC
 from sdlrun.rundir.directory import RunDir, default_run_dir
 from sdlrun.rundir.summary import RunSummary
 from sdlrun.rundir.tables import run_warnings, write_run_tables
@@ -41,15 +40,12 @@ def finish_run(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None)
     for w in extra["warnings"] if echo else []:
         echo(f"warning: {w}")
     if exp.effort.enabled:
-        from sdlrun.tasks.effort import run_effort_study
+        from sdlrun.tasks.effort.study import headline, run_effort_study
 
         extra["effort"] = run_effort_study(exp, run.path)
         if echo:
             e = extra["effort"]
-            others = ", ".join(f"{e[f'effort_reduction_vs_{m}_pct']:.1f} % vs {m.replace('_', ' ')}"
-                               for m in EffortBaseline if m != e["effort_baseline"])
-            echo(f"effort study: reduction {e[METRIC.effort_reduction_pct.name]:.1f} % vs "
-                 f"{e['effort_baseline'].replace('_', ' ')} (the baseline); {others} (effort.csv)")
+            echo(headline(exp, e))
             for w in e["oscillating_pulls"]:
                 echo(f"warning: effort study: the hand oscillated: {w}")
     run.write_manifest(complete=True, extra=extra)

@@ -80,18 +80,28 @@ def _dotted(path: Path_t) -> str:
     return ".".join(str(p) for p in path) or "<top>"
 
 
-def parse_overrides(overrides: list[str]) -> list[tuple[Path_t, Any, str]]:
-    """Parse ``a.b.c=value`` strings; values are YAML scalars/flow values. Returns (path, value, raw)."""
+#: how an override changes the config (Hydra's grammar): ``key=v`` sets, ``+key=v`` adds a key that
+#: is not there or appends to a list (``+forces={...}``, or ``+forces.N.field=v`` with N the list's
+#: length: a new item), ``~key`` deletes a key or a list item
+SET, ADD, DELETE = "set", "add", "delete"
+
+
+def parse_overrides(overrides: list[str]) -> list[tuple[str, Path_t, Any, str]]:
+    """Parse ``a.b.c=value``, ``+a.b=value`` and ``~a.b`` strings; values are YAML scalars/flow values.
+    Returns (operation, path, value, the key as typed: its ``+``/``~`` and path, for messages)."""
     parsed, problems = [], []
     for raw in overrides:
-        key, sep, value = raw.partition("=")
+        op = ADD if raw.startswith("+") else DELETE if raw.startswith("~") else SET
+        body = raw[1:] if op != SET else raw
+        key, sep, value = body.partition("=")
         key = key.strip()
         if len(key) > MAX_KEY_CHARS:
             problems.append(f"--set {shown(key, 60)}: longer than a config path (at most {MAX_KEY_CHARS} "
                             "characters)")
             continue
-        if not sep or not key or any(not part for part in key.split(".")):
-            problems.append(f"--set {raw}: expected KEY.PATH=VALUE, e.g. controller.admittance.B_d=40")
+        if (op != DELETE and not sep) or (op == DELETE and sep) or not key or any(not p for p in key.split(".")):
+            problems.append(f"--set {raw}: expected KEY.PATH=VALUE, +KEY.PATH=VALUE (add or append) or ~KEY.PATH "
+                            "(delete), e.g. controller.admittance.B_d=40")
             continue
         try:
             val = load_value(value) if value.strip() else None
@@ -99,13 +109,15 @@ def parse_overrides(overrides: list[str]) -> list[tuple[Path_t, Any, str]]:
             problems.append(f"--set {key}: value {value.strip()[:100]!r} is not a valid YAML scalar ({e.message})")
             continue
         path = tuple(int(p) if p.isdigit() else p for p in key.split("."))
-        parsed.append((path, val, key))
+        parsed.append((op, path, val, ("+" if op == ADD else "~" if op == DELETE else "") + key))
     if problems:
         raise ConfigError(problems)
     return parsed
 
 
-def _apply_override(data: dict, path: Path_t, value: Any, raw: str) -> None:
+def _parent(data: dict, path: Path_t, raw: str, *, grow: bool) -> Any:
+    """The container that holds ``path``'s last part, made on the way for a set or an add; with
+    ``grow`` an index one past a list's end appends a new item (``+forces.1.magnitude_N=3``)."""
     cur: Any = data
     for i, part in enumerate(path[:-1]):
         nxt_key = path[i + 1]
@@ -116,20 +128,47 @@ def _apply_override(data: dict, path: Path_t, value: Any, raw: str) -> None:
                 cur[part] = [] if isinstance(nxt_key, int) else {}
             cur = cur[part]
         elif isinstance(cur, list) and isinstance(part, int):
+            if grow and part == len(cur):
+                cur.append([] if isinstance(nxt_key, int) else {})
             if part >= len(cur):
+                hint = f" (+{_dotted(path[:i])}.{len(cur)}... appends one)" if not grow else ""
                 raise ConfigError([f"--set {raw}: index {part} out of range ({_dotted(path[:i])} has {len(cur)} "
-                                   "items)"])
+                                   f"items){hint}"])
             cur = cur[part]
         else:
             raise ConfigError([f"--set {raw}: {_dotted(path[:i]) or 'top level'} is not a mapping"])
+    return cur
+
+
+def _apply_override(data: dict, op: str, path: Path_t, value: Any, raw: str) -> None:
+    cur = _parent(data, path, raw, grow=op == ADD)
     last = path[-1]
+    where = _dotted(path[:-1]) or "top level"
+    if op == DELETE:
+        if isinstance(cur, dict) and str(last) in cur:
+            del cur[str(last)]
+        elif isinstance(cur, list) and isinstance(last, int) and last < len(cur):
+            del cur[last]
+        else:
+            raise ConfigError([f"--set {raw}: {_dotted(path)} is not in the config (nothing to delete)"])
+        return
+    if op == ADD and isinstance(cur, dict) and isinstance(cur.get(str(last)), list):
+        cur[str(last)].append(value)  # +forces={...}: append an item
+        return
+    if op == ADD and isinstance(cur, list) and isinstance(last, int) and last == len(cur):
+        cur.append(value)
+        return
+    if op == ADD and isinstance(cur, dict) and cur.get(str(last)) is not None:
+        raise ConfigError([f"--set {raw}: {_dotted(path)} is already set; {_dotted(path)}=VALUE changes it (+ adds a "
+                           "key that is not there, or appends to a list)"])
     if isinstance(cur, dict):
         cur[str(last)] = value
     elif isinstance(cur, list) and isinstance(last, int) and last < len(cur):
         cur[last] = value
     else:
         what = "a list index out of range" if isinstance(cur, list) else "not a mapping"
-        raise ConfigError([f"--set {raw}: {_dotted(path[:-1]) or 'top level'} is {what}"])
+        hint = f" (+{_dotted(path)}=... appends)" if isinstance(cur, list) and last == len(cur) else ""
+        raise ConfigError([f"--set {raw}: {where} is {what}{hint}"])
 
 
 def _model_at(path: Path_t) -> type[BaseModel] | None:
@@ -238,10 +277,39 @@ def validate_data(data: dict, source: str, marks: dict[Path_t, tuple[int, int]] 
         raise ConfigError(lines) from None
 
 
-def load_experiment(path: str | Path, overrides: list[str] | None = None) -> Experiment:
-    """Read YAML (safe loader), apply ``--set`` overrides, validate. Raises ConfigError."""
+#: keys an earlier sdlrun wrote that this one no longer reads, and what replaced them
+RETIRED = {
+    ("effort", "hand_speed_m_s"): "the hand makes a minimum-jerk reach now: effort.reach_duration_s",
+    ("effort", "time_limit_s"): "a reach lasts effort.reach_duration_s + effort.hold_s",
+    ("effort", "high_damping_factor"):
+        "the high-damping baseline's damping is a number now: effort.high_damping_B_Ns_m",
+}
+
+
+def _retired(data: dict, source: str, marks: dict, *, drop: bool) -> None:
+    """Refuse (or, with ``drop``, remove: a run directory an earlier sdlrun wrote) the retired keys."""
+    problems = []
+    for (section, key), why in RETIRED.items():
+        sec = data.get(section)
+        if isinstance(sec, dict) and key in sec:
+            if drop:
+                del sec[key]
+                continue
+            line, col = marks.get((section, key), (0, 0))
+            where = f"{source}:{line}:{col}" if line else source
+            problems.append(f"{where}: {section}.{key}: retired ({why})")
+    if problems:
+        raise ConfigError(problems)
+
+
+def load_experiment(path: str | Path, overrides: list[str] | None = None, *, drop_retired: bool = False
+                    ) -> Experiment:
+    """Read YAML (safe loader), apply ``--set`` overrides, validate. Raises ConfigError. Retired keys
+    (:data:`RETIRED`) are refused, or dropped with ``drop_retired`` (reading an earlier run's
+    resolved config, whose figures they no longer decide)."""
     p = Path(path)
     data, marks = _read_yaml(p)
+    _retired(data, str(p), marks, drop=drop_retired)
     return _with_overrides(data, str(p), marks, overrides)
 
 
@@ -264,7 +332,7 @@ def experiment_from(config: str | Path | Experiment | dict, overrides: list[str]
 def _with_overrides(data, source: str, marks: dict, overrides: list[str] | None) -> Experiment:
     parsed = parse_overrides(list(overrides or []))
     overridden: set[Path_t] = set()
-    for opath, value, raw in parsed:
-        _apply_override(data, opath, value, raw)
+    for op, opath, value, raw in parsed:
+        _apply_override(data, op, opath, value, raw)
         overridden.add(tuple(str(x) if not isinstance(x, int) else x for x in opath))
     return validate_data(data, source, marks, overridden)

@@ -107,11 +107,13 @@ TABLE_II = (
         "of rise r gives a model jerk ≈ F/(M r) at its corners; beside it jerk_noise_floor_m_s3",
         label="Peak jerk"),
     _t2("effort_reduction_pct", "%", F, HI,
-        "100 (1 − E_admittance / E_baseline), E the operator's mean force over the pull distance (work per "
-        "metre) with the configured hand, the baseline effort.baseline (default a high-damping admittance; free "
-        "drive and the stiff servo, a bound, beside it in the note; effort.csv)",
-        by="sdlrun.tasks.effort.run_effort_study", level="run", label="Human effort reduction",
-        missing="no effort study among the runs (effort.enabled)"),
+        "100 (1 − W_admittance / W_baseline), W = ∫F·ẋ dt the operator's work over the same minimum-jerk reach "
+        "(effort.pull_distance_m in effort.reach_duration_s, then effort.hold_s) with the configured hand; the "
+        "baseline effort.baseline, named with its numbers (default a high-damping admittance of B_d = "
+        "effort.high_damping_B_Ns_m); the curve over the baseline's damping and every other baseline beside it "
+        "(effort.csv, manifest)",
+        by="sdlrun.tasks.effort.study.run_effort_study", level="run", label="Human effort reduction",
+        missing="no effort study among the runs (effort.enabled), or a pull that did not reach its target"),
 )
 
 # --- Table II's companions: the identification and the estimator's parts ---------------------

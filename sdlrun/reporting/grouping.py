@@ -79,6 +79,21 @@ def recording_label(manifest: dict) -> str:
     return f"recorded: {shown or '?'}"
 
 
+def source_label(run) -> str:
+    """Where a run's data came from: ``recorded: <files>`` (sdlrun import), else the simulator that
+    made it — ``simulated (mujoco 3.2.0)`` for a simulate run, ``rendered (pybullet)`` for a rendered
+    evaluate-vision run, ``recorded RGB-D`` for a recorded one."""
+    manifest = getattr(run, "manifest", {}) or {}
+    rec = recording_label(manifest)
+    if rec:
+        return rec
+    if hasattr(run, "frames"):
+        return "recorded RGB-D" if getattr(run, "recorded_dir", None) else f"rendered ({run.exp.camera.renderer})"
+    engine = str(run.exp.sim.engine)
+    version = (manifest.get("versions") or {}).get(engine) if isinstance(manifest.get("versions"), dict) else None
+    return f"simulated ({engine} {version})" if version else f"simulated ({engine})"
+
+
 def sensing_label(exp) -> str:
     """``F/T <profile>, depth <profile>``, each followed by the fields the config overrides."""
     ft = _overrides(exp.sensor, FT_PROFILES[exp.sensor.profile])

@@ -14,6 +14,7 @@ from markdown_it import MarkdownIt
 
 from sdlrun.core.numbers import fmt_like
 from sdlrun.reporting.contact import contact_lines, stability_lines, stability_map_figure
+from sdlrun.reporting.effort import effort_figure, effort_lines
 from sdlrun.reporting.engines import engine_of, engine_sections
 from sdlrun.reporting.figures import interaction_figure, path3d_figure, sweep_figure, vision_figure
 from sdlrun.reporting.grouping import (
@@ -21,6 +22,7 @@ from sdlrun.reporting.grouping import (
     recording_label,
     sensing_families,
     sensing_label,
+    source_label,
     table1_splits,
 )
 from sdlrun.reporting.identification import identification_lines
@@ -86,7 +88,7 @@ def _warnings(sims: list[SimRun]) -> list[str]:
     return [f"{r.exp.name}: {w}" for r in sims for w in (r.manifest.get("warnings") or [])]
 
 
-def _figures(sims: list[SimRun], visions: list[VisionRun], sweeps) -> list[tuple[str, str, dict | Path]]:
+def _figures(sims: list[SimRun], visions: list[VisionRun], sweeps, ref: dict) -> list[tuple[str, str, dict | Path]]:
     """(PNG file name, caption, {format: bytes} or an existing PNG path)."""
     figs: list[tuple[str, str, bytes | Path]] = []
     for i, sw in enumerate(sweeps):
@@ -102,12 +104,15 @@ def _figures(sims: list[SimRun], visions: list[VisionRun], sweeps) -> list[tuple
                              ("path3d", path3d_figure, "3-D TCP paths")):
             png = fn(r)
             if png:
-                rec = recording_label(r.manifest)
-                figs.append((f"run{i}_{tag}.png", f"{r.exp.name}{f' ({rec})' if rec else ''}: {cap}", png))
+                figs.append((f"run{i}_{tag}.png", f"{r.exp.name}, {source_label(r)}: {cap}", png))
+        png = effort_figure(r, ref)
+        if png:
+            figs.append((f"run{i}_effort.png", f"{r.exp.name}, {source_label(r)}: effort reduction vs the "
+                         "baseline's damping, with the paper's figures", png))
     for i, v in enumerate(visions):
         png = vision_figure(v)
         if png:
-            figs.append((f"vision{i}_error.png", f"{v.exp.name}: pose error vs viewpoint", png))
+            figs.append((f"vision{i}_error.png", f"{v.exp.name}, {source_label(v)}: pose error vs viewpoint", png))
         overlays = v.overlays()
         bad = v.problem_frames()
         chosen = overlays[:2] + [p for p in overlays[2:] if int(p.stem.split("_")[-1]) in bad][:REPORT_PROBLEM_OVERLAYS]
@@ -220,6 +225,7 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
     points = _points(sweeps)
     own = [r for r in sims if id(r) not in points]  # the runs outside sweeps (a sweep has its own tables)
     md += identification_lines(_groups([r for r in own if task_spec(r.exp.task).interaction_metrics]))
+    md += effort_lines(own, ref)
     md += _sensing_table(t2s, own)
     md += engine_sections(t1s, t2s, own)
     md += planner_lines(own)
@@ -254,7 +260,7 @@ def write_report(sims: list[SimRun], visions: list[VisionRun], out: Path, ref: d
     While the files are written ``out`` holds INCOMPLETE_MARKER, so a killed report is recognisable."""
     sweeps, pair_runs = list(sweeps or []), list(pair_runs or [])
     figs = [(n, c, {"png": read_regular(d)} if isinstance(d, Path) else d)
-            for n, c, d in _figures(sims, visions, sweeps) + pair_figures(pair_runs)]
+            for n, c, d in _figures(sims, visions, sweeps, ref) + pair_figures(pair_runs)]
     t1s = [(label, table1(s, v, ref)) for label, s, v in table1_splits(sims, visions)]
     points = _points(sweeps)  # a sweep gets one table across its points
     interacting = [r for r in sims if id(r) not in points and task_spec(r.exp.task).interaction_metrics]

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from sdlrun.core.numbers import fmt_pm
 from sdlrun.metrics import METRIC
-from sdlrun.reporting.grouping import recording_label, sensing_label
+from sdlrun.reporting.grouping import recording_label, sensing_label, source_label
 from sdlrun.reporting.tables import table2
 from sdlrun.rundir.trials import trial_dir
 from sdlrun.tasks.registry import task_spec
@@ -70,17 +70,17 @@ def settings_lines(sims, visions) -> list[str]:
             task = str(e.task) if e.task != "contact" else \
                 f"contact ({c.surface}, K_e {c.stiffness_N_m:g} N/m, D_e {c.damping_Ns_m:g} N s/m)"
             rec = recording_label(getattr(r, "manifest", {}))
-            rows.append([e.name, f"{task} ({rec})" if rec else task, str(len(r.metrics)), str(e.seed), _gains(e),
+            rows.append([e.name, source_label(r), task, str(len(r.metrics)), str(e.seed), _gains(e),
                          "as recorded" if rec else _pulses(e), "a real sensor" if rec else sensing_label(e),
                          planner if e.task == "grasp" else "—", f"{e.controller.on_release}" if e.task == "grasp"
                          else "—"])
         else:  # evaluate-vision: frames, the detector and the camera matter
             sensing = "recorded RGB-D" if r.recorded_dir else f"depth {e.camera.depth.profile}"
-            rows.append([e.name, "evaluate-vision", f"{len(r.frames)} frames", str(e.seed), "—", "—",
+            rows.append([e.name, source_label(r), "evaluate-vision", f"{len(r.frames)} frames", str(e.seed), "—", "—",
                          f"{sensing}; {e.vision.detector}, {e.vision.pose_method}", "—", "—"])
     if not rows:
         return []
-    head = ["Run", "Task", "Trials", "Seed", "Gains (eq10)", "Pushes", "Sensing", "Planner", "After a push"]
+    head = ["Run", "Source", "Task", "Trials", "Seed", "Gains (eq10)", "Pushes", "Sensing", "Planner", "After a push"]
     return ["## Settings", "", *_table(head, rows), ""]
 
 

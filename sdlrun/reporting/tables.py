@@ -15,14 +15,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sdlrun.choices import EffortBaseline
 from sdlrun.core.numbers import fmt, fmt_pm
-from sdlrun.core.stats import describe, reduction_pct, wilson_interval
+from sdlrun.core.stats import describe, wilson_interval
 from sdlrun.metrics import METRIC, lookup
 from sdlrun.metrics.definitions import TABLE_I, TABLE_II
 from sdlrun.metrics.reasons import at_noise_floor_count, undefined_reasons
-from sdlrun.metrics.table import numeric, parse_bools
+from sdlrun.metrics.table import numeric
 from sdlrun.reporting.closed_form import closed_form
+from sdlrun.reporting.effort import effort_values
 from sdlrun.rundir.readers import SimRun, VisionRun
 from sdlrun.tasks.registry import task_spec
 from sdlrun.tasks.scoring import frames_summary
@@ -183,43 +183,6 @@ def _latency_rows(rows: dict[str, Row], lat: list[float], src: str) -> None:
         rows[METRIC.fps.name].ours = f"n/a: {METRIC.fps.missing}"
 
 
-def _effort(sims: list[SimRun]) -> tuple[list[float], str]:
-    """effort_reduction_pct against each run's ``effort.baseline`` (one value per run, the configured
-    hand) and a note that says what it compares: every mode's effort, the stiff servo as a bound with
-    how its figure was obtained, and the pulls whose hand oscillated (docs/metrics.md)."""
-    vals, notes = [], []
-    for r in sims:
-        if r.effort is None or len(r.effort) < 2:
-            continue
-        all_rows = r.effort
-        main = all_rows[all_rows["hand"] == 0] if "hand" in all_rows.columns else all_rows
-        e = main.set_index("mode")
-        base = str(r.exp.effort.baseline)
-        if not {"admittance", base} <= set(e.index):
-            continue
-        adm = float(e.loc["admittance", "effort_N"])
-        vals.append(reduction_pct(adm, float(e.loc[base, "effort_N"])))
-        d = 100 * r.exp.effort.pull_distance_m
-        parts = [f"vs {base.replace('_', ' ')} (the baseline): mean force over {d:g} cm, admittance {fmt(adm)} N, "
-                 f"{base.replace('_', ' ')} {fmt(float(e.loc[base, 'effort_N']))} N"]
-        for m in (m.value for m in EffortBaseline if m != base and m in e.index):
-            other = float(e.loc[m, "effort_N"])
-            parts.append(f"vs {m.replace('_', ' ')}: {fmt(other)} N, reduction {fmt(reduction_pct(adm, other))} %")
-        if "stiff" in e.index:  # the servo is a bound: say how its figure came about
-            stiff = e.loc["stiff"]
-            extrapolated = bool(parse_bools([stiff["extrapolated"]]).fillna(False).iloc[0])
-            parts.append("the stiff servo is a bound, not a baseline" + (
-                f" (extrapolated from its fitted stiffness {fmt(float(stiff['stiffness_N_m']))} N/m: the hand moved it "
-                f"{1000 * float(stiff['distance_m']):.2f} mm)" if extrapolated else ""))
-        if "hand_oscillates" in all_rows.columns:
-            osc = all_rows[parse_bools(all_rows["hand_oscillates"]).fillna(False).to_numpy(bool)]
-            if len(osc):
-                parts.append("the hand oscillated in " + ", ".join(
-                    f"{m} at {fmt(float(k))} N/m" for m, k in zip(osc["mode"], osc["hand_stiffness_N_m"], strict=True)))
-        notes.append("; ".join(parts))
-    return vals, "; ".join(dict.fromkeys(notes))
-
-
 def table2(sims: list[SimRun], ref: dict) -> list[Row]:
     rows = _rows(ref, "table2")
     models = [closed_form(r) for r in sims]
@@ -235,8 +198,8 @@ def table2(sims: list[SimRun], ref: dict) -> list[Row]:
     for key, row in rows.items():
         metric = lookup(key)
         if metric.level == "run":  # the effort study (effort.csv), the only run-level Table II figure
-            vals, note = _effort(sims)
-            row.fill(vals, "effort.csv (run level: admittance vs effort.baseline, equal displacement)", metric.missing)
+            vals, note = effort_values(sims)
+            row.fill(vals, "effort.csv (run level: admittance vs effort.baseline, the same reach)", metric.missing)
             row.model_note = note
             continue
         row.fill(_column(pulsed, key), "metrics.csv (per trial)", reason)

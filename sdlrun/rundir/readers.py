@@ -195,7 +195,7 @@ def _sim_run(path: Path, exp: Experiment, m: dict, problems: list[str]) -> SimRu
         return None
     timing = read_table(path / "timing.csv", problems,
                         {METRIC.trial.name: "int"}) if (path / "timing.csv").is_file() else None
-    effort = read_table(path / "effort.csv", problems, {"mode": "str", "effort_N": "num"}) \
+    effort = read_table(path / "effort.csv", problems, {"mode": "str", "work_J": "num"}) \
         if (path / "effort.csv").is_file() else None
     planners = read_table(path / "planners.csv", problems, _PLANNERS, unit_columns_numeric=False) \
         if (path / "planners.csv").is_file() else None
@@ -221,7 +221,7 @@ def _load_one(path: Path, problems: list[str], depth: int = 0) -> SimRun | Visio
 def _load_contents(path: Path, m: dict, problems: list[str], depth: int
                    ) -> SimRun | VisionRun | SweepRun | PairsRun | None:
     try:
-        exp = load_experiment(path / "config.resolved.yaml")
+        exp = load_experiment(path / "config.resolved.yaml", drop_retired=True)  # an earlier sdlrun's run reads
     except ConfigError as e:
         problems.extend(e.problems)
         return None

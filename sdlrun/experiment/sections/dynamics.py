@@ -138,35 +138,60 @@ class HandModel(_Model):
     damping_Ns_m: NonNegFloat = Field(description="hand damping (N s/m)")
 
 
+class PaperGains(_Model):
+    """The paper's stated gains (its Simulation Study; data/paper_reference.yaml ``gains``): the
+    effort study's ``paper_gains`` baseline."""
+
+    M_d: PosFloat = Field(5.0, description="kg")
+    B_d: PosFloat = Field(50.0, description="N s/m")
+    K_d: NonNegFloat = Field(100.0, description="N/m")
+
+
 class EffortConfig(_Model):
-    """Run-level human-effort study (effort_reduction_pct): a simulated operator's spring-damper hand,
-    whose anchor walks along ``direction`` at ``hand_speed_m_s``, pulls the tool until it has moved
-    ``pull_distance_m`` (or ``time_limit_s`` ends), with the admittance and with each baseline:
-    free drive (K_d = 0), a high-damping admittance, and the stiff position servo (a bound)."""
+    """Run-level human-effort study (effort_reduction_pct): a simulated operator's spring-damper hand
+    makes a minimum-jerk reach of ``pull_distance_m`` along ``direction`` in ``reach_duration_s``
+    (Flash & Hogan 1985) and holds for ``hold_s``, with the admittance and with each named baseline:
+    free drive (K_d = 0), the paper's gains, a high-damping admittance of a stated B_d, stop-and-guide,
+    and the stiff position servo (which a hand cannot move: no baseline). The hand's work ∫F·v dt,
+    mean and peak force per pull (effort.csv); the reduction against high-damping admittances over
+    ``curve_damping_Ns_m`` (the curve)."""
 
     enabled: bool = Field(False, description="run the human-effort study after the trials (effort.csv)")
-    pull_distance_m: PosFloat = Field(0.05, description="the operator pulls the tool this far (m)")
+    pull_distance_m: PosFloat = Field(0.05, le=1.0, description="the reach's distance (m)")
     direction: str | Vec3 = Field(
-        (0.0, -1.0, 0.0), description="pull direction: axis string ('-y') or unit vector, base frame",
+        (0.0, -1.0, 0.0), description="reach direction: axis string ('-y') or unit vector, base frame",
         json_schema_extra=_schema_strings(AXIS_PATTERN))
-    hand_stiffness_N_m: PosFloat = Field(400.0, description="operator hand model: stiffness (N/m)")
-    hand_damping_Ns_m: NonNegFloat = Field(20.0, description="operator hand model: damping (N s/m)")
-    hand_speed_m_s: PosFloat = Field(0.1, description="speed of the hand's target (m/s)")
+    reach_duration_s: PosFloat = Field(
+        1.0, le=10.0, description="the minimum-jerk reach's duration (s): the hand's target moves "
+        "pull_distance_m as 10τ³ − 15τ⁴ + 6τ⁵, τ = t / reach_duration_s")
+    hold_s: NonNegFloat = Field(0.5, le=10.0, description="the hand holds its target this long after the reach (s)")
+    hand_stiffness_N_m: PosFloat = Field(2000.0, description="operator hand model: grip stiffness (N/m)")
+    hand_damping_Ns_m: NonNegFloat = Field(100.0, description="operator hand model: grip damping (N s/m)")
     force_limit_N: PosFloat = Field(30.0, description="the hand's force saturates here (a comfortable push)")
-    time_limit_s: PosFloat = Field(
-        4.0, description="safety cap on a pull (s); the stiff arm's figure is extrapolated past it")
     baseline: EffortBaseline = Field(
         EffortBaseline.HIGH_DAMPING, description="what effort_reduction_pct compares the admittance with: "
-        "high_damping, free_drive, stop_and_guide (compliant) or stiff (the position servo: a bound, not a fair "
-        "baseline)")
-    high_damping_factor: float = Field(
-        4.0, gt=1.0, le=100.0, description="the high-damping baseline: B_d times this, M_d and K_d as configured")
+        "high_damping (B_d = high_damping_B_Ns_m), free_drive, paper_gains or stop_and_guide; stiff (the position "
+        "servo) is refused: a hand cannot move it, so 'without admittance' is undefined")
+    high_damping_B_Ns_m: PosFloat = Field(
+        200.0, le=1e5, description="the high-damping baseline's B_d (N s/m), M_d and K_d as configured")
+    paper_gains: PaperGains = Field(default_factory=PaperGains, description="the paper_gains baseline")
+    curve_damping_Ns_m: list[PosFloat] = Field(
+        [25.0, 50.0, 75.0, 100.0, 150.0, 200.0, 300.0, 400.0], max_length=40,
+        description="baseline dampings of the reduction curve (N s/m): a high-damping admittance at each")
     guide_switch_s: PosFloat = Field(
-        0.3, le=10.0, description="the stop-and-guide baseline: the arm holds (stiff) this long after the pull "
+        0.3, le=10.0, description="the stop-and-guide baseline: the arm holds (stiff) this long after the reach "
         "starts, then switches to hand guiding (free drive) (s)")
     hands: list[HandModel] = Field(
         default_factory=list, max_length=20, description="more hand models to pull with (the sweep over hands; "
         "the first row of effort.csv's each mode is the hand above, the headline's)")
+
+    @field_validator("baseline")
+    @classmethod
+    def _not_stiff(cls, v: EffortBaseline) -> EffortBaseline:
+        if v is EffortBaseline.STIFF:
+            raise ValueError("stiff cannot be the baseline: a hand cannot move a position servo, so the effort "
+                             "'without admittance' is undefined (its pull is reported beside, as a bound)")
+        return v
 
     @field_validator("direction")
     @classmethod
