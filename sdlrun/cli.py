@@ -13,6 +13,7 @@ from sdlrun import __version__
 from sdlrun import cli_options as O
 from sdlrun.choices import Executor
 from sdlrun.cli_options import FLAG
+from sdlrun.cli_output import echo_summary, json_out
 from sdlrun.errors import InputProblems
 
 
@@ -35,7 +36,8 @@ class _QuietHelpFlag:
 
 
 #: a bare config override as Hydra users type it: ``controller.admittance.B_d=20``
-_BARE_OVERRIDE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)*=")
+_KEY = r"[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)*"
+_BARE_OVERRIDE = re.compile(rf"^(\+?{_KEY}=|~{_KEY}$)")  # key=v, +key=v, ~key
 
 
 def bare_overrides_as_set(args: list[str], value_options: set[str]) -> list[str]:
@@ -123,19 +125,6 @@ def _no_display() -> str | None:
     return None
 
 
-def _echo_summary(summary) -> None:
-    """A one-row summary frame as ``name  value`` lines: counts as integers, the rest to four
-    significant digits (sdlrun.core.numbers, as simulate's console)."""
-    from sdlrun.core.numbers import fmt
-
-    width = max(len(str(c)) for c in summary.columns)
-    for c in summary.columns:
-        v = summary[c].iloc[0]
-        text = str(int(v)) if summary[c].dtype.kind in "iu" else fmt(float(v), 4) \
-            if summary[c].dtype.kind == "f" else str(v)
-        typer.echo(f"{c:<{width}}  {text}")
-
-
 def _config_files(paths: list[Path]) -> list[Path]:
     files: list[Path] = []
     for p in paths:
@@ -151,10 +140,11 @@ def _config_files(paths: list[Path]) -> list[Path]:
 def validate(
     configs: O.ConfigsArg,
     overrides: O.SetOpt = None,
+    show: O.PrintConfig = False,
 ) -> None:
-    """Validate experiment files; print one line per problem.
+    """Validate experiment files; print one line per problem (--print: the composed config too).
 
-    Example: sdlrun validate configs/
+    Example: sdlrun validate configs/; sdlrun validate configs/hold_step.yaml controller.admittance.B_d=20 --print
     """
     from sdlrun.experiment.loader import ConfigError, load_experiment  # lazy: --help stays fast
 
@@ -171,6 +161,10 @@ def validate(
             for line in e.problems:
                 typer.echo(line, err=True)
             continue
+        if show:
+            from sdlrun.rundir.directory import experiment_yaml
+
+            typer.echo(f"# {f}" + (f" with {' '.join(overrides)}" if overrides else "") + "\n" + experiment_yaml(exp))
         if exp.sweep is None:
             typer.echo(f"ok {f}")
             continue
@@ -273,6 +267,8 @@ def evaluate_vision(
     color_topic: O.ColorTopic = "/camera/color/image_raw",
     depth_topic: O.DepthTopic = "/camera/aligned_depth_to_color/image_raw",
     info_topic: O.InfoTopic = "/camera/color/camera_info",
+    quiet: O.Quiet = False,
+    as_json: O.AsJson = False,
 ) -> None:
     """Render seeded RGB-D frames (positives and negatives), run detection and pose, score against truth.
 
@@ -289,7 +285,11 @@ def evaluate_vision(
                   camera_topics=(color_topic, depth_topic, info_topic))
     except InputProblems as e:  # the config, the inputs, the run directory
         _fail_config(e)
-    _echo_summary(res.summary)
+    if as_json:
+        json_out({"run_dir": res.run_dir, "summary": res.summary.iloc[0].to_dict() if len(res.summary) else {}})
+        return
+    if not quiet:
+        echo_summary(res.summary)
     typer.echo(f"results: {res.run_dir}")
 
 
@@ -298,8 +298,10 @@ def report(
     run_dirs: O.RunDirsArg,
     out: O.ReportOut = None,
     reference: O.Reference = None,
+    as_json: O.AsJson = False,
 ) -> None:
-    """Aggregate runs into report.md, a self-contained report.html, summary.csv and failures.csv.
+    """Aggregate runs into report.md, a self-contained report.html, report.tex (its tables), summary.csv
+    and failures.csv.
 
     Example: sdlrun report results/paper_sim/20261213T030000Z results/smoke_vision/20261213T031000Z
     """
@@ -313,6 +315,10 @@ def report(
     figures = sum(1 for p in written.files if p.parent.name == "figures" and p.suffix == ".png")
     names = [n for n in ("report.md", "report.html", "report.tex", "summary.csv", "failures.csv")
              if (out / n).is_file()]
+    if as_json:
+        json_out({"out": out, "files": [out / n for n in names], "figures": figures,
+                    "summary": written.summary.to_dict(orient="records")})
+        return
     typer.echo(f"report: {', '.join(str(out / n) for n in names)} ({figures} figure(s))")
 
 
@@ -330,6 +336,7 @@ def import_(
     tare_s: O.TareS = 0.25,
     out: O.RunOut = None,
     quiet: O.Quiet = False,
+    as_json: O.AsJson = False,
 ) -> None:
     """Score a real arm's recordings (ROS 2 bags, MCAP, ur_rtde CSV) as a run directory beside simulation.
 
@@ -341,10 +348,11 @@ def import_(
         res = import_recordings(recordings=recordings, config=config, overrides=overrides or [],
                                 wrench_topic=wrench_topic, tf=tf, pose_topic=pose_topic,
                                 reference_topic=reference_topic, joint_states_topic=joint_states_topic,
-                                reaction=reaction, out=out, echo=None if quiet else typer.echo, tare_s=tare_s)
+                                reaction=reaction, out=out, tare_s=tare_s,
+                                echo=None if quiet else (lambda m: typer.echo(m, err=as_json)))
     except InputProblems as e:  # the config, a recording, the run directory
         _fail_config(e)
-    typer.echo(f"{res.result.table(False)}\nresults: {res.run_dir}")
+    typer.echo(res.result.to_json() if as_json else f"{res.result.table(False)}\nresults: {res.run_dir}")
 
 
 @app.command(cls=_Command)
@@ -352,6 +360,7 @@ def export(
     run_dir: O.ExportRunArg,
     mcap: O.McapOut,
     trial: O.TrialOpt = 0,
+    as_json: O.AsJson = False,
 ) -> None:
     """Write one trial of a simulated run as a ROS 2 MCAP (Foxglove, rviz2, PlotJuggler; docs/ros2.md).
 
@@ -365,6 +374,11 @@ def export(
         _fail_config(e)
     if res.note:
         typer.echo(f"note: {res.note}", err=True)
+    if as_json:
+        from sdlrun.metrics import METRIC
+
+        json_out({"path": res.path, METRIC.trial.name: res.trial, "counts": res.counts, "note": res.note or None})
+        return
     topics = ", ".join(f"{t} ({n})" for t, n in res.counts.items())
     typer.echo(f"wrote {res.path} (trial {res.trial}): {topics}")
 

@@ -25,7 +25,8 @@ def _path(name: str, metavar: str, text: str):
 SetOpt = Annotated[list[str] | None, typer.Option(
     "--set", metavar="KEY=VALUE",
     help="Override a config value, e.g. --set controller.admittance.B_d=40 (repeatable; a bare "
-         "controller.admittance.B_d=40 argument is the same).")]
+         "controller.admittance.B_d=40 argument is the same; +KEY=VALUE adds a key or appends to a list, "
+         "~KEY deletes, as in Hydra).")]
 VisionSetOpt = Annotated[list[str] | None, typer.Option(
     "--set", metavar="KEY=VALUE", help="Override a config value, e.g. --set vision.detector=orb (repeatable; a "
                                        "bare vision.detector=orb argument is the same).")]
@@ -34,6 +35,7 @@ RunOut = _path("--out", "DIR", "Run directory (default results/<name>/<time>).")
 # --- validate, schema -------------------------------------------------------------------------
 ConfigsArg = Annotated[list[Path], typer.Argument(
     metavar="CONFIG_OR_DIR...", help="YAML files or directories (searched recursively).")]
+PrintConfig = _flag("--print", "Print each composed, resolved config (YAML: defaults and overrides applied).")
 SchemaOut = Annotated[Path | None, typer.Option("-o", "--out", metavar="FILE",
                                                 help="Write the JSON Schema to this file.")]
 
