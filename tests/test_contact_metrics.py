@@ -85,7 +85,17 @@ def _first_alarm(guard, t, f):
 def test_bounce_guard_names_a_non_decaying_series_of_impacts():
     t, f = _bounces([150, 160, 155, 158, 162, 160])
     why = _first_alarm(BounceGuard(5.0, 0.5, 3), t, f)
-    assert why is not None and why.startswith("unstable: the tool bounced 4 times on the surface without decaying")
+    assert why is not None and why.startswith("unstable: the tool bounced 5 times on the surface without decaying")
+
+
+def test_bounce_guard_names_a_limit_cycle_that_alternates_a_hard_and_a_light_strike():
+    """Measured in contact (M_d 1.5 kg, K_e 2·10⁴ N/m, τ 6 ms): 20 N then 5.8 N, again and again; a
+    comparison with the strike just before reads it as decay, with the one two before it is none."""
+    t, f = _bounces([20.1, 5.86, 20.1, 5.84, 20.12, 5.81, 20.16, 5.77])
+    why = _first_alarm(BounceGuard(5.0, 0.5, 3), t, f)
+    assert why is not None and why.startswith("unstable: the tool bounced 5 times on the surface without decaying")
+    t, f = _bounces([20 * 0.8**k if k % 2 == 0 else 6 * 0.8**k for k in range(10)])  # the same, decaying
+    assert _first_alarm(BounceGuard(5.0, 0.5, 3), t, f) is None
 
 
 def test_bounce_guard_lets_a_decaying_series_and_a_held_contact_pass():

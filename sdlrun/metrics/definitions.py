@@ -284,18 +284,31 @@ CONTACT = (
        "within contact_band_N of contact_force_N up to the window's end",
        missing=f"{_NO_TOUCH}, or an aborted trial (unstable, protective stop, error)"),
     _o("contact_band_N", "N", F, NO, _CT, "max(metrics.settling_band · contact_force_N, noise_band_sigmas · σ "
-       "of the force over the window, 0.05 N)", missing=_NO_TOUCH),
+       "of the force at rest before the first contact, 0.05 N): never widened by the oscillation it should show",
+       missing=_NO_TOUCH),
     _o("contact_force_spread_N", "N", F, LO, _CT, "max |F − contact_force_N| over the steady window",
        missing="the trial ended before the steady window"),
     _o("contact_settled", "", B, HI, _CTASK, "contact_force_spread_N ≤ max(10 % of the closed form, 5 σ of the "
        "sensor's noise along the normal, 0.25 N): the contact force converged"),
-    _o("contact_stable", "", B, HI, _CTASK, "simulated verdict: the trial did not end as unstable (the stability "
-       "guard, controller.stability_guard, or the contact's bounce guard) and the contact settled"),
-    _o("predicted_stable", "", B, NO, _STAB, "analytic verdict: spectral radius of the sampled contact loop < 1 "
+    _o("contact_verdict", "", T, NO, _CTASK, "the simulated verdict: unstable (a guard ended the trial, or the contact "
+       "force, not settled, still oscillates above the settled band at the window's end without decaying: its "
+       "envelope kept more than half its first value), settled_late (not settled, decaying), or stable (settled)"),
+    _o("contact_decay_time_s", "s", F, NO, "sdlrun.core.dynamics.contact.oscillation_decay", "1/λ of the contact "
+       "force's oscillation envelope (peak-to-peak per 0.1 s block, log-linear fit) from first contact to the "
+       "window's end", missing="no contact, or the envelope does not decay"),
+    _o("contact_stable", "", B, HI, _CTASK, "simulated verdict as a boolean: contact_verdict is stable or settled_late "
+       "(a slow decay is a stable loop); an unstable verdict is also the trial's outcome"),
+    _o("predicted_stable", "", B, NO, _STAB, "analytic verdict of the trial: the spectral radius of the sampled loop "
+       "< 1 in every phase it passes through — the free-space approach and retract (K_e = 0) and the contact "
        "(docs/contact.md)"),
-    _o("stability_margin", "", F, NO, _STAB, "(K_e* − K_e) / max(K_e*, K_e), K_e* the nearest stiffness where "
-       "the analytic verdict changes; > 0 stable; ±1: no boundary in 1 N/m to 10⁸ N/m"),
-    _o("stability_spectral_radius", "", F, NO, _STAB, "max |eigenvalue| of the sampled loop's matrix Φ"),
+    _o("predicted_limiting_phase", "", T, NO, _STAB, "the phase whose loop the analytic verdict fails in: contact, "
+       "free space, or free space and contact", missing="predicted stable"),
+    _o("free_space_spectral_radius", "", F, NO, _STAB, "max |eigenvalue| of the sampled loop with K_e = 0 (the "
+       "approach and the retract)"),
+    _o("stability_margin", "", F, NO, _STAB, "±|K_e* − K_e| / max(K_e*, K_e), K_e* the nearest stiffness where "
+       "the analytic verdict changes, the sign the verdict's (> 0 stable); ±1: no boundary in 1 N/m to 10⁸ N/m (−1 "
+       "also when the free-space loop is unstable: no stiffness helps the approach)"),
+    _o("stability_spectral_radius", "", F, NO, _STAB, "max |eigenvalue| of the sampled contact loop's matrix Φ"),
     _o("critical_stiffness_N_m", "N/m", F, NO, _STAB, "K_e*: the nearest stiffness where the analytic verdict "
        "changes", missing="no boundary in 1 N/m to 10⁸ N/m"),
     _o("arm_mass_normal_kg", "kg", F, NO, "sdlrun.tasks.contact.arm_mass_along_kg", "the arm's operational-space "

@@ -5,7 +5,8 @@ Columns: ``point``, ``M_d_kg``, ``K_e_N_m``, ``tau_s`` (the wrist sensor's delay
 actuation's), ``predicted_stable`` (spectral radius of the sampled loop < 1), ``stable`` (every
 trial's ``contact_stable``: no ``unstable`` outcome and a settled contact force), ``margin`` (signed
 relative distance to the analytic boundary in K_e), ``spectral_radius``, ``critical_stiffness_N_m``,
-``agree``, ``outcome`` (the trials' outcomes), ``run_dir``.
+``agree``, ``predicted_limiting_phase`` (the phase the analytic verdict fails in), ``contact_verdict``
+(stable, settled_late or unstable), ``outcome`` (the trials' outcomes), ``run_dir``.
 """
 
 from __future__ import annotations
@@ -21,7 +22,8 @@ from sdlrun.metrics.table import parse_bools
 __all__ = ["COLUMNS", "agreement", "stability_row"]
 
 COLUMNS = ("point", "M_d_kg", "K_e_N_m", "tau_s", "latency_s", METRIC.predicted_stable.name, "stable", "margin",
-           "spectral_radius", METRIC.critical_stiffness_N_m.name, "agree", METRIC.outcome.name, "run_dir")
+           "spectral_radius", METRIC.critical_stiffness_N_m.name, "agree", METRIC.predicted_limiting_phase.name,
+           METRIC.contact_verdict.name, METRIC.outcome.name, "run_dir")
 
 
 def stability_row(index: int, exp, metrics: pd.DataFrame, run_dir: str) -> dict:
@@ -44,9 +46,18 @@ def stability_row(index: int, exp, metrics: pd.DataFrame, run_dir: str) -> dict:
         METRIC.predicted_stable.name: predicted, "stable": stable, "margin": col(METRIC.stability_margin.name),
         "spectral_radius": col(METRIC.stability_spectral_radius.name),
         METRIC.critical_stiffness_N_m.name: col(METRIC.critical_stiffness_N_m.name), "agree": predicted == stable,
+        METRIC.predicted_limiting_phase.name: _text(metrics, METRIC.predicted_limiting_phase.name),
+        METRIC.contact_verdict.name: _text(metrics, METRIC.contact_verdict.name),
         METRIC.outcome.name: "; ".join(sorted(set(map(str, metrics[METRIC.outcome.name])))) if len(metrics) else "",
         "run_dir": run_dir,
     }
+
+
+def _text(metrics: pd.DataFrame, name: str) -> str:
+    """The trials' values of a text column, distinct, '; '-joined ('' without the column or a value)."""
+    if name not in metrics.columns:
+        return ""
+    return "; ".join(sorted({str(v) for v in metrics[name] if isinstance(v, str) and v}))
 
 
 def agreement(table: pd.DataFrame, min_margin: float = 0.1) -> tuple[int, int]:

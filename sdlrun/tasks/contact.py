@@ -23,11 +23,15 @@ from sdlrun.control.log import ControlLog, Phase
 from sdlrun.control.loop import AdmittanceExecutor, SegmentOutcome
 from sdlrun.core.analysis.oscillation import BounceGuard
 from sdlrun.core.dynamics.contact import (
+    DECAY_BLOCK_S,
+    DECAYING_SHARE,
+    IMPACT_SKIP_S,
     ContactMetrics,
     closed_form_contact_force_N,
     contact_geometry,
     contact_metrics,
     normal_axis,
+    oscillation_decay,
     settled_band_N,
 )
 from sdlrun.core.motion.trajectory import MinJerkLine
@@ -71,10 +75,14 @@ class ContactRecord:
     contact: ContactMetrics
     contact_force_closed_form_N: float
     contact_settled: bool
+    contact_verdict: str
+    contact_decay_time_s: float
     contact_stable: bool
     predicted_stable: bool
+    predicted_limiting_phase: str
     stability_margin: float
     stability_spectral_radius: float
+    free_space_spectral_radius: float
     critical_stiffness_N_m: float
     arm_mass_normal_kg: float
     sensor_mass_kg: float
@@ -135,11 +143,16 @@ def run_contact_trial(exp: Experiment, trial: int, seed: int, trial_dir: Path, p
             res, outcome, reason, logs, engine = _press(exp, executor, world, geo, forces, segments)
         q_contact = res.log.q[-1] if len(res.log) else q0
         m_a = arm_mass_along_kg(arm, q_contact, geo.normal_B)
+        m_free = tuple(arm_mass_along_kg(arm, q0, e) for e in np.eye(3))  # the approach, per base axis
     t_exec = time.perf_counter() - t0 - t_build
     log = ControlLog.concat(logs) if logs else ControlLog.zeros(0)
     f_engine = np.concatenate(engine) if engine else np.zeros(0)
     write_log(trial_dir / "timeseries.csv", log, exp.output.timeseries_format)
-    record = _record(exp, log, f_engine, geo, (m_a, arm.distal_mass_kg), outcome, forces)
+    record = _record(exp, log, f_engine, geo, (m_a, arm.distal_mass_kg, m_free), outcome, forces)
+    if record.contact_verdict == UNSTABLE and outcome is Outcome.OK:  # the verdict and the outcome agree
+        outcome = Outcome.UNSTABLE
+        reason = (f"unstable: the contact force kept oscillating above the settled band through the steady window "
+                  f"(spread {record.contact.contact_force_spread_N:.1f} N), not stopped by the guard")
     record.pulse_draws, record.steps = pulse_draws(exp, forces), len(log)
     if plots and len(log) > 1:
         from sdlrun.figures.trial_plots import contact_plot, force_plot
@@ -177,15 +190,16 @@ def _press(exp: Experiment, executor: AdmittanceExecutor, world: WorldLike, geo,
     return res, Outcome.OK, "completed", logs, engine
 
 
-def _record(exp: Experiment, log: ControlLog, f_engine: np.ndarray, geo, masses_kg: tuple[float, float],
-            outcome: Outcome, forces) -> ContactRecord:
+def _record(exp: Experiment, log: ControlLog, f_engine: np.ndarray, geo, masses_kg: tuple, outcome: Outcome,
+            forces) -> ContactRecord:
     """The trial's record; ``masses_kg`` = (the arm's mass along the normal, the mass beyond the
-    sensor). The steady window ends at the press's end or at the first push felt after the press
-    started, whichever comes first."""
+    sensor, the arm's masses along x, y, z at the start: the free-space loops). The steady window
+    ends at the press's end or at the first push felt after the press started, whichever comes
+    first."""
     c, m = exp.contact, exp.metrics
-    m_a, m_s = masses_kg
+    m_a, m_s, m_free = masses_kg
     loop = contact_loop(exp, normal_axis(c.surface), m_a, m_s)
-    verdict = analyse(loop)
+    verdict = analyse(loop, free_space=tuple(contact_loop(exp, i, m, m_s) for i, m in enumerate(m_free)))
     closed = closed_form_contact_force_N(loop.K_d, c.stiffness_N_m, c.depth_m)
     press_start = c.approach_s
     onsets = [forces.onset_s(p) for p in forces.pulses]
@@ -198,5 +212,32 @@ def _record(exp: Experiment, log: ControlLog, f_engine: np.ndarray, geo, masses_
     noise = float(np.abs(np.asarray(ft_sensor_spec(exp).noise_std_N, float) @ geo.normal_B))
     band = settled_band_N(closed, noise)
     settled = bool(cm.contact_force_spread_N <= band)  # nan (no window) is not settled
-    return ContactRecord(cm, closed, settled, outcome is not Outcome.UNSTABLE and settled, verdict.stable,
-                         verdict.margin, verdict.spectral_radius, verdict.critical_stiffness_N_m, m_a, m_s)
+    first_contact = cm.time_to_contact_s if np.isfinite(cm.time_to_contact_s) else press_start  # approach starts at 0
+    verdict_sim, decay_s = _simulated_verdict(log.t_s, f_n, outcome, settled, start_s=first_contact + IMPACT_SKIP_S,
+                                              end_s=end, band_N=band)
+    return ContactRecord(cm, closed, settled, verdict_sim, decay_s, verdict_sim != UNSTABLE, verdict.stable,
+                         verdict.limiting_phase, verdict.margin, verdict.spectral_radius,
+                         verdict.free_space_spectral_radius, verdict.critical_stiffness_N_m, m_a, m_s)
+
+
+#: the simulated verdicts (metric contact_verdict)
+STABLE, SETTLED_LATE, UNSTABLE = "stable", "settled_late", "unstable"
+
+
+def _simulated_verdict(t_s, f_n, outcome: Outcome, settled: bool, *, start_s: float, end_s: float, band_N: float
+                       ) -> tuple[str, float]:
+    """(the simulated verdict, the decay time 1/λ of the contact force's oscillation, s): ``unstable``
+    when the guard ended the trial, or when the force has not settled and its oscillation, still
+    above the settled band at the window's end, is not decaying (its fitted envelope, from
+    IMPACT_SKIP_S after the first contact, kept more than DECAYING_SHARE over the press: sustained
+    or growing); ``settled_late`` when it has not settled but decays; else ``stable``."""
+    lam, ratio = oscillation_decay(t_s, f_n, start_s=start_s, end_s=end_s)
+    decay_s = 1.0 / lam if np.isfinite(lam) and lam > 0 else float("nan")
+    if outcome is Outcome.UNSTABLE:
+        return UNSTABLE, decay_s
+    if settled:
+        return STABLE, decay_s
+    last = np.asarray(t_s) >= end_s - DECAY_BLOCK_S
+    env_end = float(np.ptp(np.asarray(f_n)[last])) if last.any() else float("nan")
+    sustained = env_end > band_N and not (np.isfinite(ratio) and ratio < DECAYING_SHARE)
+    return (UNSTABLE if sustained else SETTLED_LATE), decay_s

@@ -142,13 +142,17 @@ class BounceGuard:
     """The contact's limit cycle: a tool that leaves a surface and strikes it again and again, as hard.
     A contact lasts while the measured normal force stays above ``release_N`` once it passed
     ``impact_N``; its peak is its impact. ``max_bounces`` consecutive contacts each struck at least
-    ``NOT_DECAYING`` (0.9) times as hard as the one before declare the loop unstable; a decaying
-    series (a stable loop's bounces after a hard impact) never does. Slower than the oscillation
-    guard's band: a heavy admittance bounces at ~1.5 Hz."""
+    ``NOT_DECAYING`` (0.9) times as hard as the one *two* before declare the loop unstable — two,
+    because a limit cycle may alternate a hard strike with a light one (measured: 20 N and 5.8 N
+    at 13 Hz, M_d 1.5 kg on 2·10⁴ N/m with a 6 ms sensor delay), which a comparison with the one
+    just before reads as decay; a decaying series (a stable loop's bounces after a hard impact,
+    either pattern) never qualifies. Slower than the oscillation guard's band: a heavy admittance
+    bounces at ~1.5 Hz."""
 
     def __init__(self, impact_N: float, release_N: float, max_bounces: int):
         self.impact_N, self.release_N, self.max_bounces = float(impact_N), float(release_N), int(max_bounces)
-        self.touching, self.peak, self.previous, self.streak = False, 0.0, None, 0
+        self.touching, self.peak, self.streak = False, 0.0, 0
+        self.impacts: deque[float] = deque(maxlen=2)  # the last two contacts' peaks (N), oldest first
 
     def update(self, t_s: float, f_normal_N: float) -> str | None:
         """One period: t (s) and the measured force along the surface's outward normal (N)."""
@@ -156,11 +160,12 @@ class BounceGuard:
             self.peak = max(self.peak, f_normal_N)
             if f_normal_N >= self.release_N:
                 return None
-            self.touching = False  # a contact ended: judge its impact against the last one's
-            prev, self.previous = self.previous, self.peak
-            self.streak = self.streak + 1 if prev is not None and self.peak >= NOT_DECAYING * prev else 0
+            self.touching = False  # a contact ended: judge its impact against the one two before
+            two_before = self.impacts[0] if len(self.impacts) == 2 else None
+            self.impacts.append(self.peak)
+            self.streak = self.streak + 1 if two_before is not None and self.peak >= NOT_DECAYING * two_before else 0
             if self.streak >= self.max_bounces:
-                return (f"unstable: the tool bounced {self.streak + 1} times on the surface without decaying (a "
+                return (f"unstable: the tool bounced {self.streak + 2} times on the surface without decaying (a "
                         f"contact limit cycle, last impact {self.peak:.1f} N) at t = {t_s:.3f} s")
         elif f_normal_N > self.impact_N:
             self.touching, self.peak = True, f_normal_N

@@ -33,9 +33,12 @@ damping, torque limits, the sensor's noise, quantisation and sample-and-hold, th
 inertia compensation (exact with one physics step per period), the contact's unilaterality (a
 linear loop that is unstable bounces in simulation), friction.
 
-The signed margin is the relative distance to the boundary in K_e: (K_e* − K_e) / max(K_e*, K_e)
-with K_e* the nearest stiffness at which the verdict changes, positive when stable (1: stable for
-every stiffness up to ``K_E_MAX``; −1: unstable for every stiffness).
+The signed margin is the relative distance to the boundary in K_e, |K_e* − K_e| / max(K_e*, K_e)
+with K_e* the nearest stiffness at which the verdict changes, signed by the verdict: positive when
+stable (1: stable for every stiffness up to ``K_E_MAX``; −1: unstable for every stiffness, or the
+free-space loop unstable). A trial's verdict (:func:`analyse`) is the conjunction of its phases':
+the free-space approach and retract (K_e = 0, on every axis the admittance moves, each with its
+own operational-space mass) and the contact.
 """
 
 from __future__ import annotations
@@ -156,24 +159,38 @@ class ContactLoop:
 
 @dataclass(frozen=True)
 class StabilityVerdict:
-    """The analytic verdict of one loop."""
+    """The analytic verdict of one trial's loop: the conjunction of its phases' — the free-space
+    approach and retract (K_e = 0) and the contact (K_e) — with the limiting phase named."""
 
     stable: bool
-    spectral_radius: float
+    spectral_radius: float  # the contact loop's (the free-space one's beside it)
     critical_stiffness_N_m: float  # K_e*: the nearest stiffness where the verdict changes (nan: none in range)
-    margin: float  # signed relative distance to the boundary in K_e (module docstring)
+    margin: float  # signed relative distance to the boundary in K_e (module docstring); −1 when free space is unstable
+    free_space_spectral_radius: float = float("nan")
+    limiting_phase: str = ""  # "contact", "free space", "free space and contact"; "" when stable
 
 
-def analyse(loop: ContactLoop) -> StabilityVerdict:
-    """Stable or not, the spectral radius, the nearest boundary in K_e and the signed margin."""
+def _free_space(loop: ContactLoop) -> ContactLoop:
+    return replace(loop, K_e=0.0, D_e=0.0, contact_lag_periods=0)
+
+
+def analyse(loop: ContactLoop, *, free_space: tuple[ContactLoop, ...] = ()) -> StabilityVerdict:
+    """The trial's verdict (:class:`StabilityVerdict`): stable only when every free-space loop and the
+    contact loop are; the nearest boundary in K_e of that conjunction and the signed margin.
+    ``free_space``: the loops of the approach (one per axis the admittance moves, each with its own
+    arm mass; their K_e is set to 0); default the contact loop's axis with K_e = 0."""
     rho = loop.spectral_radius()
-    stable = rho < 1.0 - 1e-9
-    k_star = _nearest_boundary(loop, stable)
+    rho_free = max(_free_space(f).spectral_radius() for f in (free_space or (loop,)))
+    contact_ok, free_ok = rho < 1.0 - 1e-9, rho_free < 1.0 - 1e-9
+    stable = contact_ok and free_ok
+    limiting = "" if stable else ("free space and contact" if not (contact_ok or free_ok)
+                                  else "free space" if not free_ok else "contact")
+    k_star = _nearest_boundary(loop, stable) if free_ok else float("nan")  # no K_e helps an unstable approach
     if np.isnan(k_star):
         margin = 1.0 if stable else -1.0
-    else:
-        margin = (k_star - loop.K_e) / max(k_star, loop.K_e)
-    return StabilityVerdict(bool(stable), rho, k_star, float(margin))
+    else:  # signed by the verdict: the boundary may lie below K_e (unstable softer, stable stiffer)
+        margin = (1.0 if stable else -1.0) * abs(k_star - loop.K_e) / max(k_star, loop.K_e)
+    return StabilityVerdict(bool(stable), rho, k_star, float(margin), rho_free, limiting)
 
 
 def _verdict(loop: ContactLoop, k_e: float) -> bool:
