@@ -88,6 +88,7 @@ app = typer.Typer(
 )
 
 EXIT_OK, EXIT_RUN_FAILED, EXIT_BAD_CONFIG = 0, 1, 2
+EXIT_INTERRUPTED = 130  # Ctrl-C, as a shell reports SIGINT
 
 def _version(value: bool) -> None:
     if value:
@@ -247,6 +248,8 @@ def simulate(
         _fail_config(InputProblems([str(e)]))
     except InputProblems as e:  # the config, the sweep, MLflow, the run directory (a file, read-only, in use)
         _fail_config(e)
+    except KeyboardInterrupt:  # the run said where it is and how to resume (to stderr with --json)
+        raise typer.Exit(EXIT_INTERRUPTED) from None
     if res.mlflow_run_id:
         say(f"mlflow: run {res.mlflow_run_id} at {res.mlflow_uri}")
     typer.echo(res.result.to_json() if as_json else f"{res.result.table(verbose)}\nresults: {res.run_dir}")

@@ -9,7 +9,7 @@ from collections.abc import Callable
 from sdlrun.choices import Outcome
 from sdlrun.rundir.trials import TrialResult
 
-__all__ = ["PlainProgress", "Progress", "RichProgress", "make_progress"]
+__all__ = ["PlainProgress", "Progress", "RichProgress", "SweepProgress", "make_progress"]
 
 #: campaigns with more trials than this print a plain progress line at most every LONG_CAMPAIGN_EVERY_S
 LONG_CAMPAIGN_TRIALS = 20
@@ -29,6 +29,9 @@ class Progress:
 
     def close(self) -> None:
         pass
+
+    def show(self, done: int, failures: int, text: str) -> None:
+        """Display a campaign's state that another counts (a sweep's): nothing here."""
 
     def eta_s(self) -> float:
         ran = self.done - self._started_at
@@ -56,6 +59,12 @@ class PlainProgress(Progress):
             self.echo(f"trial {r.trial} done ({self.done}/{self.total}): {r.outcome} ({r.reason}); "
                       f"failures {self.failures}" + (f"; ETA {eta:.0f} s" if eta == eta else ""))
 
+    def show(self, done: int, failures: int, text: str) -> None:
+        now = time.monotonic()
+        if now - self._last >= self.every_s or done == self.total:
+            self._last = now
+            self.echo(text)
+
 
 class RichProgress(Progress):
     def __init__(self, to_stderr: bool = False):
@@ -77,8 +86,65 @@ class RichProgress(Progress):
         super().advance(r)
         self.bar.update(self.task, completed=self.done, f=self.failures)
 
+    def show(self, done: int, failures: int, text: str) -> None:
+        self.bar.update(self.task, completed=done, f=failures)
+
     def close(self) -> None:
         self.bar.stop()
+
+
+class SweepProgress(Progress):
+    """One progress for a whole sweep: each point's run feeds it (:meth:`point`), so the console keeps
+    one line — points and trials done, the outcomes that are failures counted by outcome (those a
+    sweep expects, e.g. ``unstable`` in a stability map, apart), the ETA from the measured trial rate
+    — printed through ``inner`` (a bar, plain lines or nothing)."""
+
+    def __init__(self, inner: Progress, *, points: int, expected: frozenset = frozenset()):
+        self.inner, self.points, self.expected = inner, points, expected
+        self.point_index, self.by_outcome = 0, {}
+
+    def start(self, total: int, done: int) -> None:
+        super().start(total, done)
+        self.inner.start(total, done)
+
+    def point(self, index: int) -> Progress:
+        """The progress a point's run reports to (its start and close are the sweep's own)."""
+        self.point_index = index
+        return _PointProgress(self)
+
+    def advance(self, r: TrialResult) -> None:
+        self.done += 1
+        outcome = str(r.outcome)
+        if not Outcome(outcome).completed:
+            key = f"{outcome} (expected)" if outcome in self.expected else outcome
+            self.by_outcome[key] = self.by_outcome.get(key, 0) + 1
+            self.failures += outcome not in self.expected
+        self.inner.show(self.done, self.failures, self.line())
+
+    def close(self) -> None:
+        self.inner.close()
+
+    def line(self) -> str:
+        counts = ", ".join(f"{k} {v}" for k, v in sorted(self.by_outcome.items())) or "none"
+        eta = self.eta_s()
+        return (f"sweep: point {self.point_index + 1}/{self.points}, trials {self.done}/{self.total}; not completed: "
+                f"{counts}" + (f"; ETA {eta:.0f} s" if eta == eta else ""))
+
+
+class _PointProgress(Progress):
+    """A sweep point's view of the sweep's progress: only its trials' results pass."""
+
+    def __init__(self, sweep: SweepProgress):
+        self.sweep = sweep
+
+    def start(self, total: int, done: int) -> None:
+        pass
+
+    def advance(self, r: TrialResult) -> None:
+        self.sweep.advance(r)
+
+    def close(self) -> None:
+        pass
 
 
 def make_progress(quiet: bool, echo: Callable[[str], None], to_stderr: bool = False) -> Progress:

@@ -54,12 +54,14 @@ def finish_run(run: RunDir, exp: Experiment, echo: Callable[[str], None] | None)
 
 
 def run_experiment(exp: Experiment, *, out_dir: Path | None = None, echo: Callable[[str], None] | None = None,
-                   progress: Progress | None = None, execution: Execution = Execution()) -> RunSummary:
+                   progress: Progress | None = None, execution: Execution = Execution(),
+                   announce: bool = True) -> RunSummary:
     """Run (or, with ``execution.resume``, complete) the trials of ``exp`` into a run directory.
 
     With ``resume`` the directory must exist; trials with a readable ``result.json`` are kept and the
     rest rerun (their partial files removed first). A config edited since the start is refused
-    unless ``force`` (:class:`~sdlrun.rundir.directory.RunDir`).
+    unless ``force`` (:class:`~sdlrun.rundir.directory.RunDir`). With ``announce`` the run directory
+    is said when the run starts; Ctrl-C says it again with the ``--resume`` command.
     """
     path = Path(out_dir) if out_dir is not None else default_run_dir(exp)
     resume = execution.resume
@@ -70,6 +72,8 @@ def run_experiment(exp: Experiment, *, out_dir: Path | None = None, echo: Callab
     if resume and not todo and run.was_complete and echo:
         echo(f"{run.path}: nothing to do, all {len(trials)} trial(s) are recorded (the summary below is "
              "the recorded one)")
+    if announce and echo:
+        echo(f"run directory: {run.path}")
     if progress is not None:
         progress.start(len(trials), len(done))
     exp_json = exp.model_dump_json()
@@ -77,6 +81,13 @@ def run_experiment(exp: Experiment, *, out_dir: Path | None = None, echo: Callab
         for r in run_trials(exp_json, run.path, todo, execution.executor, execution.workers, execution.address):
             if progress is not None:
                 progress.advance(r)
+    except KeyboardInterrupt:
+        run.release()
+        if announce and echo:
+            from sdlrun.campaign.sweep import interrupted_line
+
+            echo(interrupted_line(run.path))
+        raise
     finally:
         if progress is not None:
             progress.close()

@@ -21,14 +21,17 @@ from typing import Any
 import pandas as pd
 
 from sdlrun.campaign.execution import Execution
-from sdlrun.choices import SweepMode
+from sdlrun.campaign.progress import SweepProgress
+from sdlrun.choices import Outcome, SweepMode
 from sdlrun.errors import InputProblems, shown
 from sdlrun.experiment.loader import ConfigError, load_experiment
 from sdlrun.experiment.schema import Experiment
+from sdlrun.metrics import METRIC
 from sdlrun.metrics.definitions import SWEEP
 from sdlrun.rundir.directory import OutputDirError, RunDir, default_run_dir, write_csv_atomic
 from sdlrun.rundir.stability import COLUMNS as STABILITY_COLUMNS
 from sdlrun.rundir.stability import agreement, stability_row
+from sdlrun.rundir.trials import RESULT_FILE, trial_dir
 from sdlrun.tasks.registry import task_spec
 from sdlrun.yaml_input import YamlInputError, load_value
 
@@ -196,6 +199,27 @@ class SweepSummary:
                           indent=2)
 
 
+def _recorded(path: Path, exp: Experiment) -> int:
+    """Trials of a point's run directory that finished (their result.json exists)."""
+    return sum((trial_dir(path, t) / RESULT_FILE).is_file() for t in range(exp.trials.count))
+
+
+def _point_row(p: SweepPoint, m: pd.DataFrame) -> dict:
+    """A point's row of sweep.csv: its parameters, its trials' outcomes, the sweep metrics' means."""
+    counts = m[METRIC.outcome.name].value_counts().sort_index() if len(m) else pd.Series(dtype=int)
+    row = {"point": p.index, **dict(p.params.items()), "run_dir": f"points/{p.dirname}", "trials": len(m),
+           "outcomes": "; ".join(f"{k} {v}" for k, v in counts.items())}
+    for col in (metric.name for metric in SWEEP):
+        if col in m.columns:
+            row[f"{col}_mean"] = float(pd.to_numeric(m[col], errors="coerce").astype(float).mean())
+    return row
+
+
+def interrupted_line(path: Path) -> str:
+    """What Ctrl-C prints: where the finished trials are and how to complete the run."""
+    return (f"interrupted: {path} keeps the finished trials; `sdlrun simulate --resume {path}` completes it")
+
+
 def run_sweep(exp: Experiment, points: list[SweepPoint], *, out: Path | None, progress=None, echo=None,
               execution: Execution = Execution(), cli_sweep: list[str] | None = None) -> SweepSummary:
     """Run every point as a sub-run ``points/pNNN``. The ``--sweep`` strings (``cli_sweep``) are kept
@@ -217,23 +241,36 @@ def run_sweep(exp: Experiment, points: list[SweepPoint], *, out: Path | None, pr
     run.write_manifest(complete=False)
     rows, failed, stability = [], 0, []
     maps = task_spec(exp.task).maps_stability
-    for p in points:
+    if echo:
+        echo(f"run directory: {run.path} ({len(points)} points)")
+    sweep_progress = None if progress is None else SweepProgress(
+        progress, points=len(points), expected=frozenset({Outcome.UNSTABLE.value}) if maps else frozenset())
+    if sweep_progress is not None:
+        sweep_progress.start(sum(p.exp.trials.count for p in points),
+                             sum(_recorded(run.path / "points" / p.dirname, p.exp) for p in points) if resume else 0)
+    try:
+        for p in points:
+            sub = run.path / "points" / p.dirname
+            s = run_experiment(p.exp, out_dir=sub, echo=echo, announce=False,
+                               progress=None if sweep_progress is None else sweep_progress.point(p.index),
+                               execution=replace(execution, resume=resume and (sub / "manifest.json").is_file()))
+            failed += s.failed_runs
+            rows.append(_point_row(p, s.metrics))
+            if maps:
+                stability.append(stability_row(p.index, p.exp, s.metrics, f"points/{p.dirname}"))
+    except KeyboardInterrupt:
+        run.release()
         if echo:
-            echo(f"sweep point {p.index + 1}/{len(points)}: " + ", ".join(f"{k}={v}" for k, v in p.params.items()))
-        sub = run.path / "points" / p.dirname
-        s = run_experiment(p.exp, out_dir=sub, echo=echo, progress=progress,
-                           execution=replace(execution, resume=resume and (sub / "manifest.json").is_file()))
-        failed += s.failed_runs
-        m = s.metrics
-        row = {"point": p.index, **{k: v for k, v in p.params.items()}, "run_dir": f"points/{p.dirname}",
-               "trials": len(m)}
-        for col in (metric.name for metric in SWEEP):
-            if col in m.columns:
-                row[f"{col}_mean"] = float(pd.to_numeric(m[col], errors="coerce").astype(float).mean())
-        rows.append(row)
-        if maps:
-            stability.append(stability_row(p.index, p.exp, m, f"points/{p.dirname}"))
+            echo(interrupted_line(run.path))
+        raise
+    finally:
+        if sweep_progress is not None:
+            sweep_progress.close()
     table = pd.DataFrame(rows)
+    if maps:  # the closing table carries each point's verdicts
+        verdicts = pd.DataFrame(stability)[["point", METRIC.predicted_stable.name, "stable",
+                                            METRIC.contact_verdict.name]]
+        table = table.merge(verdicts, on="point", how="left")
     write_csv_atomic(run.path / "sweep.csv", table)
     if maps:
         smap = pd.DataFrame(stability, columns=list(STABILITY_COLUMNS))
