@@ -13,6 +13,7 @@ import pandas as pd
 from markdown_it import MarkdownIt
 
 from sdlrun.core.numbers import fmt_like
+from sdlrun.metrics import METRIC
 from sdlrun.reporting.contact import contact_lines, stability_lines, stability_map_figure
 from sdlrun.reporting.effort import effort_figure, effort_lines
 from sdlrun.reporting.engines import engine_of, engine_sections
@@ -169,9 +170,44 @@ def _points(sweeps) -> set[int]:
     return {id(p) for sw in sweeps for p in sw.points}
 
 
-def _outcomes(sims: list[SimRun], failures: pd.DataFrame) -> list[str]:
-    """Outcome counts per experiment, then the most frequent failure reasons (report/outcomes.py)."""
+def _unexpected(failures: pd.DataFrame, sweeps) -> pd.DataFrame:
+    """The failures without a stability map's unstable points (the map expects them; failures.csv
+    keeps every one)."""
+    if failures.empty:
+        return failures
+    maps = [f"{sw.exp.name}." for sw in sweeps if task_spec(sw.exp.task).maps_stability]
+    expected = failures["experiment"].astype(str).str.startswith(tuple(maps)) & (failures["outcome"] == "unstable") \
+        if maps else pd.Series(False, index=failures.index)
+    return failures[~expected]
+
+
+def _sweep_result(sweeps, sweep_figs) -> list[str]:
+    """Each sweep's result first: its figures (the stability map, the metrics against the
+    parameters) and one compact table of its points (parameters, outcomes, headline metrics and
+    verdicts: sweep.csv without its paths)."""
+    md: list[str] = []
+    for i, sw in enumerate(sweeps):
+        mine = [f for f in sweep_figs if f[0].startswith(f"sweep{i}_")]
+        table = sw.table.drop(columns=[c for c in ("run_dir",) if c in sw.table.columns])
+        head = [str(c) for c in table.columns]
+        body = [[fmt(v) if isinstance(v, float) else str(v) for v in row] for row in table.itertuples(index=False)]
+        md += [f"## Result: {sw.exp.name} ({len(sw.points)} points)", "",
+               *[f"![{c}](figures/{name})\n\n*{c}*\n" for name, c, _ in mine],
+               md_table(head, body), ""]
+    return md
+
+
+def _outcomes(sims: list[SimRun], failures: pd.DataFrame, sweeps=()) -> list[str]:
+    """Outcome counts per experiment (a sweep's points pooled in one row), then the most frequent
+    failure reasons (report/outcomes.py)."""
     counts = outcome_counts(sims)
+    pooled = [pd.concat([p.metrics[METRIC.outcome.name].astype(str) for p in sw.points]).value_counts()
+              .rename(f"{sw.exp.name} (sweep, {len(sw.points)} points)") for sw in sweeps if sw.points]
+    if pooled:
+        extra = pd.DataFrame(pooled).fillna(0).astype(int)
+        extra["total"] = extra.sum(axis=1)
+        counts = pd.concat([counts, extra]).fillna(0).astype(int)
+        counts = counts[[c for c in counts.columns if c != "total"] + ["total"]]
     if counts.empty:
         return []
     cols = list(counts.columns)
@@ -179,7 +215,9 @@ def _outcomes(sims: list[SimRun], failures: pd.DataFrame) -> list[str]:
                                                     [[name, *[str(v) for v in row]] for name, row in
                                                      zip(counts.index, counts.values.tolist(), strict=True)]), ""]
     if failures.empty:
-        return md + ["No trial failed.", ""]
+        maps = any(task_spec(sw.exp.task).maps_stability for sw in sweeps)
+        return md + ["No trial failed beyond a stability map's expected unstable points (failures.csv lists every one)."
+                     if maps else "No trial failed.", ""]
     body = [[f.experiment, f.outcome, str(f.trials), f"{f.share_pct:.1f} %", f"`{f.pattern}`",
              f"trial {f.example_trial} of `{f.example_run}`"] for f in failures.itertuples()]
     return md + ["Most frequent failure reasons (numbers replaced by #; all of them in failures.csv):", "",
@@ -196,12 +234,25 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
                     pair_sections: list[str] | None = None, pair_runs=()) -> str:
     sweep_note = (f"Sweeps: {len(sweeps)} ({', '.join(f'{s.exp.name}: {len(s.points)} points' for s in sweeps)})"
                   if sweeps else "Sweeps: no sweep runs among the inputs (metric-vs-parameter plots need sweep runs).")
-    md = ["# sdlrun report", "", "## Runs", "", *[f"- {x}" for x in _runs_lines(sims, visions, pair_runs)], ""]
+    md = ["# sdlrun report", ""]
+    sweep_figs = [f for f in figs if f[0].startswith("sweep")]
+    md += _sweep_result(sweeps, sweep_figs)  # a sweep's report leads with its figure and its points
+    figs = [f for f in figs if f not in sweep_figs]
+    points = _points(sweeps)
+    own = [r for r in sims if id(r) not in points]  # the runs outside sweeps (a sweep has its own tables)
+    md += ["## Runs", "", *[f"- {x}" for x in _runs_lines(own, visions, pair_runs)],
+           *[f"- `{sw.path}`: {sw.exp.name}, a sweep of {len(sw.points)} points over {', '.join(sw.parameters)}, "
+             f"{sum(len(p.metrics) for p in sw.points)} trials (each point's run under `points/`)"
+             for sw in sweeps], ""]
     warnings = _warnings(sims)
     if warnings:
         md += ["## Warnings", "", *[f"- {w}" for w in warnings], ""]
-    md += settings_lines(sims, visions)
-    md += _outcomes(sims, failure_table(sims) if failures is None else failures.head(8))
+    md += settings_lines([r for r in sims if id(r) not in points] + [sw.points[0] for sw in sweeps if sw.points],
+                         visions)
+    md += [f"Sweep {sw.exp.name}: {len(sw.points)} points varying {', '.join(sw.parameters)} (sweep.csv); its row "
+           "above is its first point's settings." for sw in sweeps if sw.points] + ([""] if sweeps else [])
+    failures = failure_table(sims) if failures is None else failures
+    md += _outcomes(own, _unexpected(failures, sweeps).head(8), sweeps)
     if _has_vision(sims, visions):
         for label, t1 in t1s:  # one per sensing when the grasp runs differ in it (grouping.table1_splits)
             title = "## Table I: vision and grasping" + ("" if label == "all" else f" ({label})")
@@ -222,8 +273,6 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
                "trial logged as applied and scored by the same estimator (mean over trials). The paper's figures are "
                "for the paper's conditions (below), which may differ from a run's pushes. Definitions: "
                "docs/metrics.md.", ""]
-    points = _points(sweeps)
-    own = [r for r in sims if id(r) not in points]  # the runs outside sweeps (a sweep has its own tables)
     md += identification_lines(_groups([r for r in own if task_spec(r.exp.task).interaction_metrics]))
     md += effort_lines(own, ref)
     md += _sensing_table(t2s, own)
@@ -233,13 +282,16 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
     for sw in sweeps:
         md += sweep_lines(sw, ref)
         md += stability_lines(sw)
-    md += ["## Paper vs physics", "", "Each paper figure against the ideal model with the paper's gains under the "
-           "condition the paper reported it for (data/paper_reference.yaml).", ""]
-    md += [n + "\n" for n in paper_vs_physics(ref)]
-    md += ["## Figures", "", "Each figure is also in `figures/` as SVG and PDF (for papers).", ""]
-    md += [f"![{c}](figures/{name})\n\n*{c}*\n" for name, c, _ in figs] + [sweep_note, ""]
+    if any(task_spec(r.exp.task).interaction_metrics for r in sims):  # the paper's figures are of holds and grasps
+        md += ["## Paper vs physics", "", "Each paper figure against the ideal model with the paper's gains under the "
+               "condition the paper reported it for (data/paper_reference.yaml).", ""]
+        md += [n + "\n" for n in paper_vs_physics(ref)]
+    if figs:
+        md += ["## Figures", "", "Each figure is also in `figures/` as SVG and PDF (for papers).", ""]
+        md += [f"![{c}](figures/{name})\n\n*{c}*\n" for name, c, _ in figs]
+    md += [sweep_note, ""]
     if out is not None:
-        md += links_lines(sims, visions, out)
+        md += links_lines(own, visions, out, sweeps)
     return "\n".join(md)
 
 

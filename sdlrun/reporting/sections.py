@@ -88,9 +88,16 @@ def _rel(path: Path, out: Path) -> str:
     return Path(os.path.relpath(Path(path).resolve(), Path(out).resolve())).as_posix()
 
 
-def links_lines(sims, visions, out: Path) -> list[str]:
-    """Links (relative to the report) to each run's tables and its trials' folders."""
+def links_lines(sims, visions, out: Path, sweeps=()) -> list[str]:
+    """Links (relative to the report) to each run's tables and its trials' folders; a sweep's to its
+    own tables and its points' folder (each point's files are in its run directory)."""
     lines = ["## Files", ""]
+    for sw in sweeps:
+        files = [f for f in ("sweep.csv", "stability.csv", "config.resolved.yaml", "manifest.json")
+                 if (sw.path / f).is_file()]
+        parts = [f"[{f}]({_rel(sw.path / f, out)})" for f in files]
+        parts.append(f"[points/ ({len(sw.points)})]({_rel(sw.path / 'points', out)}/)")
+        lines.append(f"- `{sw.exp.name}` (sweep, [run directory]({_rel(sw.path, out)}/)): " + ", ".join(parts))
     for r in [*sims, *visions]:
         files = [f for f in ("metrics.csv", "summary.csv", "timing.csv", "failures.csv", "frames.csv", "effort.csv",
                              "planner.log", "config.resolved.yaml", "manifest.json") if (r.path / f).is_file()]
