@@ -39,7 +39,7 @@ from sdlrun.errors import shown
 from sdlrun.rundir.trials import TrialResult, store_packed
 from sdlrun.tasks.common import trial_seed
 
-__all__ = ["ENDPOINT_TIMEOUT_S", "ExecutorUnavailable", "check_ray", "run_trials"]
+__all__ = ["ENDPOINT_TIMEOUT_S", "ExecutorUnavailable", "check_ray", "isolated_trial", "run_trials", "worker_env"]
 
 
 class ExecutorUnavailable(RuntimeError):
@@ -52,7 +52,7 @@ WORKER_THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_N
 
 
 @contextmanager
-def _worker_env():
+def worker_env():
     """Set :data:`WORKER_THREAD_ENV` while workers are spawned (they read it before importing numpy)."""
     with temporary_env(WORKER_THREAD_ENV):
         yield
@@ -63,12 +63,12 @@ def _serial(exp_json: str, run_path: Path, trials: list[int]) -> Iterator[TrialR
         yield run_trial_json(exp_json, str(run_path), t)
 
 
-def _isolated(ctx, exp_json: str, run_path: Path, trial: int, retries: int, task=run_trial_json) -> TrialResult:
+def isolated_trial(ctx, exp_json: str, run_path: Path, trial: int, retries: int, task=run_trial_json) -> TrialResult:
     """One trial alone in a fresh one-worker pool, retried when its worker dies."""
     for _ in range(retries + 1):
         pool = ProcessPoolExecutor(max_workers=1, mp_context=ctx, initializer=_one_thread_per_worker)
         try:
-            with _worker_env():
+            with worker_env():
                 future = pool.submit(task, exp_json, str(run_path), trial)
             return future.result()
         except BrokenProcessPool:
@@ -86,7 +86,7 @@ def _local(exp_json: str, run_path: Path, trials: list[int], workers: int, retri
     trial function (tests substitute one)."""
     ctx = mp.get_context("spawn")
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_one_thread_per_worker)
-    with _worker_env():
+    with worker_env():
         futures = {pool.submit(task, exp_json, str(run_path), t): t for t in trials}
     unfinished: list[int] = []
     pending = set(futures)
@@ -101,7 +101,7 @@ def _local(exp_json: str, run_path: Path, trials: list[int], workers: int, retri
                 unfinished.append(futures[f])
     pool.shutdown(wait=not broken, cancel_futures=True)
     for t in sorted(unfinished):
-        yield _isolated(ctx, exp_json, run_path, t, retries, task)
+        yield isolated_trial(ctx, exp_json, run_path, t, retries, task)
 
 
 def trial_seed_of(exp_json: str, trial: int) -> int:

@@ -22,7 +22,7 @@ import pandas as pd
 
 from sdlrun.campaign.execution import Execution
 from sdlrun.campaign.progress import SweepProgress
-from sdlrun.choices import Outcome, SweepMode
+from sdlrun.choices import Executor, Outcome, SweepMode
 from sdlrun.errors import InputProblems, shown
 from sdlrun.experiment.loader import ConfigError, load_experiment
 from sdlrun.experiment.schema import Experiment
@@ -249,11 +249,21 @@ def run_sweep(exp: Experiment, points: list[SweepPoint], *, out: Path | None, pr
         sweep_progress.start(sum(p.exp.trials.count for p in points),
                              sum(_recorded(run.path / "points" / p.dirname, p.exp) for p in points) if resume else 0)
     try:
+        if Executor(execution.executor) is Executor.LOCAL and execution.workers > 1:  # one queue for every pair
+            from sdlrun.campaign.schedule import run_points_pooled
+
+            by_point = run_points_pooled(points, run.path, workers=execution.workers, resume=resume, force=force,
+                                         progress=sweep_progress, echo=echo)
+        else:
+            by_point = {}
+            for p in points:
+                sub = run.path / "points" / p.dirname
+                by_point[p.index] = run_experiment(
+                    p.exp, out_dir=sub, echo=echo, announce=False,
+                    progress=None if sweep_progress is None else sweep_progress.point(p.index),
+                    execution=replace(execution, resume=resume and (sub / "manifest.json").is_file()))
         for p in points:
-            sub = run.path / "points" / p.dirname
-            s = run_experiment(p.exp, out_dir=sub, echo=echo, announce=False,
-                               progress=None if sweep_progress is None else sweep_progress.point(p.index),
-                               execution=replace(execution, resume=resume and (sub / "manifest.json").is_file()))
+            s = by_point[p.index]
             failed += s.failed_runs
             rows.append(_point_row(p, s.metrics))
             if maps:
