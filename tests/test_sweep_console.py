@@ -50,7 +50,10 @@ def test_ctrl_c_says_where_the_run_is_and_resume_completes_it(tmp_path):
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     cmd = [str(Path(sys.executable).parent / "sdlrun"), "simulate", str(HOLD), "--trials", "6", "--out", str(out),
            "effort.enabled=false", "output.plots=none"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env, cwd=ROOT)
+    # a shell without job control starts background jobs with SIGINT ignored, and a child inherits
+    # that: give the run the default disposition, as a terminal's Ctrl-C finds it
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env, cwd=ROOT,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     seen = []
     for line in proc.stdout:  # no clock: the first finished trial is the cue
         seen.append(line.rstrip())
