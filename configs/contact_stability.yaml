@@ -4,7 +4,7 @@
 # the loop). Each point's metrics carry the analytic verdict of the sampled loop
 # (predicted_stable, stability_margin: docs/contact.md) beside the simulated one (contact_stable);
 # RUN/stability.csv has one row per point and `sdlrun report RUN` draws the map per latency.
-# ~3 min on 2 cores (benchmarks/bench_contact_stability.py).
+# ~45 s with 1 worker, ~25 s with --workers 2 on 2 cores (benchmarks/bench_contact_stability.py).
 name: contact_stability
 seed: 24
 task: contact
