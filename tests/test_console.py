@@ -37,7 +37,7 @@ def test_a_quiet_run_prints_only_its_summary_and_no_pybullet_lines(quiet_grasp):
         assert noise not in text, noise
     assert p.stderr == ""
     lines = p.stdout.splitlines()
-    assert lines[0].startswith("outcomes: success 1; completed 1/1 = 100 % (Wilson 95 %: ")
+    assert lines[0] == "outcomes: success 1; completed 100 % (1/1; Wilson 95 %: 20.7–100 %)"  # the report's spelling
     assert lines[-1] == f"results: {out}"
     assert not any(line.startswith("trial ") for line in lines)  # per-trial rows only with --verbose
 

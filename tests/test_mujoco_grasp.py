@@ -121,8 +121,8 @@ def test_a_report_shows_table_i_and_the_outcomes_per_engine_with_differences_fla
     section = md.split("## Table I by engine")[1].split("\n## ")[0]
     assert "differs at 95 %? (mujoco vs pybullet)" in section
     # 2/2 in each engine: the Wilson intervals are the same, so no difference is flagged
-    assert "| Grasping success rate | % | 100.0 (2/2; Wilson 95 %: 34.2–100.0) | 100.0 (2/2; Wilson 95 %: " \
-           "34.2–100.0) | no (+0.0 %) |" in section
+    assert "| Grasping success rate | % | 100 % (2/2; Wilson 95 %: 34.2–100 %) | 100 % (2/2; Wilson 95 %: " \
+           "34.2–100 %) | no (+0.0 %) |" in section
 
 
 def test_the_difference_flag_follows_the_intervals():

@@ -190,7 +190,9 @@ class SweepSummary:
 
     def table(self, verbose: bool = False) -> str:
         """One row per point (each point's run directory holds its own summary)."""
-        return self.points.to_string(index=False, float_format=lambda v: f"{v:.3f}")
+        from sdlrun.core.numbers import fmt
+
+        return self.points.to_string(index=False, float_format=fmt)
 
     def to_json(self) -> str:
         import json

@@ -5,6 +5,7 @@ mean something. Pure Python.
 * mean ± std: the std to two significant digits and the mean to the same decimal place, as the GUM
   recommends (``11.9684 ± 0.00065``, ``1.1003 ± 0.0077``, ``36 ± 12``); a zero std is written ``± 0``;
 * a figure beside a mean ± std (a p95): at the mean's decimal place (``fmt_like``);
+* a share of trials with its interval: ``66.7 % (2/3; Wilson 95 %: 20.8–93.9 %)`` (``fmt_share``);
 * n/a for a missing or non-finite value.
 """
 
@@ -12,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["fmt", "fmt_like", "fmt_pm"]
+__all__ = ["fmt", "fmt_like", "fmt_pm", "fmt_share"]
 
 
 def fmt(v: float | None, digits: int = 3) -> str:
@@ -54,3 +55,11 @@ def fmt_like(v: float | None, mean: float | None, std: float | None) -> str:
         return f"{v:.{d}f}"
     step = 10 ** (-d)
     return f"{round(v / step) * step:.0f}"
+
+
+def fmt_share(k: int, n: int, lo: float, hi: float) -> str:
+    """``100·k/n %`` with k/n and the Wilson 95 % interval (lo, hi as fractions), each at three
+    significant digits: the console's and the report's one spelling."""
+    if not n:
+        return "n/a (no trials)"
+    return f"{fmt(100.0 * k / n)} % ({k}/{n}; Wilson 95 %: {fmt(100.0 * lo)}–{fmt(100.0 * hi)} %)"

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sdlrun.core.numbers import fmt, fmt_pm
+from sdlrun.core.numbers import fmt, fmt_pm, fmt_share
 from sdlrun.core.stats import describe, wilson_interval
 from sdlrun.metrics import METRIC, lookup
 from sdlrun.metrics.definitions import TABLE_I, TABLE_II
@@ -127,7 +127,7 @@ def table1(sims: list[SimRun], visions: list[VisionRun], ref: dict) -> list[Row]
         k, n = sum(flags), len(flags)
         lo, hi = wilson_interval(k, n)
         s.mean, s.n, s.source = 100.0 * k / n, n, "simulate (task: grasp) trials"
-        s.ours = f"{100 * k / n:.1f} ({k}/{n}; Wilson 95 %: {100 * lo:.1f}–{100 * hi:.1f})"
+        s.ours = fmt_share(k, n, lo, hi)
     else:
         s.ours = f"n/a: {METRIC.grasp_success_pct.missing}"
     pos, rot = rows[METRIC.pose_error_cm.name], rows[METRIC.pose_error_deg.name]

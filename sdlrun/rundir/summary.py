@@ -19,7 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from sdlrun.choices import Outcome
-from sdlrun.core.numbers import fmt, fmt_pm
+from sdlrun.core.numbers import fmt, fmt_pm, fmt_share
 from sdlrun.core.stats import describe, wilson_interval
 from sdlrun.metrics import METRIC, lookup
 from sdlrun.metrics.definitions import CONSOLE, VERBOSE
@@ -46,10 +46,6 @@ def run_summary_frame(metrics: pd.DataFrame) -> pd.DataFrame:
         if s is not None:
             rows.append({"name": col, "unit": lookup(col).unit, **describe(s.tolist())})
     return pd.DataFrame(rows, columns=list(SUMMARY_FILE_COLUMNS)).astype({"count": "Int64"})
-
-
-def _fmt(v: float) -> str:
-    return "n/a" if not math.isfinite(v) else (f"{v:.4g}" if abs(v) < 1e4 else f"{v:.0f}")
 
 
 @dataclass
@@ -93,7 +89,7 @@ class RunSummary:
             vals = [] if s is None else [v for v in s.tolist() if math.isfinite(v)]
             if vals:
                 return f"{fmt_pm(r['mean'], vals[0])} (SE)"
-        return fmt(r["mean"], 4)
+        return fmt(r["mean"])
 
     def _count(self, r: dict, trials: int) -> str:
         """n, why the other trials have no value (their reasons, else the definition's), and how many
@@ -128,12 +124,11 @@ class RunSummary:
         lines = []
         if verbose:
             cols = [c for c in TRIAL_COLUMNS if c in self.metrics.columns]
-            lines += [self.metrics[cols].to_string(index=False, float_format=lambda v: f"{v:.3f}"), ""]
+            lines += [self.metrics[cols].to_string(index=False, float_format=fmt), ""]
         c = self.completion()
         lo, hi = c["wilson95_pct"]
         lines.append("outcomes: " + ", ".join(f"{k} {v}" for k, v in self.outcomes().items()) +
-                     f"; completed {c['completed']}/{c['trials']} = {_fmt(c['pct'])} % "
-                     f"(Wilson 95 %: {_fmt(lo)}–{_fmt(hi)} %)")
+                     f"; completed {fmt_share(c['completed'], c['trials'], lo / 100.0, hi / 100.0)}")
         rows = [r for r in self.metric_rows() if r["n"]]
         empty = [r["name"] for r in self.metric_rows() if not r["n"]]
         if rows:
