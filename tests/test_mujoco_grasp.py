@@ -115,9 +115,12 @@ def test_smoke_grasp_in_mujoco_lifts_the_book_and_is_the_same_in_a_pool(grasp_ru
 
 def test_a_report_shows_table_i_and_the_outcomes_per_engine_with_differences_flagged(grasp_runs, runner, tmp_path):
     md = report_markdown(runner, [grasp_runs / "pybullet", grasp_runs / "mujoco"], tmp_path / "rep")
+    settings = md.split("## Settings")[1].split("\n## ")[0]
+    assert "simulated (pybullet " in settings and "simulated (mujoco " in settings  # the source column
     assert "| smoke_grasp (pybullet) | 2 | 2 |" in md and "| smoke_grasp (mujoco) | 2 | 2 |" in md  # never pooled
-    assert "## Table I: vision and grasping (sim.engine pybullet)" in md
-    assert "## Table I: vision and grasping (sim.engine mujoco)" in md
+    # each table once: the per-engine Table I is the side-by-side one, not printed before it as well
+    assert "## Table I: vision and grasping (sim.engine" not in md and md.count("## Table I by engine") == 1
+    assert "## Table II: compliant interaction" not in md and md.count("## Table II by engine") == 1
     section = md.split("## Table I by engine")[1].split("\n## ")[0]
     assert "differs at 95 %? (mujoco vs pybullet)" in section
     # 2/2 in each engine: the Wilson intervals are the same, so no difference is flagged

@@ -19,7 +19,7 @@ from sdlrun.reporting.grouping import ENGINE_SPLIT, engine_families, group_runs
 from sdlrun.reporting.markdown import md_table, side_by_side
 from sdlrun.sim.engines import engine_names, entry
 
-__all__ = ["engine_of", "engine_sections", "interval_95"]
+__all__ = ["engine_covered", "engine_of", "engine_sections", "interval_95"]
 
 _Z95 = 1.959964
 #: wall-clock figures: they vary with the machine's load, so engines are not compared on them
@@ -75,6 +75,16 @@ class _Split:
 
     def __init__(self, label: str, runs):
         self.label, self.runs = label, runs
+
+
+def engine_covered(t1s, t2s, sims) -> tuple[set[str], set[str]]:
+    """(Table I labels, Table II group labels) that :func:`engine_sections` shows side by side, so
+    the report prints each of those tables once, there."""
+    splits = [label for label, _ in t1s if label.startswith(ENGINE_SPLIT)]
+    t1 = set(splits) if len(splits) > 1 else set()
+    t2 = {g.label for family, _, _ in side_by_side(t2s, engine_families(group_runs(sims)), _engine_column)
+          for g in family}
+    return t1, t2
 
 
 def engine_sections(t1s, t2s, sims) -> list[str]:

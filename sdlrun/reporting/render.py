@@ -16,7 +16,7 @@ from sdlrun.core.numbers import fmt_like
 from sdlrun.metrics import METRIC
 from sdlrun.reporting.contact import contact_lines, stability_lines, stability_map_figure
 from sdlrun.reporting.effort import effort_figure, effort_lines
-from sdlrun.reporting.engines import engine_of, engine_sections
+from sdlrun.reporting.engines import engine_covered, engine_of, engine_sections
 from sdlrun.reporting.figures import interaction_figure, path3d_figure, sweep_figure, vision_figure
 from sdlrun.reporting.grouping import (
     group_runs,
@@ -253,10 +253,15 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
            "above is its first point's settings." for sw in sweeps if sw.points] + ([""] if sweeps else [])
     failures = failure_table(sims) if failures is None else failures
     md += _outcomes(own, _unexpected(failures, sweeps).head(8), sweeps)
+    covered_t1, covered_t2 = engine_covered(t1s, t2s, [r for r in sims if id(r) not in points])
     if _has_vision(sims, visions):
         for label, t1 in t1s:  # one per sensing when the grasp runs differ in it (grouping.table1_splits)
+            if label in covered_t1:
+                continue  # side by side in "Table I by engine"
             title = "## Table I: vision and grasping" + ("" if label == "all" else f" ({label})")
             md += [title, "", md_table(_HEAD, [_cells(r) for r in t1]), ""]
+        if covered_t1:
+            md += ["Table I is given per engine, side by side, in \"Table I by engine\" below.", ""]
     elif pair_sections:
         md += ["Table I (vision and grasping) is left out: image-pair runs estimate homographies, not cover poses "
                "(their section follows).", ""]
@@ -265,7 +270,10 @@ def report_markdown(sims, visions, ref, sweeps, figs, t1s: list[tuple[str, list[
                "run).", ""]
     md += list(pair_sections or [])
     md += [f"## Table II: compliant interaction ({name})\n\n{md_table(_HEAD, [_cells(r) for r in t2])}\n"
-           for name, t2 in t2s]
+           for name, t2 in t2s if name not in covered_t2]
+    if covered_t2:
+        md += ["Table II of the runs made in more than one engine is given side by side in \"Table II by engine\" "
+               "below.", ""]
     if not sims:
         md += ["Table II (compliant interaction) is left out: no simulate run among the inputs.", ""]
     elif t2s:
