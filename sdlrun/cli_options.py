@@ -22,14 +22,25 @@ def _path(name: str, metavar: str, text: str):
     return Annotated[Path | None, typer.Option(name, metavar=metavar, help=text)]
 
 
+def complete_key(incomplete: str) -> list[str]:
+    """Shell completion of ``--set``: the config paths (``controller.admittance.B_d=``) that start
+    with what was typed, from the schema (sdlrun.experiment.docgen.config_keys)."""
+    from sdlrun.experiment.docgen import config_keys  # lazy: only when the shell asks
+
+    prefix = incomplete.lstrip("+~")
+    sign = incomplete[: len(incomplete) - len(prefix)]
+    return [f"{sign}{k}=" for k in config_keys() if k.startswith(prefix)][:200]
+
+
 SetOpt = Annotated[list[str] | None, typer.Option(
-    "--set", metavar="KEY=VALUE",
+    "--set", metavar="KEY=VALUE", autocompletion=complete_key,
     help="Override a config value, e.g. --set controller.admittance.B_d=40 (repeatable; a bare "
          "controller.admittance.B_d=40 argument is the same; +KEY=VALUE adds a key or appends to a list, "
          "~KEY deletes, as in Hydra).")]
 VisionSetOpt = Annotated[list[str] | None, typer.Option(
-    "--set", metavar="KEY=VALUE", help="Override a config value, e.g. --set vision.detector=orb (repeatable; a "
-                                       "bare vision.detector=orb argument is the same).")]
+    "--set", metavar="KEY=VALUE", autocompletion=complete_key,
+    help="Override a config value, e.g. --set vision.detector=orb (repeatable; a bare vision.detector=orb argument "
+         "is the same).")]
 RunOut = _path("--out", "DIR", "Run directory (default results/<name>/<time>).")
 
 # --- validate, schema -------------------------------------------------------------------------

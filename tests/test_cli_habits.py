@@ -127,3 +127,21 @@ def test_every_command_that_prints_results_has_json(tmp_path):
                               "--out", str(tmp_path / "vis"), "--json"])
     assert vis.exit_code == 0, vis.output
     assert json.loads(vis.stdout)["summary"]["frames"] == 2
+
+
+def test_shell_completion_offers_config_keys_after_set():
+    """bash completion (Typer's protocol) of `--set controller.adm` lists the admittance's keys."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    env = {**os.environ, "_SDLRUN_COMPLETE": "complete_bash",
+           "COMP_WORDS": "sdlrun simulate configs/hold_step.yaml --set controller.adm", "COMP_CWORD": "4"}
+    out = subprocess.run([str(Path(sys.executable).parent / "sdlrun")], env=env, capture_output=True, text=True,
+                         cwd=ROOT).stdout.split()
+    assert out == ["controller.admittance.M_d=", "controller.admittance.B_d=", "controller.admittance.K_d=",
+                   "controller.admittance.discretisation="]
+    from sdlrun.cli_options import complete_key
+
+    assert complete_key("+forces.0.mag") == ["+forces.0.magnitude_N="]

@@ -89,6 +89,25 @@ def _first_paragraph(doc: str | None) -> str:
     return " ".join((doc or "").strip().split("\n\n")[0].split())
 
 
+def config_keys() -> list[str]:
+    """Every leaf path of the config (``controller.admittance.B_d``; a list's items as ``forces.0.``),
+    in schema order: what ``--set`` completion offers."""
+    out: list[str] = []
+
+    def walk(model: type[BaseModel], prefix: str) -> None:
+        for name, f in model.model_fields.items():
+            sub = section_model(f.annotation)
+            many = isinstance(f.default, list) or typing.get_origin(f.annotation) is list
+            path = f"{prefix}{name}{'.0' if many and sub is not None else ''}"
+            if sub is None:
+                out.append(path)
+            else:
+                walk(sub, path + ".")
+
+    walk(Experiment, "")
+    return out
+
+
 def config_reference() -> str:
     lines = ["# Experiment config reference", "",
              "Generated from `sdlrun/experiment/schema.py` and `sdlrun/experiment/sections/` by "
