@@ -159,13 +159,13 @@ def export_mcap(run_dir: Path, out: Path, trial: int = 0) -> ExportResult:
 
 def _scene(w, tdir: Path, ns: int, static: list) -> None:
     """The true boxes of scene.json as markers (and the book's true pose as a static frame)."""
-    import json
+    from sdlrun.rundir.safe_files import loads_bounded
 
     f = tdir / "scene.json"
     if not f.is_file():
         return
     try:
-        boxes = json.loads(f.read_text(encoding="utf-8"))["boxes"]
+        boxes = loads_bounded(f.read_text(encoding="utf-8"))["boxes"]
         parsed = [(str(b["name"]), np.asarray(b["half_m"], float).reshape(3), np.asarray(b["T_base"], float
                                                                                            ).reshape(4, 4))
                   for b in boxes]

@@ -27,7 +27,7 @@ from sdlrun.errors import InputProblems
 from sdlrun.metrics import is_known, lookup
 from sdlrun.metrics.registry import Kind
 from sdlrun.rundir.directory import field_type_problem
-from sdlrun.rundir.safe_files import UnsafeFileError, read_regular
+from sdlrun.rundir.safe_files import UnsafeFileError, loads_bounded, read_regular, why_json
 from sdlrun.rundir.units import unit_of
 
 __all__ = ["CHECKED_SUFFIXES", "ReportInputError", "check_written", "read_manifest_checked", "read_table",
@@ -69,12 +69,12 @@ def read_manifest_checked(path: Path, problems: list[str]) -> dict | None:
         problems.append(f"{f}: missing (not an sdlrun run directory)")
         return None
     try:
-        m = json.loads(read_regular(f, max_bytes=50_000_000).decode("utf-8"))
+        m = loads_bounded(read_regular(f, max_bytes=50_000_000).decode("utf-8"))
     except UnsafeFileError as e:
         problems.extend(e.problems)
         return None
     except (OSError, UnicodeDecodeError, ValueError) as e:
-        problems.append(f"{f}: unreadable ({type(e).__name__})")
+        problems.append(f"{f}: unreadable ({why_json(e)})")
         return None
     if not isinstance(m, dict):
         problems.append(f"{f}: expected a JSON object, got {type(m).__name__}")

@@ -114,17 +114,17 @@ def _versions() -> dict[str, str | None]:
 
 def read_manifest(path: Path) -> dict[str, Any]:
     """``path/manifest.json`` as a mapping; OutputDirError (one line) when missing or damaged."""
-    from sdlrun.rundir.safe_files import UnsafeFileError, read_regular
+    from sdlrun.rundir.safe_files import UnsafeFileError, loads_bounded, read_regular, why_json
 
     f = Path(path) / "manifest.json"
     try:  # never through a link, never a FIFO (which would hang the read)
-        m = json.loads(read_regular(f, max_bytes=50_000_000).decode("utf-8"))
+        m = loads_bounded(read_regular(f, max_bytes=50_000_000).decode("utf-8"))
     except FileNotFoundError:
         raise OutputDirError([f"{f}: missing (not an sdlrun run directory)"]) from None
     except UnsafeFileError as e:
         raise OutputDirError(e.problems) from None
     except (OSError, UnicodeDecodeError, ValueError) as e:
-        raise OutputDirError([f"{f}: unreadable ({type(e).__name__})"]) from None
+        raise OutputDirError([f"{f}: unreadable ({why_json(e)})"]) from None
     if not isinstance(m, dict):
         raise OutputDirError([f"{f}: expected a JSON object, got {type(m).__name__}"])
     return m

@@ -7,13 +7,44 @@ device is refused, never opened for reading, never waited on).
 
 from __future__ import annotations
 
+import json
 import os
+import re
 import stat
 from pathlib import Path
 
 from sdlrun.errors import InputProblems
 
-__all__ = ["UnsafeFileError", "is_regular_file", "read_regular"]
+__all__ = ["MAX_JSON_DEPTH", "JsonTooDeep", "UnsafeFileError", "is_regular_file", "loads_bounded", "read_regular",
+           "why_json"]
+
+#: the deepest nesting a run file's JSON may have (sdlrun writes at most 4 levels)
+MAX_JSON_DEPTH = 64
+_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+_BRACKET = re.compile(r"[\[\]{}]")
+
+
+class JsonTooDeep(ValueError):
+    """A JSON document nested deeper than :data:`MAX_JSON_DEPTH` (the parser would recurse past
+    Python's stack: refused before it is parsed)."""
+
+
+def why_json(e: Exception) -> str:
+    """What a refused JSON file's line says: the nesting bound's message, else the error's kind."""
+    return str(e) if isinstance(e, JsonTooDeep) else type(e).__name__
+
+
+def loads_bounded(text: str, *, max_depth: int = MAX_JSON_DEPTH):
+    """``json.loads`` after checking the nesting depth (brackets outside strings) is at most
+    ``max_depth``; :class:`JsonTooDeep` (a ValueError) otherwise."""
+    depth = deepest = 0
+    for b in _BRACKET.findall(_STRING.sub("", text)):
+        depth += 1 if b in "[{" else -1
+        if depth > deepest:
+            deepest = depth
+            if deepest > max_depth:
+                raise JsonTooDeep(f"nested deeper than {max_depth} levels")
+    return json.loads(text)
 
 
 class UnsafeFileError(InputProblems):

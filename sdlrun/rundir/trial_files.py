@@ -4,7 +4,6 @@ problem is one line naming the file (and the field or row)."""
 
 from __future__ import annotations
 
-import json
 import re
 from pathlib import Path
 
@@ -13,7 +12,7 @@ import numpy as np
 from sdlrun.control.log import COLUMNS
 from sdlrun.rundir.checks import ReportInputError, check_written
 from sdlrun.rundir.directory import FILES_KEY
-from sdlrun.rundir.safe_files import UnsafeFileError, read_regular
+from sdlrun.rundir.safe_files import UnsafeFileError, loads_bounded, read_regular, why_json
 
 __all__ = ["check_trial_files", "scene_boxes_of", "stray_trials", "timeseries_problem"]
 
@@ -22,11 +21,11 @@ def scene_boxes_of(f: Path) -> list[dict]:
     """The boxes of a scene.json, each a name (text), half extents (3 finite numbers, m) and a pose
     (4 x 4 finite, T_base_box)."""
     try:
-        d = json.loads(read_regular(f, max_bytes=10_000_000).decode("utf-8"))
+        d = loads_bounded(read_regular(f, max_bytes=10_000_000).decode("utf-8"))
     except UnsafeFileError as e:
         raise ReportInputError(e.problems) from None
     except (OSError, ValueError) as e:
-        raise ReportInputError([f"{f}: not a readable scene.json ({type(e).__name__})"]) from None
+        raise ReportInputError([f"{f}: not a readable scene.json ({why_json(e)})"]) from None
     boxes = d.get("boxes") if isinstance(d, dict) else None
     if not isinstance(boxes, list):
         raise ReportInputError([f"{f}: boxes: expected a list of boxes"])
@@ -81,13 +80,13 @@ def check_trial_files(d: Path, problems: list[str]) -> None:
     problem lines)."""
     f = d / "result.json"
     try:
-        result = json.loads(read_regular(f, max_bytes=10_000_000).decode("utf-8"))
+        result = loads_bounded(read_regular(f, max_bytes=10_000_000).decode("utf-8"))
     except FileNotFoundError:
         problems.append(f"{f}: missing (the trial did not finish)")
     except UnsafeFileError as e:
         problems.extend(e.problems)
     except (OSError, ValueError) as e:
-        problems.append(f"{f}: not a readable result.json ({type(e).__name__})")
+        problems.append(f"{f}: not a readable result.json ({why_json(e)})")
     else:
         if isinstance(result, dict):
             check_written(d, result.get(FILES_KEY), problems)

@@ -15,7 +15,7 @@ from sdlrun.metrics import METRIC
 from sdlrun.metrics.aborted import void_aborted
 from sdlrun.metrics.table import parse_list
 from sdlrun.rundir.directory import FILES_KEY, write_atomic, written_sizes
-from sdlrun.rundir.safe_files import is_regular_file
+from sdlrun.rundir.safe_files import is_regular_file, loads_bounded
 
 __all__ = ["PLANS_KEY", "RESULT_FILE", "TrialResult", "fresh_trial_dir", "load_result", "store_packed", "trial_dir",
            "write_result"]
@@ -98,7 +98,7 @@ def load_result(run_path: Path, trial: int) -> TrialResult | None:
     if f.parent.is_symlink() or not is_regular_file(f):  # never a link out of the run, a FIFO or a device
         return None
     try:
-        d = json.loads(f.read_text())
+        d = loads_bounded(f.read_text())
     except (OSError, ValueError):
         return None
     if not isinstance(d, dict):
