@@ -44,7 +44,10 @@ class CameraTopics:
 
 def _color(msg, where: str) -> np.ndarray:
     if msg.__msgtype__ == COMPRESSED:
-        bgr = cv2.imdecode(np.frombuffer(bytes(msg.data), np.uint8), cv2.IMREAD_COLOR)
+        try:
+            bgr = cv2.imdecode(np.frombuffer(bytes(msg.data), np.uint8), cv2.IMREAD_COLOR)
+        except cv2.error:  # the header declares more pixels than sdlrun.MAX_IMAGE_PIXELS
+            bgr = None
         if bgr is None:
             raise RecordingError([f"{where}: a compressed image that does not decode ({msg.format!r})"])
         return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)

@@ -30,7 +30,10 @@ def cover_image(name_or_path: str) -> np.ndarray:
     if name_or_path in COVER_PHOTOS:  # a fixed list: never an arbitrary attribute of skimage.data
         img = getattr(skdata, name_or_path)()
     else:
-        bgr = cv2.imread(name_or_path, cv2.IMREAD_COLOR)
+        try:
+            bgr = cv2.imread(name_or_path, cv2.IMREAD_COLOR)
+        except cv2.error:  # the header declares more pixels than sdlrun.MAX_IMAGE_PIXELS
+            bgr = None
         if bgr is None:
             raise FileNotFoundError(f"cover texture {name_or_path!r}: not a scikit-image photo or readable image")
         img = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)

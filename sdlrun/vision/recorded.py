@@ -135,7 +135,10 @@ def _depth(path: Path, scale: float) -> np.ndarray:
         if len(shape) != 2 or not np.issubdtype(dtype, np.floating):
             raise ValueError("a .npy depth must be a 2-D float array in metres")
         return np.load(path, allow_pickle=False).astype(float)
-    d = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    try:
+        d = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    except cv2.error:  # the header declares more pixels than sdlrun.MAX_IMAGE_PIXELS
+        d = None
     if d is None or d.ndim != 2 or d.dtype != np.uint16:
         raise ValueError("a PNG depth must be a single-channel 16-bit image")
     out = d.astype(float) * scale
@@ -187,7 +190,10 @@ class RecordedSet:
 
     def _load(self, e: _Entry) -> tuple[np.ndarray, np.ndarray]:
         """(rgb, depth_m) of one entry; ValueError naming the file that is wrong."""
-        bgr = cv2.imread(str(e.color), cv2.IMREAD_COLOR)
+        try:
+            bgr = cv2.imread(str(e.color), cv2.IMREAD_COLOR)
+        except cv2.error:  # the header declares more pixels than sdlrun.MAX_IMAGE_PIXELS
+            bgr = None
         if bgr is None:
             raise ValueError(f"color: {e.color}: not a readable image")
         try:

@@ -44,7 +44,10 @@ def texture_ref(v: str) -> str:
     import cv2
     import numpy as np
 
-    img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)  # the bytes read, decoded whole
+    try:
+        img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)  # the bytes read, decoded whole
+    except cv2.error:  # the header declares more pixels than sdlrun.MAX_IMAGE_PIXELS
+        img = None
     if img is None or min(img.shape[:2]) < MIN_TEXTURE_PX:
         raise ValueError(f"{v[:200]!r}: its first bytes name an image, but it does not decode to one of at least "
                          f"{MIN_TEXTURE_PX} x {MIN_TEXTURE_PX} pixels")

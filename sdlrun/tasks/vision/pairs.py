@@ -59,7 +59,7 @@ MAX_PAIRS_CSV_BYTES = 10_000_000
 MAX_TEXT_BYTES = 1_000_000  # an H or points file
 MAX_ROWS = 10_000
 MIN_IMAGE_PX = 16  # an image's short side, at least
-MAX_IMAGE_PIXELS = 100_000_000
+MAX_IMAGE_PIXELS = 100_000_000  # as sdlrun.MAX_IMAGE_PIXELS, the bound OpenCV checks the header against
 
 
 def _read_text(path: Path, limit: int) -> str:
@@ -105,9 +105,12 @@ def _points(path: Path) -> np.ndarray:
 
 
 def _image_problem(path: Path) -> str | None:
-    img = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
-    if img is None:
-        return "not a readable image"
+    try:
+        img = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+    except cv2.error:  # OpenCV's header check (sdlrun.MAX_IMAGE_PIXELS) raises in OpenCV 5
+        img = None
+    if img is None:  # OpenCV refuses an image whose header declares more than the bound (sdlrun.MAX_IMAGE_PIXELS)
+        return f"not a readable image, or one whose header declares more than {MAX_IMAGE_PIXELS} pixels"
     h, w = img.shape[:2]
     if min(h, w) < MIN_IMAGE_PX or h * w > MAX_IMAGE_PIXELS:
         return f"{w}x{h} px: outside {MIN_IMAGE_PX} px (short side) .. {MAX_IMAGE_PIXELS} pixels"
