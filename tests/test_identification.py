@@ -139,3 +139,14 @@ def test_an_aborted_trial_has_no_response_time_and_says_why_once():
         "recovery_time_s: unstable trial (an aborted execution has no response time)"]
     assert void_aborted(row, Outcome.OK) is row
     assert void_aborted({}, Outcome.ERROR) == {}  # an error with no metrics gains no column
+
+
+def test_no_metric_is_ever_infinite():
+    from sdlrun.metrics.aborted import finite_only
+    from sdlrun.rundir.trials import TrialResult
+
+    r = TrialResult(0, 1, Outcome.OK, "completed", {"velocity_overshoot_pct": math.inf, "max_deviation_cm": 1.0})
+    assert math.isnan(r.metrics["velocity_overshoot_pct"]) and r.metrics["max_deviation_cm"] == 1.0
+    assert r.metrics["undefined_metrics"] == ["velocity_overshoot_pct: infinite (a division by zero: no value)"]
+    row = {"max_deviation_cm": 1.0}
+    assert finite_only(row) is row

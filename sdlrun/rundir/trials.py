@@ -12,7 +12,7 @@ from pathlib import Path
 
 from sdlrun.choices import Outcome
 from sdlrun.metrics import METRIC
-from sdlrun.metrics.aborted import void_aborted
+from sdlrun.metrics.aborted import finite_only, void_aborted
 from sdlrun.metrics.table import parse_list
 from sdlrun.rundir.directory import FILES_KEY, write_atomic, written_sizes
 from sdlrun.rundir.safe_files import is_regular_file, loads_bounded
@@ -38,7 +38,7 @@ class TrialResult:
     timing: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        self.metrics = void_aborted(self.metrics, self.outcome)  # no timing of an aborted execution
+        self.metrics = finite_only(void_aborted(self.metrics, self.outcome))  # no timing of an aborted run, no inf
 
     def row(self) -> dict:
         return {METRIC.trial.name: self.trial, METRIC.seed.name: self.seed, METRIC.outcome.name: self.outcome,
