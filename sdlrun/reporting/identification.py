@@ -49,8 +49,10 @@ def identification_lines(groups: list[tuple[str, list[SimRun]]]) -> list[str]:
     md: list[str] = []
     for name, runs in groups:
         frames = [r.metrics for r in runs]
-        if not any(METRIC.apparent_B_Ns_m.name in f.columns for f in frames):
-            continue
+        fitted = [numeric(c, f[c]) for f in frames for c in (METRIC.apparent_B_Ns_m.name, METRIC.controller_B_Ns_m.name)
+                  if c in f.columns]
+        if not any(s is not None and np.isfinite(s.to_numpy(float)).any() for s in fitted):
+            continue  # no trial of the group was pushed: nothing was identified
         rows = []
         for label, app, ctrl, attr in _ROWS:
             a, why_a = _cell(frames, app.name)
