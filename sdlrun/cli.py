@@ -343,7 +343,8 @@ def import_(
 ) -> None:
     """Score a real arm's recordings (ROS 2 bags, MCAP, ur_rtde CSV) as a run directory beside simulation.
 
-    Example: sdlrun import push.mcap --config configs/hold_step.yaml --wrench-topic /ft/wrench --tf base:tool0
+    Example: sdlrun import data/sample_recordings/ur_rtde_push.csv --config configs/hold_step.yaml
+    (a bag: sdlrun import BAG.mcap --config configs/hold_step.yaml --wrench-topic /ft/wrench --tf base:tool0)
     """
     from sdlrun.api import import_recordings
 
