@@ -11,7 +11,7 @@ import pandas as pd
 from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import parse_list
 
-__all__ = ["at_noise_floor_count", "undefined_reasons"]
+__all__ = ["at_noise_floor_count", "reasons_text", "undefined_reasons"]
 
 
 def _short(why: str) -> str:
@@ -20,18 +20,22 @@ def _short(why: str) -> str:
     return why.split(":", 1)[0].strip()
 
 
-def undefined_reasons(metrics: pd.DataFrame, name: str) -> Counter:
-    """{short reason: trials} over the rows whose ``undefined_metrics`` names metric ``name``."""
-    col = METRIC.undefined_metrics.name
+def undefined_reasons(metrics: pd.DataFrame | list[pd.DataFrame], name: str) -> Counter:
+    """{short reason: trials} over the rows (of one table or several) whose ``undefined_metrics``
+    names metric ``name``."""
+    col, prefix = METRIC.undefined_metrics.name, f"{name}: "
     out: Counter = Counter()
-    if col not in metrics.columns:
-        return out
-    prefix = f"{name}: "
-    for cell in metrics[col]:
-        for note in parse_list(cell):
-            if note.startswith(prefix):
-                out[_short(note[len(prefix):]).split(" (")[0]] += 1
+    for frame in metrics if isinstance(metrics, list) else [metrics]:
+        for cell in frame[col] if col in frame.columns else ():
+            for note in parse_list(cell):
+                if note.startswith(prefix):
+                    out[_short(note[len(prefix):]).split(" (")[0]] += 1
     return out
+
+
+def reasons_text(reasons: Counter) -> str:
+    """The counted reasons as the console and the report write them: '2 unstable trial, 1 no plateau'."""
+    return ", ".join(f"{v} {k}" for k, v in reasons.items())
 
 
 def at_noise_floor_count(metrics: pd.DataFrame, name: str) -> int:

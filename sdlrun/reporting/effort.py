@@ -12,6 +12,7 @@ import pandas as pd
 from sdlrun.core.numbers import fmt
 from sdlrun.metrics import METRIC
 from sdlrun.metrics.table import parse_bools
+from sdlrun.reporting.markdown import md_table
 from sdlrun.rundir.readers import SimRun
 from sdlrun.tasks.effort.baselines import CURVE_MODE, MODES, baseline_definition
 
@@ -34,6 +35,13 @@ def _pulls(run: SimRun) -> tuple[pd.DataFrame, pd.DataFrame] | None:
 def _reduction(adm: pd.Series, base: pd.Series) -> float:
     ok = bool(adm["reached"]) and bool(base["reached"]) and float(base["work_J"]) > 0
     return 100.0 * (1.0 - float(adm["work_J"]) / float(base["work_J"])) if ok else math.nan
+
+
+def _against(mode: str, adm: pd.Series, row: pd.Series) -> str:
+    """The admittance's reduction against one controller's pull, as the table writes it."""
+    if mode == "admittance":
+        return "—"
+    return "undefined" if mode == "stiff" else f"{fmt(_reduction(adm, row))} %"
 
 
 def effort_values(sims: list[SimRun]) -> tuple[list[float], str]:
@@ -80,19 +88,17 @@ def effort_lines(sims: list[SimRun], ref: dict) -> list[str]:
                f"grip) makes a minimum-jerk reach of {100 * c.pull_distance_m:g} cm in {c.reach_duration_s:g} s "
                f"(Flash & Hogan 1985) and holds {c.hold_s:g} s. Effort: the hand's work W = ∫F·v dt; the headline "
                f"compares with {baseline_definition(r.exp)}.", "",
-               "| Controller | B_d along the reach (N s/m) | reached | W (J) | mean force (N) | peak force (N) | "
-               "reduction vs it |", "|---|---|---|---|---|---|---|"]
-        for m in (m for m in MODES if m in main.index):
-            row = main.loc[m]
-            red = "—" if m == "admittance" else fmt(_reduction(adm, row)) + " %" if m != "stiff" else "undefined"
-            md.append(f"| {m.replace('_', ' ')} | {fmt(float(row['damping_Ns_m']))} | {bool(row['reached'])} | "
-                      f"{fmt(float(row['work_J']))} | {fmt(float(row['mean_force_N']))} | "
-                      f"{fmt(float(row['peak_force_N']))} | {red} |")
+               md_table(["Controller", "B_d along the reach (N s/m)", "reached", "W (J)", "mean force (N)",
+                         "peak force (N)", "reduction vs it"],
+                        [[m.replace("_", " "), fmt(float(row["damping_Ns_m"])), str(bool(row["reached"])),
+                          fmt(float(row["work_J"])), fmt(float(row["mean_force_N"])), fmt(float(row["peak_force_N"])),
+                          _against(m, adm, row)]
+                         for m, row in main.loc[[k for k in MODES if k in main.index]].iterrows()])]
         md.append("")
-        if "free_drive" in main.index:
-            fd = _reduction(adm, main.loc["free_drive"])
+        fd = _reduction(adm, main.loc["free_drive"]) if "free_drive" in main.index else math.nan
+        if math.isfinite(fd):
             md.append(f"Against free drive the admittance {'saves' if fd > 0 else 'costs'} {fmt(abs(fd))} % of the "
-                      "work (its spring K_d is held against the hand)." if math.isfinite(fd) else "")
+                      "work (its spring K_d is held against the hand).")
         if "stiff" in main.index:
             moved_mm = 1000 * float(main.loc["stiff", "distance_m"])
             md.append(f"The paper compares with and without admittance control; without it the arm is a stiff "
@@ -105,10 +111,10 @@ def effort_lines(sims: list[SimRun], ref: dict) -> list[str]:
                 at = f"B_d ≈ {fmt(B)} N s/m" if B is not None else f"no damping on the curve ({span} N s/m)"
                 md.append(f"The paper's {fmt(float(paper[col]))} % ({col}) is reproduced by a high-damping baseline of "
                           f"{at} (interpolated on the curve below).")
-        md += ["", "| baseline B_d (N s/m) | W (J) | reduction (%) |", "|---|---|---|",
-               *[f"| {fmt(float(row['damping_Ns_m']))} | {fmt(float(row['work_J']))} | {fmt(_reduction(adm, row))} |"
-                 for _, row in curve.iterrows()], ""]
-    return [ln for ln in md if ln is not None]
+        md += ["", md_table(["baseline B_d (N s/m)", "W (J)", "reduction (%)"],
+                            [[fmt(float(row["damping_Ns_m"])), fmt(float(row["work_J"])), fmt(_reduction(adm, row))]
+                             for _, row in curve.iterrows()]), ""]
+    return md
 
 
 def effort_figure(run: SimRun, ref: dict) -> dict[str, bytes] | None:

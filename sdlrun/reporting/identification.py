@@ -12,8 +12,9 @@ import pandas as pd
 from sdlrun.core.numbers import fmt, fmt_pm
 from sdlrun.core.stats import describe
 from sdlrun.metrics import METRIC, lookup
-from sdlrun.metrics.reasons import undefined_reasons
+from sdlrun.metrics.reasons import reasons_text, undefined_reasons
 from sdlrun.metrics.table import numeric
+from sdlrun.reporting.markdown import md_table
 from sdlrun.rundir.readers import SimRun
 
 __all__ = ["identification_lines"]
@@ -37,7 +38,7 @@ def _cell(frames: list[pd.DataFrame], name: str) -> tuple[str, Counter]:
     for f in frames:
         s = numeric(name, f[name]) if name in f.columns else None
         vals += [] if s is None else [v for v in s.tolist() if np.isfinite(v)]
-    why = sum((undefined_reasons(f, name) for f in frames), Counter())
+    why = undefined_reasons(frames, name)
     d = describe(vals)
     if not d["n"]:
         return "n/a", why
@@ -57,14 +58,12 @@ def identification_lines(groups: list[tuple[str, list[SimRun]]]) -> list[str]:
         for label, app, ctrl, attr in _ROWS:
             a, why_a = _cell(frames, app.name)
             c, why_c = _cell(frames, ctrl.name)
-            notes = [f"{side}: {', '.join(f'{v} {k}' for k, v in why.items())}"
-                     for side, why in (("apparent", why_a), ("controller-side", why_c)) if why]
+            notes = [f"{side}: {reasons_text(why)}" for side, why in (("apparent", why_a), ("controller-side", why_c))
+                     if why]
             rows.append([label, lookup(app.name).unit, _configured(runs, attr), a, c, "; ".join(notes)])
         lag, why_lag = _cell(frames, METRIC.apparent_lag_ms.name)
-        rows.append(["lag τ", "ms", "—", lag, "—", ", ".join(f"{v} {k}" for k, v in why_lag.items())])
-        md += [f"## Identification ({name})", "",
-               "| " + " | ".join(_HEAD) + " |", "|" + "---|" * len(_HEAD),
-               *["| " + " | ".join(str(c).replace("|", "\\|") for c in r) + " |" for r in rows], "",
+        rows.append(["lag τ", "ms", "—", lag, "—", reasons_text(why_lag)])
+        md += [f"## Identification ({name})", "", md_table(_HEAD, rows), "",
                "Apparent: the applied force (the push; on a robot the tared wrist wrench) to the tool's motion, what a "
                "person feels; Table II's damping ratio is this fit's. Controller-side: the measured force the loop "
                "used, paired with its timing, to the motion: the law the loop realises. The lag τ solves the "

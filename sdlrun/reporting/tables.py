@@ -8,7 +8,6 @@ Definitions: docs/metrics.md.
 from __future__ import annotations
 
 import math
-from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,7 +18,7 @@ from sdlrun.core.numbers import fmt, fmt_pm, fmt_share
 from sdlrun.core.stats import describe, wilson_interval
 from sdlrun.metrics import METRIC, lookup
 from sdlrun.metrics.definitions import TABLE_I, TABLE_II
-from sdlrun.metrics.reasons import at_noise_floor_count, undefined_reasons
+from sdlrun.metrics.reasons import at_noise_floor_count, reasons_text, undefined_reasons
 from sdlrun.metrics.table import numeric
 from sdlrun.reporting.closed_form import closed_form
 from sdlrun.reporting.effort import effort_values
@@ -206,10 +205,10 @@ def table2(sims: list[SimRun], ref: dict) -> list[Row]:
         row.model, row.model_note = _model_value(models, key)
         missing = interacted - row.n
         frames = [r.metrics for r in pulsed]
-        reasons = sum((undefined_reasons(f, key) for f in frames), Counter())
+        reasons = undefined_reasons(frames, key)
         floor = sum(at_noise_floor_count(f, key) for f in frames)
         if missing > 0 and reasons:  # the trials say why: "3 of 20 not defined: unstable trial"
-            why = ", ".join(f"{v} {k}" for k, v in reasons.items())
+            why = reasons_text(reasons)
             row.ours = (f"{fmt_pm(row.mean, row.std)} (n={row.n} of {interacted}; {missing} not defined: {why})"
                         if row.n else f"not defined ({why})")
             row.model_note = "; ".join(filter(None, [row.model_note, f"{missing} of {interacted} trials not "

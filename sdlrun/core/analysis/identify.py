@@ -22,11 +22,11 @@ magnitude. Instead Cov θ = (AᵀA)⁻¹ (GᵀG σ²_n + HᵀH σ²_ν) (AᵀA)�
 long-run variance, from the residual's second difference at a coarse lag (:func:`_noise_variances`).
 Checked against the scatter over 40 noise seeds (tests/test_identification.py).
 
-**Undefined results** (:attr:`Fit.problem`, the parameter left nan): K̂ within 2 SE of zero has no
-stiffness to identify, and so has a spring carrying under 1 % of the rms force — the model is
-refitted without a spring and K̂ is empty; K̂, M̂ or B̂ more
-than 2 SE below zero is non-physical and every parameter is empty; a parameter ≤ 0 or whose SE
-exceeds half its value is not identified (empty, the others kept).
+**Undefined results** (:attr:`Fit.problem`, the parameter left nan): K̂ less than 2 standard
+errors from zero has no stiffness to identify, and so has a spring carrying under 1 % of the rms
+force — the model is refitted without a spring and K̂ is empty; K̂, M̂ or B̂ more than 2 SE below
+zero is non-physical and every parameter is empty; a parameter ≤ 0 or whose SE exceeds half its
+value is not identified (empty, the others kept).
 """
 
 from __future__ import annotations
@@ -147,10 +147,13 @@ def identify_integral(t_s, F_N, x_m, *, force_lead: int = 0) -> Fit:
     if K < -ZERO_SE * sK:
         return _non_physical(f"K̂ = {K:.4g} ± {sK:.2g} N/m < 0")
     spring_share = K * float(np.sqrt(np.mean(x * x))) / max(float(np.sqrt(np.mean(F * F))), 1e-300)
-    if K < ZERO_SE * sK or spring_share < MIN_SPRING_SHARE:  # no stiffness to identify: refit without it
-        problems["K"] = (f"no stiffness: K̂ = {K:.3g} ± {sK:.2g} N/m is within {ZERO_SE:g} SE of 0 (fitted without it)"
-                         if K < ZERO_SE * sK else f"no stiffness: K̂ = {K:.3g} N/m carries {spring_share:.1e} of the "
-                         f"force (< {MIN_SPRING_SHARE:.0%}; fitted without it)")
+    if K < ZERO_SE * sK:  # no stiffness to identify: refit without the spring
+        problems["K"] = f"no stiffness: K̂ = {K:.3g} ± {sK:.2g} N/m, less than {ZERO_SE:g} standard errors from 0"
+    elif spring_share < MIN_SPRING_SHARE:
+        problems["K"] = (f"no stiffness: K̂ = {K:.3g} N/m carries {spring_share:.1e} of the force "
+                         f"(< {MIN_SPRING_SHARE:.0%})")
+    if "K" in problems:
+        problems["K"] += " (fitted without it)"
         free = _ols(np.column_stack([x, X1, *nuisance]), I2, t, x)
         if free is None:
             return Fit(problems=tuple((p, "degenerate regressors (no motion)") for p in "MBK"))

@@ -53,14 +53,13 @@ def identification(out: InteractionMetrics, e: Execution, *, window: np.ndarray,
     j = int(np.searchsorted(bounds, int(np.argmax(t >= e.onset)), side="right")) - 1
     k = np.arange(t.size)
     P = W & (k >= bounds[j]) & (k < bounds[j + 1])
-    dev_u = (e.dev @ u)[P]
+    dev_u, Fa_u, Fm_u = e.dev @ u, e.Fa @ u, e.Fm @ u
     # what a person feels: the applied force to the motion, with the sensing offset the loop follows
     # and the push does not carry (the sensor's residual bias and drift) added
-    apparent = identify_integral(t[P], (e.Fa @ u + sensing_offset_N(t, e.Fa @ u, e.Fm @ u, e.onset, e.release))[P],
-                                 dev_u)
+    apparent = identify_integral(t[P], (Fa_u + sensing_offset_N(t, Fa_u, Fm_u, e.onset, e.release))[P], dev_u[P])
     # what the loop realises from its own input, with its timing: the motion over [t_k, t_k+1] carries
     # the measured force of t_k+1 (the command holds the end-of-period admittance velocity)
-    controller = identify_integral(t[P], (e.Fm @ u)[P], dev_u, force_lead=1)
+    controller = identify_integral(t[P], Fm_u[P], dev_u[P], force_lead=1)
     _put_fit(out, "apparent", apparent)
     _put_fit(out, "controller", controller)
     out.apparent_lag_ms = 1000 * apparent_lag_s(apparent=apparent, controller=controller)
@@ -72,13 +71,14 @@ def identification(out: InteractionMetrics, e: Execution, *, window: np.ndarray,
     out.damping_ratio_fit = apparent.damping_ratio
     out.damping_ratio, out.damping_ratio_method = (z_log, "log_decrement") if math.isfinite(z_log) \
         else (out.damping_ratio_fit, "fit")
-    why = apparent.problem("K") if apparent.problem("K").startswith("no stiffness") else ""  # ζ needs a spring
-    if why or not math.isfinite(out.damping_ratio):
-        why = why or apparent.problem("M") or apparent.problem("B") or apparent.problem("K") or "no fit"
+    no_spring = apparent.problem("K").startswith("no stiffness")  # ζ needs a spring, whatever a decrement says
+    if no_spring or not math.isfinite(out.damping_ratio):
+        order = ("K", "M", "B") if no_spring else ("M", "B", "K")
+        why = next((apparent.problem(p) for p in order if apparent.problem(p)), "no fit")
         out.undefine("damping_ratio_fit", why)
         out.undefine("damping_ratio", why)
         out.damping_ratio_method = "n/a"
-    plateau = plateau_s(t[W], (e.Fa @ u)[W])
+    plateau = plateau_s(t[W], Fa_u[W])
     if math.isinf(tau_c):
         out.undefine(OVERSHOOT, "no stiffness: a held push has no equilibrium to overshoot")
     elif plateau < PLATEAU_TIME_CONSTANTS * tau_c:
@@ -86,4 +86,4 @@ def identification(out: InteractionMetrics, e: Execution, *, window: np.ndarray,
         out.undefine(OVERSHOOT, f"no plateau: the push held within 5 % of its peak for {plateau:.2f} "
                      f"s, less than {PLATEAU_TIME_CONSTANTS:g} slow time constants ({need:.2f} s)")
     else:
-        out.deviation_overshoot_pct = deviation_overshoot_pct((e.dev @ u)[W], t[W], e.release)
+        out.deviation_overshoot_pct = deviation_overshoot_pct(dev_u[W], t[W], e.release)

@@ -160,13 +160,14 @@ def interaction_metrics(t_s, x_m, xd_m, F_applied_N, F_meas_N, gains, settings: 
     u0 = force_axis(Fa) if win else np.zeros(3)
     if not u0.any():
         u0 = np.array([0.0, -1.0, 0.0])
-    out.damping_ratio_design = damping_ratio_from_gains(*(float(u0**2 @ g) for g in (M, B, K)))
+    gains_u = tuple(float(u0**2 @ g) for g in (M, B, K))  # M_d, B_d, K_d along the push
+    out.damping_ratio_design = damping_ratio_from_gains(*gains_u)
     if not math.isfinite(out.damping_ratio_design):
         out.undefine("damping_ratio_design", "no stiffness (K_d = 0 along the push): ζ needs a spring")
     if win is None:
         return out
     e = execution(t, x, xd, Fa, Fm, breaks=None if breaks is None else np.asarray(breaks, bool)[span], win=win, s=s)
-    tau_c = slow_time_constant_s(*(float(u0**2 @ g) for g in (M, B, K)))
+    tau_c = slow_time_constant_s(*gains_u)
     rest, W = _settling(out, e, s, tau_c)
     if math.isinf(tau_c):
         out.undefine("recovery_time_s", "no stiffness (K_d = 0 along the push): nothing returns the tool to x_d")

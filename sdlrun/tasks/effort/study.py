@@ -155,16 +155,30 @@ def run_effort_study(exp: Experiment, out_dir: Path) -> dict:
     against ``effort.baseline`` (named, with its numbers), the reduction against every other mode,
     the curve, the stiff servo's bound and the oscillating pulls."""
     seed = trial_seed(exp.seed, EFFORT_STREAM)
+    done: dict[tuple, tuple[EffortPull, ControlLog]] = {}
+
+    def pulled(mode: str, hand: int = 0, damping_Ns_m: float | None = None) -> tuple[EffortPull, ControlLog]:
+        """A mode's pull, simulated once per loop: controllers with the same gains (the paper's when
+        they are the configured ones, the curve's point at the configured or the baseline's damping)
+        run the same deterministic reach, so it is run once and relabelled."""
+        s = _settings(exp, mode, damping_Ns_m)
+        key = (mode == "stop_and_guide", s.admittance_enabled, hand, *(tuple(g) for g in (s.gains.M, s.gains.B,
+                                                                                              s.gains.K)))
+        if key not in done:
+            done[key] = pull(exp, mode, seed, hand=hand, damping_Ns_m=damping_Ns_m)
+        row, log = done[key]
+        return replace(row, mode=mode), log
+
     rows, main = [], {}
     for h in range(len(hands(exp))):
         for mode in MODES:
-            row, log = pull(exp, mode, seed, hand=h)
+            row, log = pulled(mode, h)
             rows.append(row)
             if h == 0:
                 main[mode] = row
             write_log(out_dir / "effort" / (f"{mode}_timeseries.csv" if h == 0 else f"{mode}_hand{h}_timeseries.csv"),
                       log)
-    curve = [pull(exp, CURVE_MODE, seed, damping_Ns_m=B)[0] for B in exp.effort.curve_damping_Ns_m]
+    curve = [pulled(CURVE_MODE, damping_Ns_m=B)[0] for B in exp.effort.curve_damping_Ns_m]
     rows += curve
     write_csv_atomic(out_dir / "effort.csv", pd.DataFrame([asdict(r) for r in rows], columns=list(EFFORT_COLUMNS)))
     base = str(exp.effort.baseline)
